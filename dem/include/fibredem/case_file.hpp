@@ -30,8 +30,12 @@ struct Case {
 Case parse_case(std::string_view text, const std::string& file_name);
 Case read_case(const std::string& path);
 
+// The most beads a case file may list or resample ([[fibres]] and [[spheres]]); a generate stage
+// builds larger scenes. Some 400 MB of state: a typo in a spacing is refused, not allocated.
+inline constexpr double kMaxCaseBeads = 1e6;
+
 // Points at equal arc-length spacing ≤ `spacing` along a polyline, both ends included, so the
-// polyline's curl and kinks persist in the chain of beads.
+// polyline's curl and kinks persist in the chain of beads; more than kMaxCaseBeads is an Error.
 std::vector<Vec3> resample_polyline(const std::vector<Vec3>& polyline, double spacing);
 
 // `fibrenet run`: sets up the case's scene (or, from stage `from` on, loads the previous stage's
@@ -41,6 +45,7 @@ std::vector<Vec3> resample_polyline(const std::vector<Vec3>& polyline, double sp
 struct RunOptions {
   std::string output_dir = ".";
   std::string from;  // a stage name; empty: the first
+  FluidSolver* fluid = nullptr;  // the CFD solver for stages that need one (fibreFoam)
 };
 void run_case(Case c, const RunOptions& options, std::FILE* progress = stderr);
 

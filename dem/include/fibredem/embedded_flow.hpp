@@ -1,17 +1,16 @@
 // Drag and buoyancy from an embedded flow that needs no CFD (forming without OpenFOAM): a uniform
 // fluid velocity toward the wire. Fibres feel the anisotropic slender-segment drag of
-// cfd_coupling (per bond, half to each end bead); loose beads a sphere law.
+// cfd_coupling (per bond, half to each end bead); loose beads a sphere law (fluid_drag.hpp).
 #pragma once
-#include "fibredem/system.hpp"
+#include "fibredem/fluid_drag.hpp"
 
 namespace fibredem {
 
 struct EmbeddedFlow {
-  enum class Drag { Segment, Stokes, None };
   Vec3 velocity = Vec3::Zero();   // fluid velocity [m/s]
   double density = 1.2;           // fluid density [kg/m³] (air)
   double viscosity = 1.8e-5;      // dynamic viscosity [Pa s] (air)
-  Drag drag = Drag::Segment;
+  FluidDrag::Law drag = FluidDrag::Law::Segment;
   bool buoyancy = true;           // −ρ_f V g on each bead (V = bead mass / wall density)
 };
 

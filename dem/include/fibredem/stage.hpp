@@ -3,6 +3,7 @@
 // runs; stage_registry.cpp lists them (an explicit list, since self-registration is dropped by
 // the linker from a static library: STYLE.md lesson 1). The chain is checked before any work.
 #pragma once
+#include "fibredem/fluid_solver.hpp"
 #include "fibredem/output.hpp"
 #include "fibredem/parameters.hpp"
 #include "fibredem/system.hpp"
@@ -22,6 +23,8 @@ class StageRun {
   // Steps the system, writing snapshots, time series and checkpoints when due and the progress
   // line on stderr.
   virtual void advance(int64_t steps) = 0;
+  // The CFD solver driving this run (fibreFoam), or none.
+  virtual FluidSolver* fluid() { return nullptr; }
 };
 
 // One configured stage; its own keys were read from the case when it was made.
@@ -32,6 +35,8 @@ class Stage {
   // Changes the scene before it is set up, when this is the chain's first stage (the generate
   // stage places its fibres here, so an empty scene can be checked and set up).
   virtual void build(System&) {}
+  // True when the stage needs a CFD solver (StageRun::fluid()); checked before any work.
+  virtual bool needs_fluid() const { return false; }
   // The figure on the progress line; by default the kinetic energy.
   virtual std::string figure(System& s) const;
 };

@@ -38,8 +38,9 @@ class Schedule {
 class Driver final : public StageRun {
  public:
   Driver(System& s, const PlannedStage& stage, const OutputSchedule& sched, const fs::path& dir,
-         OutputFile& out, std::FILE* progress)
+         OutputFile& out, FluidSolver* fluid, std::FILE* progress)
       : s_(s),
+        fluid_(fluid),
         stage_(stage),
         out_(out),
         progress_(progress),
@@ -53,6 +54,7 @@ class Driver final : public StageRun {
   System& system() override { return s_; }
   OutputFile& output() override { return out_; }
   int64_t planned_steps() const override { return stage_.steps_at(s_.dt()); }
+  FluidSolver* fluid() override { return fluid_; }
 
   void advance(int64_t steps) override {
     for (int64_t n = 0; n < steps; ++n) {
@@ -113,6 +115,7 @@ class Driver final : public StageRun {
   }
 
   System& s_;
+  FluidSolver* fluid_;
   const PlannedStage& stage_;
   OutputFile& out_;
   std::FILE* progress_;
@@ -145,6 +148,12 @@ void run_case(Case c, const RunOptions& options, std::FILE* progress) {
       throw Error(fmt::format("--from {}: {} has no such stage; its stages are: {}", options.from,
                               c.file, names));
   }
+  for (size_t k = first; k < c.stages.size(); ++k)
+    if (c.stages[k].stage->needs_fluid() && !options.fluid)
+      throw Error(fmt::format("{}: stage \"{}\" needs a coupled fluid: run it with fibreFoam, "
+                              "from an OpenFOAM case whose constant/couplingProperties names this "
+                              "file (`fibrenet run CASE_DIR`; docs/coupling.md)",
+                              c.file, c.stages[k].name));
   System s;
   if (first > 0) {
     const std::string previous = (dir / (c.stages[first - 1].name + ".checkpoint.h5")).string();
@@ -154,6 +163,8 @@ void run_case(Case c, const RunOptions& options, std::FILE* progress) {
                       "exist; run that stage first",
                       options.from, previous, c.stages[first - 1].name));
     s = checkpoint::load(previous);
+    s.integration.threads = c.system.integration.threads;  // a run setting, not saved state
+    s.resume();
   } else {
     c.set_up();
     s = std::move(c.system);
@@ -167,11 +178,24 @@ void run_case(Case c, const RunOptions& options, std::FILE* progress) {
   for (size_t k = first; k < c.stages.size(); ++k) {
     const PlannedStage& stage = c.stages[k];
     OutputFile out((dir / (stage.name + ".h5")).string(), resolved);
-    Driver d(s, stage, c.output, dir, out, progress);
+    Driver d(s, stage, c.output, dir, out, options.fluid, progress);
     d.start();
     stage.stage->run(d);
     d.finish();
   }
+}
+
+}  // namespace fibredem
+
+namespace fibredem {
+
+void run_coupled_case(const std::string& case_file, const std::string& output_dir,
+                      const std::string& from, FluidSolver& fluid, std::FILE* progress) {
+  RunOptions options;
+  options.output_dir = output_dir;
+  options.from = from;
+  options.fluid = &fluid;
+  run_case(read_case(case_file), options, progress);
 }
 
 }  // namespace fibredem

@@ -1,9 +1,12 @@
 // The deposit stage (thesis §4.2, Figure 4): fibres settle onto the wire (a wall of the scene)
-// under gravity and the drag of an embedded flow toward the wire. The stage ends when the
-// kinetic energy has fallen below `settled_fraction` of its peak (after `min_duration`), or at
-// its duration.
+// under gravity and the drag of a flow toward the wire: an embedded uniform flow, or the flow of
+// a CFD solver (fibreFoam) that the DEM sub-steps (docs/coupling.md, "Exchange"). The stage ends
+// when the kinetic energy has fallen below `settled_fraction` of its peak (after
+// `min_duration`), or at its duration.
 #include "fibredem/embedded_flow.hpp"
+#include "fibredem/grid_coupling.hpp"
 #include "fibredem/stage.hpp"
+#include <cmath>
 #include <fmt/format.h>
 
 namespace fibredem {
@@ -15,34 +18,89 @@ using B = Parameter::Bound;
 
 class Deposit final : public Stage {
  public:
-  explicit Deposit(Section& k) {
+  explicit Deposit(Section& k) : coupled_(k.choice("fluid") == 1) {
+    if (coupled_)
+      for (const char* key : {"fluid_velocity", "fluid_density", "fluid_viscosity"})
+        if (k.has(key)) k.fail(key, "the coupled fluid's properties come from fibreFoam's case");
+    kernel_width_ = k.quantity("kernel_width");
     flow_.velocity = k.vector("fluid_velocity");
     flow_.density = k.quantity("fluid_density");
     flow_.viscosity = k.quantity("fluid_viscosity");
-    flow_.drag = static_cast<EmbeddedFlow::Drag>(k.choice("drag", {"segment", "stokes", "none"}));
+    flow_.drag = static_cast<FluidDrag::Law>(k.choice("drag", {"segment", "stokes", "none"}));
     flow_.buoyancy = k.boolean("buoyancy");
     settled_ = k.quantity("settled_fraction");
     min_duration_ = k.quantity("min_duration");
   }
 
+  bool needs_fluid() const override { return coupled_; }
+
   void run(StageRun& run) override {
-    System& s = run.system();
-    s.force_hooks.push_back(embedded_flow_hook(s, flow_));
-    const int64_t total = run.planned_steps(), chunk = std::max<int64_t>(1, total / 400);
-    const double t0 = s.time;
-    double peak = 0;
-    for (int64_t done = 0; done < total; done += chunk) {
-      run.advance(std::min(chunk, total - done));
-      const double ke = s.energies().kinetic;
-      peak = std::max(peak, ke);
-      if (s.time - t0 >= min_duration_ && ke <= settled_ * peak) break;
-    }
-    s.force_hooks.pop_back();
-    run.output().write_structure(s);
+    if (coupled_)
+      run_coupled(run);
+    else
+      run_embedded(run);
+    run.output().write_structure(run.system());
   }
 
  private:
+  void run_embedded(StageRun& run) {
+    System& s = run.system();
+    s.force_hooks.push_back(embedded_flow_hook(s, flow_));
+    const int64_t total = run.planned_steps(), chunk = std::max<int64_t>(1, total / 400);
+    Settling settling(s, *this);
+    for (int64_t done = 0; done < total; done += chunk) {
+      run.advance(std::min(chunk, total - done));
+      if (settling.settled(s)) break;
+    }
+    s.force_hooks.pop_back();
+  }
+
+  // One fluid step: the DEM sub-steps it in the fluid velocity of its start (C1), then hands the
+  // exchange fields to the fluid (C3)-(C5).
+  void run_coupled(StageRun& run) {
+    System& s = run.system();
+    FluidSolver& fluid = *run.fluid();
+    const FluidDrag drag(s, flow_.drag, fluid.density(), fluid.viscosity(), flow_.buoyancy);
+    GridCoupling coupling(s, fluid.grid(), drag, kernel_width_);
+    // (C6) the DEM step divides the fluid step and is not above the DEM's own step or a fifth of
+    // the shortest drag relaxation time (explicit drag).
+    const double dt_fluid = fluid.time_step(), dt_dem = s.dt(), tau = drag.relaxation_time(s);
+    const auto substeps = static_cast<int64_t>(std::ceil(dt_fluid / std::min(dt_dem, 0.2 * tau)));
+    s.integration.dt = dt_fluid / static_cast<double>(substeps);
+    fluid.message(fmt::format("fibreFoam: DEM step {:.4g} s = fluid step / {} (DEM critical step "
+                              "× safety {:.4g} s, shortest drag relaxation time {:.4g} s)",
+                              s.dt(), substeps, dt_dem, tau));
+    const int64_t fluid_steps = (run.planned_steps() + substeps - 1) / substeps;
+    s.force_hooks.push_back([&coupling](System& sys) { coupling.apply(sys); });
+    Settling settling(s, *this);
+    for (int64_t k = 0; k < fluid_steps; ++k) {
+      coupling.set_fluid_velocity(fluid.velocity());
+      run.advance(substeps);
+      fluid.advance(coupling.exchange(s, dt_fluid, fluid.exchange()));
+      if (settling.settled(s)) break;
+    }
+    s.force_hooks.pop_back();
+    s.integration.dt = dt_dem;
+  }
+
+  // The end criterion: kinetic energy below settled_fraction of its peak after min_duration.
+  class Settling {
+   public:
+    Settling(const System& s, const Deposit& d) : t0_(s.time), d_(d) {}
+    bool settled(System& s) {
+      const double ke = s.energies().kinetic;
+      peak_ = std::max(peak_, ke);
+      return s.time - t0_ >= d_.min_duration_ && ke <= d_.settled_ * peak_;
+    }
+
+   private:
+    double t0_, peak_ = 0;
+    const Deposit& d_;
+  };
+
+  bool coupled_;
   EmbeddedFlow flow_;
+  double kernel_width_ = fibrecfd::VoidFractionGrid::kDefaultWidthFactor;
   double settled_ = 1e-3, min_duration_ = 0;
 };
 
@@ -53,12 +111,20 @@ std::unique_ptr<Stage> make(Section& keys) { return std::make_unique<Deposit>(ke
 StageType deposit_stage() {
   const EmbeddedFlow f;
   return {"deposit",
-          "Fibres settle onto the wire under gravity and the drag of a uniform flow toward it; "
+          "Fibres settle onto the wire under gravity and the drag of a uniform flow toward it (or "
+          "of fibreFoam's flow); "
           "ends when the kinetic energy has fallen to settled_fraction of its peak, else at the "
           "duration.",
           {"fibres"},
           {"network"},
-          {{"fluid_velocity", T::Vector, dim::velocity, "[0, 0, 0]", "velocity of the fluid (toward the wire)"},
+          {{"fluid", T::Text, dim::none, "\"embedded\"",
+            "the flow: a uniform embedded flow (fluid_* keys), or the CFD flow of fibreFoam",
+            B::None, {"embedded", "coupled"}},
+           {"kernel_width", T::Quantity, dim::none,
+            fmt::format("{}", fibrecfd::VoidFractionGrid::kDefaultWidthFactor),
+            "coupled: half-width of the void-fraction kernel in largest cell edges (> 0.5)",
+            B::Positive},
+           {"fluid_velocity", T::Vector, dim::velocity, "[0, 0, 0]", "velocity of the fluid (toward the wire)"},
            {"fluid_density", T::Quantity, dim::density, fmt::format("{}", f.density), "fluid density (air 1.2, water 998 kg/m³)", B::NonNegative},
            {"fluid_viscosity", T::Quantity, dim::pressure * dim::time, fmt::format("{}", f.viscosity),
             "dynamic viscosity (air 1.8e-5, water 1.0e-3 Pa s)", B::Positive},

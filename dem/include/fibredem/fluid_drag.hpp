@@ -1,0 +1,72 @@
+// The fluid forces on beads that every flow shares (embedded or CFD): the anisotropic slender-
+// segment drag of each fibre bond, half to each end bead, a sphere law for loose beads, and
+// buoyancy (docs/coupling.md, "Drag laws"). Indexed by fibre id and bead gid, so it holds
+// through spatial sorting and broken bonds.
+#pragma once
+#include "fibredem/system.hpp"
+#include "fibrecfd/segment_drag.hpp"
+#include "fibrecfd/sphere_drag.hpp"
+
+namespace fibredem {
+
+class FluidDrag {
+ public:
+  // Fibres: slender segments, or per-bead spheres (Schiller–Naumann), or no drag; loose beads
+  // always take the sphere law unless None. In the order of the deposit stage's `drag` choices.
+  enum class Law { Segment, Sphere, None };
+  // Fibre aspect ratios p = L / (2a) come from the fibres' contour lengths in `s` as it is now.
+  FluidDrag(const System& s, Law law, double density, double viscosity, bool buoyancy);
+
+  // Adds buoyancy −ρ_f V g and the drag at the fluid velocity u(point) to the forces: segments
+  // at their midpoints, sphere-law beads at their centres; reports each drag force with its
+  // secant coefficient β [kg/s] (segments: a third of the resistance's trace) to
+  // record(point, force, β).
+  template <class Velocity, class Record>
+  void apply(System& s, Velocity&& u, Record&& record) const;
+
+  double density() const { return density_; }
+  double viscosity() const { return viscosity_; }
+  // Shortest drag relaxation time m / β of a bead at rest (segment: its half of a bond) [s].
+  double relaxation_time(const System& s) const;
+
+ private:
+  Law law_;
+  double density_, viscosity_;
+  bool buoyancy_;
+  std::vector<double> aspect_;                          // per fibre id
+  std::vector<fibrecfd::SlenderResistance> low_re_;     // per fibre id
+};
+
+template <class Velocity, class Record>
+void FluidDrag::apply(System& s, Velocity&& u, Record&& record) const {
+  Beads& b = s.beads;
+  if (buoyancy_ && density_ > 0)
+    for (size_t i = 0; i < b.size(); ++i)
+      b.f[i] -= density_ * (b.mass[i] / s.materials[b.material[i]].density) * s.gravity;
+  if (law_ == Law::None) return;
+  std::vector<char> in_fibre(b.size(), 0);
+  const Bonds& bd = s.bonds;
+  for (size_t k = 0; k < bd.size(); ++k) {
+    if (!s.bond_types[bd.type[k]].fibre_bond) continue;
+    const int i = bd.i[k], j = bd.j[k];
+    in_fibre[i] = in_fibre[j] = 1;
+    if (law_ != Law::Segment) continue;
+    const Vec3 r = s.domain.minimum_image(b.x[j] - b.x[i]);
+    const Vec3 mid = b.x[i] + 0.5 * r;
+    const int fibre = b.fibre[i];
+    const auto d = fibrecfd::segment_drag(r, r.norm(), b.radius[i], aspect_[fibre], low_re_[fibre],
+                                          u(mid) - 0.5 * (b.v[i] + b.v[j]), density_, viscosity_);
+    b.f[i] += 0.5 * d.force;
+    b.f[j] += 0.5 * d.force;
+    record(mid, d.force, d.resistance.trace() / 3);
+  }
+  for (size_t i = 0; i < b.size(); ++i)
+    if (law_ == Law::Sphere || !in_fibre[i]) {
+      const auto d = fibrecfd::schiller_naumann_drag(b.radius[i], u(b.x[i]) - b.v[i], density_,
+                                                     viscosity_);
+      b.f[i] += d.force;
+      record(b.x[i], d.force, d.beta);
+    }
+}
+
+}  // namespace fibredem

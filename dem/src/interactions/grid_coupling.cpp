@@ -1,0 +1,104 @@
+#include "fibredem/grid_coupling.hpp"
+#include <fmt/format.h>
+#include <stdexcept>
+
+namespace fibredem {
+
+namespace {
+
+fibrecfd::VoidFractionGrid make_grid(const System& s, const FluidGrid& g, double width_factor) {
+  const char* axis = "xyz";
+  for (int a = 0; a < 3; ++a) {
+    const double tol = 1e-9 * (g.hi[a] - g.lo[a]);
+    if (s.domain.periodic[a] != g.periodic[a])
+      throw Error(fmt::format("coupling: the DEM domain is {} in {} but the fluid mesh is {}",
+                              s.domain.periodic[a] ? "periodic" : "closed", axis[a],
+                              g.periodic[a] ? "cyclic" : "closed"));
+    if (g.periodic[a] && (std::abs(s.domain.lo[a] - g.lo[a]) > tol ||
+                          std::abs(s.domain.hi[a] - g.hi[a]) > tol))
+      throw Error(fmt::format("coupling: periodic in {}, the DEM domain [{}, {}] m must equal the "
+                              "fluid mesh [{}, {}] m",
+                              axis[a], s.domain.lo[a], s.domain.hi[a], g.lo[a], g.hi[a]));
+    if (s.domain.lo[a] < g.lo[a] - tol || s.domain.hi[a] > g.hi[a] + tol)
+      throw Error(fmt::format("coupling: the DEM domain [{}, {}] m in {} reaches outside the "
+                              "fluid mesh [{}, {}] m",
+                              s.domain.lo[a], s.domain.hi[a], axis[a], g.lo[a], g.hi[a]));
+  }
+  const Vec3 lo(g.lo[0], g.lo[1], g.lo[2]), hi(g.hi[0], g.hi[1], g.hi[2]);
+  const double edge = ((hi - lo).array() / Eigen::Array3d(g.cells[0], g.cells[1], g.cells[2]))
+                          .maxCoeff();
+  return fibrecfd::VoidFractionGrid(lo, hi, g.cells, g.periodic, width_factor * edge);
+}
+
+}  // namespace
+
+GridCoupling::GridCoupling(const System& s, const FluidGrid& grid, const FluidDrag& drag,
+                           double kernel_width_factor)
+    : grid_(make_grid(s, grid, kernel_width_factor)), drag_(drag), u_(grid.size(), Vec3::Zero()) {}
+
+void GridCoupling::set_fluid_velocity(std::vector<double> u) {
+  if (u.size() != 3 * u_.size())
+    throw Error(fmt::format("coupling: {} fluid velocity values for {} cells", u.size(), u_.size()));
+  for (size_t c = 0; c < u_.size(); ++c) u_[c] = Vec3(u[3 * c], u[3 * c + 1], u[3 * c + 2]);
+  records_.clear();
+}
+
+Vec3 GridCoupling::velocity_at(const Vec3& x) const {
+  try {
+    return grid_.interpolate(u_, x);
+  } catch (const std::out_of_range&) {
+    throw Error(fmt::format("coupling: a bead or segment at [{:.6g}, {:.6g}, {:.6g}] m left the "
+                            "fluid mesh",
+                            x[0], x[1], x[2]));
+  }
+}
+
+void GridCoupling::apply(System& s) {
+  const double dt = s.dt();
+  drag_.apply(
+      s, [this](const Vec3& x) { return velocity_at(x); },
+      [this, dt](const Vec3& x, const Vec3& f, double beta) {
+        records_.push_back({x, f * dt, beta * dt});
+      });
+}
+
+ExchangeFields GridCoupling::exchange(const System& s, double interval, const Exchange& what) {
+  try {
+    return exchange_fields(s, interval, what);
+  } catch (const std::out_of_range& e) {
+    throw Error(fmt::format("coupling: a bead left the fluid mesh ({})", e.what()));
+  }
+}
+
+ExchangeFields GridCoupling::exchange_fields(const System& s, double interval,
+                                             const Exchange& what) {
+  const size_t n = grid_.cell_count();
+  const double per_volume = 1.0 / grid_.cell_volume();
+  ExchangeFields out;
+  out.void_fraction.assign(n, 1.0);
+  if (what.voidfraction) {
+    grid_.clear();
+    const Beads& b = s.beads;
+    for (size_t i = 0; i < b.size(); ++i)
+      grid_.add_bead(b.x[i], b.mass[i] / s.materials[b.material[i]].density);
+    out.void_fraction = grid_.void_fractions();
+  }
+  std::vector<double> k_sl(n, 0.0);
+  std::vector<Vec3> source(n, Vec3::Zero());
+  if (what.momentum)
+    for (const Record& r : records_) {
+      grid_.spread(r.point, r.beta_dt * per_volume / interval, k_sl);          // (C4)
+      grid_.spread(r.point, Vec3(-r.impulse * per_volume / interval), source);  // (C3)
+    }
+  out.drag_coefficient = std::move(k_sl);
+  out.drag_source.resize(3 * n);
+  out.velocity_used.resize(3 * n);
+  for (size_t c = 0; c < n; ++c)
+    for (int a = 0; a < 3; ++a) {
+      out.drag_source[3 * c + a] = source[c][a];
+      out.velocity_used[3 * c + a] = u_[c][a];
+    }
+  return out;
+}
+
+}  // namespace fibredem
