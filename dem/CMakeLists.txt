@@ -7,8 +7,15 @@ target_link_libraries(fibredem PUBLIC Eigen3::Eigen fmt::fmt PkgConfig::TOMLPP f
                       PRIVATE ${HDF5_C_LIBRARIES})
 target_include_directories(fibredem PRIVATE ${HDF5_C_INCLUDE_DIRS})
 set_target_properties(fibredem PROPERTIES POSITION_INDEPENDENT_CODE ON)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(fibredem PRIVATE OpenMP::OpenMP_CXX)
+endif()
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/main.cpp)
-  add_executable(fibrenet app/main.cpp)
+  add_executable(fibrenet app/main.cpp app/openfoam_case.cpp)
   target_link_libraries(fibrenet PRIVATE fibredem CLI11::CLI11)
+  if(FIBRENET_WITH_OPENFOAM)
+    target_compile_definitions(fibrenet PRIVATE
+                               FIBRENET_FIBREFOAM="${PROJECT_BINARY_DIR}/cfd_coupling/foam/fibreFoam")
+  endif()
 endif()

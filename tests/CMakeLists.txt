@@ -21,3 +21,14 @@ add_test(NAME postprocess
          COMMAND /usr/bin/python3 -m unittest discover -s tests/postprocess -t .
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(postprocess PROPERTIES LABELS postprocess)
+if(FIBRENET_WITH_OPENFOAM)
+  # fibreFoam's validation (tests/coupling): one ctest test per class, so they run side by side.
+  foreach(cls SphereTerminalVelocity FibreSedimentation ParallelRun Exchange)
+    add_test(NAME coupling.${cls}
+             COMMAND /usr/bin/python3 -m unittest -v tests.coupling.test_fibrefoam.${cls}
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(coupling.${cls} PROPERTIES LABELS coupling ENVIRONMENT
+      "FIBRENET=$<TARGET_FILE:fibrenet>;FIBRENET_TEST_DIR=${CMAKE_CURRENT_BINARY_DIR}/coupling/${cls}")
+  endforeach()
+  set_tests_properties(coupling.ParallelRun PROPERTIES PROCESSORS 2)
+endif()

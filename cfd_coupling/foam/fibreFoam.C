@@ -137,7 +137,7 @@ public:
         runTime_(runTime), mesh_(mesh), piso_(piso), U_(U), p_(p), phi_(phi),
         map_(gridMap(mesh)),
         exchange_(readExchange(coupling)),
-        rho_(coupling.get<scalar>("rho")),
+        rho_("rho", dimDensity, coupling.get<scalar>("rho")),
         nu_("nu", dimViscosity, coupling.get<scalar>("nu")),
         maxCo_(coupling.getOrDefault<scalar>("maxCo", 1)),
         eps_
@@ -159,10 +159,10 @@ public:
             zeroGradientFvPatchVectorField::typeName
         )
     {
-        if (rho_ <= 0 || nu_.value() <= 0)
+        if (rho_.value() <= 0 || nu_.value() <= 0)
         {
             FatalIOErrorInFunction(coupling)
-                << "rho and nu must be positive, got rho " << rho_ << " kg/m^3, nu "
+                << "rho and nu must be positive, got rho " << rho_.value() << " kg/m^3, nu "
                 << nu_.value() << " m^2/s" << exit(FatalIOError);
         }
         eps_.oldTime();  // keep ε of the previous step for ∂ε/∂t
@@ -184,8 +184,8 @@ public:
 
     fibredem::FluidGrid grid() const override { return map_.grid; }
     fibredem::Exchange exchange() const override { return exchange_; }
-    double density() const override { return rho_; }
-    double viscosity() const override { return rho_*nu_.value(); }
+    double density() const override { return rho_.value(); }
+    double viscosity() const override { return rho_.value()*nu_.value(); }
     double time_step() const override { return runTime_.deltaTValue(); }
     double time() const override { return runTime_.value(); }
 
@@ -302,7 +302,7 @@ private:
     surfaceScalarField& phi_;
     const GridMap map_;
     const fibredem::Exchange exchange_;
-    const scalar rho_;
+    const dimensionedScalar rho_;
     const dimensionedScalar nu_;
     const scalar maxCo_;
     volScalarField eps_, Ksl_;

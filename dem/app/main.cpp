@@ -1,5 +1,6 @@
 // The `fibrenet` command: run a case's stage chain, check a case, list the declared parameters.
 #include "fibredem/case_file.hpp"
+#include "openfoam_case.hpp"
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -46,11 +47,15 @@ int main(int argc, char** argv) {
   bool markdown = false;
 
   CLI::App* run = app.add_subcommand("run", "run the stages of a case");
-  run->add_option("case", case_path, "case file (TOML)")->required();
+  int processes = 1;
+  run->add_option("case", case_path, "case file (TOML), or an OpenFOAM case directory (fibreFoam)")
+      ->required();
   run->add_option("-o,--output", run_options.output_dir, "output directory")->capture_default_str();
   run->add_option(
       "--from", run_options.from,
       "start at this stage from the previous stage's checkpoint in the output directory");
+  run->add_option("-n,--np", processes, "OpenFOAM case: MPI processes (system/decomposeParDict)")
+      ->capture_default_str();
   CLI::App* chk = app.add_subcommand("check", "build and set up a case without stepping");
   chk->add_option("case", case_path, "case file (TOML)")->required();
   CLI::App* params = app.add_subcommand("params", "print every declared case-file parameter");
@@ -58,7 +63,15 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
-    if (*run) run_case(read_case(case_path), run_options);
+    if (*run && is_openfoam_case(case_path)) {
+      if (run->count("--output") || run->count("--from"))
+        throw Error(fmt::format("{} is an OpenFOAM case: its DEM output directory and first stage "
+                                "are demOutput and from in constant/couplingProperties",
+                                case_path));
+      run_openfoam_case(case_path, processes);
+    } else if (*run) {
+      run_case(read_case(case_path), run_options);
+    }
     if (*chk) check(case_path);
     if (*params) fmt::print("{}", parameter_reference(markdown));
   } catch (const std::exception& e) {

@@ -115,7 +115,7 @@ StageType deposit_stage() {
           "of fibreFoam's flow); "
           "ends when the kinetic energy has fallen to settled_fraction of its peak, else at the "
           "duration.",
-          {"fibres"},
+          {"beads"},
           {"network"},
           {{"fluid", T::Text, dim::none, "\"embedded\"",
             "the flow: a uniform embedded flow (fluid_* keys), or the CFD flow of fibreFoam",

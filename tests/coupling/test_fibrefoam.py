@@ -1,0 +1,180 @@
+"""Validation of fibreFoam, the coupled CFD-DEM solver (issue #5, docs/coupling.md, "Validation").
+Each test writes an OpenFOAM case, runs it with `fibrenet run CASE_DIR` and reads the DEM results.
+Environment: FIBRENET (the fibrenet program), FIBRENET_TEST_DIR (where the cases go)."""
+import math
+import os
+import subprocess
+import sys
+import unittest
+from pathlib import Path
+
+import h5py
+import numpy as np
+from scipy.optimize import brentq
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "postprocess"))
+from fibrenet_post.foam_case import FoamCase, Patch  # noqa: E402
+
+FIBRENET = os.environ.get("FIBRENET", "build/dem/fibrenet")
+WORK = Path(os.environ.get("FIBRENET_TEST_DIR", "build/tests/coupling"))
+
+WATER = dict(rho=998.0, nu=1.0e-6)  # [kg/m^3], [m^2/s]
+G = 9.81
+
+
+def dem_scene(bodies, duration, snapshot="1 ms", material_density="2500 kg/m^3"):
+    """A DEM case in a closed 40 x 40 x 80 mm box: `bodies` ([[spheres]] or [[fibres]] tables),
+    gravity, linear contacts (they set the DEM's critical step), one coupled deposit stage."""
+    return f"""gravity = [0, 0, "-9.81 m/s^2"]
+[domain]
+lo = ["-20 mm", "-20 mm", "0 mm"]
+hi = ["20 mm", "20 mm", "80 mm"]
+[materials.solid]
+density = "{material_density}"
+youngs_modulus = "1 GPa"
+poisson_ratio = 0.3
+restitution = 0.5
+friction = 0.3
+{bodies}
+[output]
+snapshot_every = "{snapshot}"
+[[stages]]
+type = "deposit"
+fluid = "coupled"
+duration = "{duration}"
+min_duration = "{duration}"
+"""
+
+
+def closed_box(dem, end_time, delta_t=1e-3, exchange=("velocity", "momentum", "voidfraction")):
+    wall = Patch("wall")
+    return FoamCase(lo=(-0.02, -0.02, 0.0), hi=(0.02, 0.02, 0.08), cells=(10, 10, 20),
+                    patches={s: wall for s in ("xmin", "xmax", "ymin", "ymax", "zmin", "zmax")},
+                    delta_t=delta_t, end_time=end_time, dem_case=dem, exchange=exchange, **WATER)
+
+
+def run(case, name, processes=1):
+    d = WORK / name
+    subprocess.run(["rm", "-rf", str(d)], check=True)
+    case.write(d)
+    cmd = [FIBRENET, "run", str(d)] + (["--np", str(processes)] if processes > 1 else [])
+    return d, subprocess.run(cmd, capture_output=True, text=True)
+
+
+def last_snapshot(dem_dir):
+    with h5py.File(Path(dem_dir) / "deposit.h5", "r") as f:
+        snap = f["snapshots"][sorted(f["snapshots"])[-1]]
+        return {k: snap[k][()] for k in ("position", "velocity", "global_id")}
+
+
+def tirado(p):
+    """Slender-body resistances per unit length / mu (Tirado & Garcia de la Torre 1979)."""
+    gt = -0.207 + 0.980 / p - 0.133 / p ** 2
+    gn = 0.839 + 0.185 / p + 0.233 / p ** 2
+    return 2 * math.pi / (math.log(p) + gt), 4 * math.pi / (math.log(p) + gn)
+
+
+class SphereTerminalVelocity(unittest.TestCase):
+    """A glass sphere (a = 50 um) settles in water to the Schiller-Naumann terminal velocity
+    (issue: < 3 %; Re = 0.73, reached after 11 relaxation times)."""
+
+    def test_terminal_velocity(self):
+        sphere = '[[spheres]]\nmaterial = "solid"\nradius = "50 um"\npositions = [["0.3 mm", "0.7 mm", "60 mm"]]'
+        d, r = run(closed_box(dem_scene(sphere, "15 ms"), 0.015), "sphere")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        v = last_snapshot(d / "dem")["velocity"][0]
+        a, rho_p, rho_f, mu = 50e-6, 2500.0, WATER["rho"], WATER["rho"] * WATER["nu"]
+        weight = (rho_p - rho_f) * G * 4 / 3 * math.pi * a ** 3
+
+        def excess(u):
+            re = rho_f * u * 2 * a / mu
+            return 0.5 * 24 / re * (1 + 0.15 * re ** 0.687) * rho_f * math.pi * a * a * u * u - weight
+
+        expected = brentq(excess, 1e-9, 1.0)
+        error = (-v[2] - expected) / expected
+        print(f"sphere terminal velocity {-v[2]:.6g} m/s, Schiller-Naumann {expected:.6g}: "
+              f"error {error:.2e}")
+        self.assertLess(abs(error), 0.01)
+
+
+class FibreSedimentation(unittest.TestCase):
+    """A straight fibre (p = 20) sinks broadside and end-on at the slender-body velocities; their
+    ratio is 2 (ln p + g_t) / (ln p + g_n) (issue: < 5 %)."""
+
+    def sink(self, vertical):
+        pts = ('[["0.3 mm", "0.2 mm", "60 mm"], ["0.3 mm", "0.2 mm", "61 mm"]]' if vertical else
+               '[["-0.2 mm", "0.2 mm", "60 mm"], ["0.8 mm", "0.2 mm", "60 mm"]]')
+        fibre = f'[[fibres]]\nmaterial = "solid"\nradius = "25 um"\npoints = {pts}'
+        dem = dem_scene(fibre, "12 ms", material_density="1500 kg/m^3")
+        d, r = run(closed_box(dem, 0.012), f"fibre_{'end_on' if vertical else 'broadside'}")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        return float(np.mean(last_snapshot(d / "dem")["velocity"][:, 2]))
+
+    def test_broadside_and_end_on(self):
+        a, p, mu = 25e-6, 20.0, WATER["rho"] * WATER["nu"]
+        xi_t, xi_n = tirado(p)
+        load = (1500.0 - WATER["rho"]) * G * math.pi * a * a  # per unit length (cylinder mass)
+        u_n, u_t = -self.sink(False), -self.sink(True)
+        e_n, e_t = load / (xi_n * mu), load / (xi_t * mu)
+        ratio, expected = u_t / u_n, xi_n / xi_t
+        print(f"fibre broadside {u_n:.6g} m/s (slender body {e_n:.6g}), end-on {u_t:.6g} "
+              f"({e_t:.6g}); ratio {ratio:.5f} vs {expected:.5f}: error {ratio / expected - 1:.2e}")
+        self.assertLess(abs(u_n / e_n - 1), 0.02)
+        self.assertLess(abs(u_t / e_t - 1), 0.02)
+        self.assertLess(abs(ratio / expected - 1), 0.05)
+
+
+class ParallelRun(unittest.TestCase):
+    """Two ranks (decomposePar, simple 1 x 1 x 2) give the serial result, and each rank's DEM is
+    the same."""
+
+    def test_two_ranks_match_serial(self):
+        sphere = ('[[spheres]]\nmaterial = "solid"\nradius = "200 um"\n'
+                  'positions = [["0.3 mm", "0.7 mm", "42 mm"], ["4 mm", "-3 mm", "39 mm"]]')
+        case = closed_box(dem_scene(sphere, "20 ms"), 0.02)
+        serial, r1 = run(case, "parallel_serial")
+        parallel, r2 = run(case, "parallel_np2", processes=2)
+        self.assertEqual(r1.returncode, 0, r1.stderr)
+        self.assertEqual(r2.returncode, 0, r2.stderr)
+        s, p = last_snapshot(serial / "dem"), last_snapshot(parallel / "dem")
+        other = last_snapshot(parallel / "processor1" / "dem")
+        np.testing.assert_array_equal(p["position"], other["position"])
+        dv = np.abs(p["velocity"] - s["velocity"]).max() / np.abs(s["velocity"]).max()
+        dx = np.abs(p["position"] - s["position"]).max() / 200e-6
+        print(f"parallel vs serial: velocity {dv:.2e} relative, position {dx:.2e} radii")
+        self.assertLess(dv, 1e-6)
+        self.assertLess(dx, 1e-6)
+
+
+class Exchange(unittest.TestCase):
+    """What crosses is declared: one-way coupling leaves the fluid at rest; an unknown field or a
+    fluid step above the Courant limit is refused with the reason."""
+
+    sphere = '[[spheres]]\nmaterial = "solid"\nradius = "200 um"\npositions = [["0.3 mm", "0.7 mm", "42 mm"]]'
+
+    def test_one_way_leaves_the_fluid_at_rest(self):
+        d, r = run(closed_box(dem_scene(self.sphere, "5 ms"), 0.005, exchange=("velocity",)),
+                   "one_way")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("internalField   uniform (0 0 0)", (d / "0.005" / "U").read_text())
+        d, r = run(closed_box(dem_scene(self.sphere, "5 ms"), 0.005), "two_way")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertTrue("internalField   nonuniform" in (d / "0.005" / "U").read_text())
+
+    def test_unknown_field_is_refused(self):
+        _, r = run(closed_box(dem_scene(self.sphere, "5 ms"), 0.005,
+                              exchange=("velocity", "heat")), "bad_exchange")
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("exchange: unknown field 'heat'", r.stderr)
+
+    def test_courant_limit_at_start(self):
+        case = closed_box(dem_scene(self.sphere, "5 ms"), 0.01, delta_t=0.01)
+        case.patches = dict(case.patches, zmax=Patch("inlet", (0.0, 0.0, -1.0)),
+                            zmin=Patch("outlet"))
+        _, r = run(case, "courant")
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("Courant number at start", r.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main()
