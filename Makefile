@@ -5,13 +5,19 @@ BUILD ?= build
 JOBS  ?= $(shell nproc)
 PACKAGES := build-essential cmake pkg-config libeigen3-dev libhdf5-dev hdf5-tools \
             libtomlplusplus-dev libcli11-dev libfmt-dev libgtest-dev libbenchmark-dev \
-            liggghts libliggghts-dev libopenmpi-dev python3-numpy python3-scipy python3-h5py python3-matplotlib
+            liggghts libliggghts-dev libopenmpi-dev python3-numpy python3-scipy python3-h5py python3-matplotlib \
+            openfoam libopenfoam openmpi-bin dpkg-dev
 PYTHON := /usr/bin/python3
+# OpenFOAM's headers: Debian's packages ship none; its source package has them (docs/coupling.md).
+OPENFOAM_SOURCE := .deps/openfoam-source.stamp
+DEB_SRC := /etc/apt/sources.list.d/fibrenet-deb-src.sources
 
-.PHONY: all deps build test demo benchmarks clean
+.PHONY: all deps packages build test demo benchmarks clean
 all: build
 
-deps:
+deps: packages $(OPENFOAM_SOURCE)
+
+packages:
 	@missing=$$(for p in $(PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done); \
 	if [ -n "$$missing" ]; then \
 	  echo "installing:" $$missing; \
@@ -19,8 +25,17 @@ deps:
 	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $$missing; \
 	fi
 
+# `apt-get source` needs a deb-src entry: the machine's own sources with Types: deb-src.
+$(OPENFOAM_SOURCE): | packages
+	@if [ "$$(id -u)" -ne 0 ]; then echo "error: run as root to fetch OpenFOAM's source package"; exit 1; fi
+	@if ! grep -rqs '^Types:.*deb-src' /etc/apt/sources.list.d/ && ! grep -qs '^deb-src' /etc/apt/sources.list; then \
+	  sed 's/^Types:.*/Types: deb-src/' /etc/apt/sources.list.d/debian.sources > $(DEB_SRC) && apt-get update -qq; fi
+	rm -rf .deps/openfoam-* && mkdir -p .deps
+	cd .deps && apt-get source -qq openfoam && rm -f openfoam_*
+	touch $@
+
 $(BUILD)/CMakeCache.txt:
-	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DFIBRENET_WITH_OPENFOAM=ON
 
 build: deps $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(JOBS)
@@ -41,4 +56,4 @@ benchmarks: build
 	tests/benchmarks/run_all.sh $(BUILD)
 
 clean:
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) .deps
