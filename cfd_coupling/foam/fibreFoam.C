@@ -166,6 +166,7 @@ public:
                 << nu_.value() << " m^2/s" << exit(FatalIOError);
         }
         eps_.oldTime();  // keep ε of the previous step for ∂ε/∂t
+        runTime.functionObjects().start();
         setRefCell(p, piso.dict(), pRefCell_, pRefValue_);
         mesh.setFluxRequired(p.name());
         const scalar co = courant(max(mag(U)).value());
@@ -230,6 +231,7 @@ public:
                 << "); reduce deltaT in system/controlDict" << exit(FatalError);
         }
         runTime_.write();
+        runTime_.functionObjects().execute();
     }
 
     void message(const std::string& text) const override
@@ -368,6 +370,7 @@ int main(int argc, char *argv[])
     }
     if (progress != stderr) std::fclose(progress);
     runTime.writeNow();
+    runTime.functionObjects().end();
     Info<< "fibreFoam: DEM results in " << outDir << nl << "End" << nl << endl;
     return 0;
 }

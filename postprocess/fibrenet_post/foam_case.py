@@ -45,6 +45,7 @@ class FoamCase:
     initial_velocity: tuple = (0.0, 0.0, 0.0)
     write_interval: float = 0.0     # [s]; 0: only the end
     extra_coupling: dict = field(default_factory=dict)
+    pressure_probe: str = ""        # a side whose mean pressure is logged (postProcessing/)
 
     def write(self, directory):
         d = Path(directory)
@@ -87,7 +88,8 @@ class FoamCase:
                 f"endTime {self.end_time!r};\ndeltaT {self.delta_t!r};\n"
                 f"writeControl adjustableRunTime;\nwriteInterval {write!r};\npurgeWrite 0;\n"
                 f"writeFormat ascii;\nwritePrecision 10;\nwriteCompression off;\n"
-                f"timeFormat general;\ntimePrecision 8;\nrunTimeModifiable false;\n")
+                f"timeFormat general;\ntimePrecision 8;\nrunTimeModifiable false;\n"
+                + (PRESSURE_PROBE.format(side=self.pressure_probe) if self.pressure_probe else ""))
 
     def _coupling(self):
         extra = "".join(f"{k} {v};\n" for k, v in self.extra_coupling.items())
@@ -113,6 +115,25 @@ class FoamCase:
         return (f"dimensions {dims};\ninternalField {internal};\n"
                 f"boundaryField\n{{\n" + "\n".join(bcs) + "\n}\n")
 
+
+# The area-averaged kinematic pressure of a side, every fluid step: with p = 0 at the outlet it is
+# the pressure drop across the forming mat and the wire, divided by the fluid density.
+PRESSURE_PROBE = """functions
+{{
+    pressureDrop
+    {{
+        type surfaceFieldValue;
+        libs ("libfieldFunctionObjects.so");
+        regionType patch;
+        name {side};
+        operation areaAverage;
+        fields (p);
+        writeFields false;
+        writeControl timeStep;
+        writeInterval 1;
+    }}
+}}
+"""
 
 FV_SCHEMES = """ddtSchemes { default Euler; }
 gradSchemes { default Gauss linear; }

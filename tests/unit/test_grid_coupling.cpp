@@ -57,7 +57,7 @@ TEST(GridCoupling, FluidSourceIsMinusTheBeadsDragImpulse) {
   s.force_hooks.push_back([&c](System& sys) { c.apply(sys); });
   s.set_up();
   for (int fluid_step = 0; fluid_step < 3; ++fluid_step) {
-    c.set_fluid_velocity(random_velocity(grid().size()));
+    c.set_fluid_velocity(random_velocity(grid().size()), s);
     Vec3 p0 = Vec3::Zero(), p1 = Vec3::Zero();
     for (size_t i = 0; i < s.beads.size(); ++i) p0 += s.beads.mass[i] * s.beads.v[i];
     const int substeps = 50;

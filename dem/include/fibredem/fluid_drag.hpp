@@ -17,10 +17,18 @@ class FluidDrag {
   // Fibre aspect ratios p = L / (2a) come from the fibres' contour lengths in `s` as it is now.
   FluidDrag(const System& s, Law law, double density, double viscosity, bool buoyancy);
 
-  // Adds buoyancy −ρ_f V g and the drag at the fluid velocity u(point) to the forces: segments
-  // at their midpoints, sphere-law beads at their centres; reports each drag force with its
-  // secant coefficient β [kg/s] (segments: a third of the resistance's trace) to
-  // record(point, force, β).
+  // Where a drag force acts: a fibre bond (key = its gid) at its midpoint, or a bead that takes
+  // a sphere law (key = −1 − its gid) at its centre.
+  struct Site {
+    int64_t key;
+    Vec3 point;
+  };
+  // Calls f(site, bond index or −1, bead index or −1) for every drag site of `s` as it is now.
+  template <class F>
+  void for_each_site(const System& s, F&& f) const;
+  // Adds buoyancy −ρ_f V g and the drag at the fluid velocity u(site) to the forces, and reports
+  // each drag force with its secant coefficient β [kg/s] (segments: a third of the resistance's
+  // trace) to record(site, force, β).
   template <class Velocity, class Record>
   void apply(System& s, Velocity&& u, Record&& record) const;
 
@@ -37,36 +45,46 @@ class FluidDrag {
   std::vector<fibrecfd::SlenderResistance> low_re_;     // per fibre id
 };
 
+template <class F>
+void FluidDrag::for_each_site(const System& s, F&& f) const {
+  if (law_ == Law::None) return;
+  const Beads& b = s.beads;
+  const Bonds& bd = s.bonds;
+  std::vector<char> in_fibre(b.size(), 0);
+  for (size_t k = 0; k < bd.size(); ++k) {
+    if (!s.bond_types[bd.type[k]].fibre_bond) continue;
+    const int i = bd.i[k], j = bd.j[k];
+    in_fibre[i] = in_fibre[j] = 1;
+    if (law_ == Law::Segment)
+      f(Site{bd.gid[k], b.x[i] + 0.5 * s.domain.minimum_image(b.x[j] - b.x[i])}, int(k), -1);
+  }
+  for (size_t i = 0; i < b.size(); ++i)
+    if (law_ == Law::Sphere || !in_fibre[i]) f(Site{-1 - b.gid[i], b.x[i]}, -1, int(i));
+}
+
 template <class Velocity, class Record>
 void FluidDrag::apply(System& s, Velocity&& u, Record&& record) const {
   Beads& b = s.beads;
   if (buoyancy_ && density_ > 0)
     for (size_t i = 0; i < b.size(); ++i)
       b.f[i] -= density_ * (b.mass[i] / s.materials[b.material[i]].density) * s.gravity;
-  if (law_ == Law::None) return;
-  std::vector<char> in_fibre(b.size(), 0);
-  const Bonds& bd = s.bonds;
-  for (size_t k = 0; k < bd.size(); ++k) {
-    if (!s.bond_types[bd.type[k]].fibre_bond) continue;
-    const int i = bd.i[k], j = bd.j[k];
-    in_fibre[i] = in_fibre[j] = 1;
-    if (law_ != Law::Segment) continue;
-    const Vec3 r = s.domain.minimum_image(b.x[j] - b.x[i]);
-    const Vec3 mid = b.x[i] + 0.5 * r;
-    const int fibre = b.fibre[i];
-    const auto d = fibrecfd::segment_drag(r, r.norm(), b.radius[i], aspect_[fibre], low_re_[fibre],
-                                          u(mid) - 0.5 * (b.v[i] + b.v[j]), density_, viscosity_);
-    b.f[i] += 0.5 * d.force;
-    b.f[j] += 0.5 * d.force;
-    record(mid, d.force, d.resistance.trace() / 3);
-  }
-  for (size_t i = 0; i < b.size(); ++i)
-    if (law_ == Law::Sphere || !in_fibre[i]) {
-      const auto d = fibrecfd::schiller_naumann_drag(b.radius[i], u(b.x[i]) - b.v[i], density_,
+  for_each_site(s, [&](const Site& site, int k, int i) {
+    if (k >= 0) {  // segment k, half to each end bead (G7)
+      const int bi = s.bonds.i[k], bj = s.bonds.j[k], fibre = b.fibre[bi];
+      const Vec3 r = s.domain.minimum_image(b.x[bj] - b.x[bi]);
+      const auto d = fibrecfd::segment_drag(r, r.norm(), b.radius[bi], aspect_[fibre],
+                                            low_re_[fibre], u(site) - 0.5 * (b.v[bi] + b.v[bj]),
+                                            density_, viscosity_);
+      b.f[bi] += 0.5 * d.force;
+      b.f[bj] += 0.5 * d.force;
+      record(site, d.force, d.resistance.trace() / 3);
+    } else {
+      const auto d = fibrecfd::schiller_naumann_drag(b.radius[i], u(site) - b.v[i], density_,
                                                      viscosity_);
       b.f[i] += d.force;
-      record(b.x[i], d.force, d.beta);
+      record(site, d.force, d.beta);
     }
+  });
 }
 
 }  // namespace fibredem

@@ -1,8 +1,9 @@
 // The DEM side of the exchange with a CFD solver on a uniform grid (docs/coupling.md,
-// "Exchange", (C1)-(C5)): drag from the fluid velocity interpolated at segment midpoints and
-// loose beads with the void-fraction kernel's weights, and, after the sub-steps of one fluid step,
-// the void fraction, the drag coefficient K_sl and the drag reaction spread back with the same
-// weights, so the momentum the fluid receives is minus the beads' drag impulse to round-off.
+// "Exchange", (C1)-(C5)). At the start of each fluid step the fluid velocity is interpolated with
+// the void-fraction kernel's weights at every drag site (segment midpoints, loose beads) and held
+// over the DEM sub-steps; after them the void fraction, the drag coefficient K_sl and the drag
+// reaction are spread back from the same sites with the same weights, so the momentum the fluid
+// receives is minus the beads' drag impulse to round-off.
 #pragma once
 #include "fibredem/fluid_drag.hpp"
 #include "fibredem/fluid_solver.hpp"
@@ -16,8 +17,9 @@ class GridCoupling {
   GridCoupling(const System& s, const FluidGrid& grid, const FluidDrag& drag,
                double kernel_width_factor);
 
-  // Starts a fluid step: the velocity (3 per cell) the DEM sees until the next call.
-  void set_fluid_velocity(std::vector<double> u);
+  // Starts a fluid step: the velocity (3 per cell) the DEM sees until the next call, interpolated
+  // at the drag sites of `s` as it is now.
+  void set_fluid_velocity(std::vector<double> u, const System& s);
   // Force hook: buoyancy and drag on the beads, the drag impulse accumulated for the exchange.
   void apply(System& s);
   // The fields for the fluid after `interval` [s] of sub-steps since set_fluid_velocity.
@@ -26,17 +28,20 @@ class GridCoupling {
   const fibrecfd::VoidFractionGrid& grid() const { return grid_; }
 
  private:
+  // A drag site over one fluid step: where the velocity was interpolated, that velocity, and the
+  // drag impulse and ∫β dt accumulated over the sub-steps.
+  struct Site {
+    Vec3 point, u, impulse;
+    double beta_dt;
+  };
+  Site& site(const FluidDrag::Site& s);  // adds a site that appeared during the step
   Vec3 velocity_at(const Vec3& x) const;
   ExchangeFields exchange_fields(const System& s, double interval, const Exchange& what);
   fibrecfd::VoidFractionGrid grid_;
   FluidDrag drag_;
   std::vector<Vec3> u_;
-  // Drag impulses and β dt, recorded at the points the velocity was interpolated at.
-  struct Record {
-    Vec3 point, impulse;
-    double beta_dt;
-  };
-  std::vector<Record> records_;
+  std::vector<Site> sites_;
+  std::vector<int> bond_slot_, bead_slot_;  // by gid: index into sites_, or −1
 };
 
 }  // namespace fibredem

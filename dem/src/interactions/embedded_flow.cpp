@@ -6,7 +6,9 @@ std::function<void(System&)> embedded_flow_hook(const System& s, const EmbeddedF
   const FluidDrag drag(s, flow.drag, flow.density, flow.viscosity, flow.buoyancy);
   const Vec3 u = flow.velocity;
   return [drag, u](System& sys) {
-    drag.apply(sys, [&u](const Vec3&) { return u; }, [](const Vec3&, const Vec3&, double) {});
+    drag.apply(
+        sys, [&u](const FluidDrag::Site&) { return u; },
+        [](const FluidDrag::Site&, const Vec3&, double) {});
   };
 }
 

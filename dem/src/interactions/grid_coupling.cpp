@@ -36,11 +36,25 @@ GridCoupling::GridCoupling(const System& s, const FluidGrid& grid, const FluidDr
                            double kernel_width_factor)
     : grid_(make_grid(s, grid, kernel_width_factor)), drag_(drag), u_(grid.size(), Vec3::Zero()) {}
 
-void GridCoupling::set_fluid_velocity(std::vector<double> u) {
+void GridCoupling::set_fluid_velocity(std::vector<double> u, const System& s) {
   if (u.size() != 3 * u_.size())
     throw Error(fmt::format("coupling: {} fluid velocity values for {} cells", u.size(), u_.size()));
   for (size_t c = 0; c < u_.size(); ++c) u_[c] = Vec3(u[3 * c], u[3 * c + 1], u[3 * c + 2]);
-  records_.clear();
+  sites_.clear();
+  std::fill(bond_slot_.begin(), bond_slot_.end(), -1);
+  std::fill(bead_slot_.begin(), bead_slot_.end(), -1);
+  drag_.for_each_site(s, [this](const FluidDrag::Site& x, int, int) { site(x); });
+}
+
+GridCoupling::Site& GridCoupling::site(const FluidDrag::Site& x) {
+  std::vector<int>& slots = x.key >= 0 ? bond_slot_ : bead_slot_;
+  const auto id = static_cast<size_t>(x.key >= 0 ? x.key : -1 - x.key);
+  if (id >= slots.size()) slots.resize(id + 1, -1);
+  if (slots[id] < 0) {
+    slots[id] = static_cast<int>(sites_.size());
+    sites_.push_back({x.point, velocity_at(x.point), Vec3::Zero(), 0.0});
+  }
+  return sites_[slots[id]];
 }
 
 Vec3 GridCoupling::velocity_at(const Vec3& x) const {
@@ -56,9 +70,11 @@ Vec3 GridCoupling::velocity_at(const Vec3& x) const {
 void GridCoupling::apply(System& s) {
   const double dt = s.dt();
   drag_.apply(
-      s, [this](const Vec3& x) { return velocity_at(x); },
-      [this, dt](const Vec3& x, const Vec3& f, double beta) {
-        records_.push_back({x, f * dt, beta * dt});
+      s, [this](const FluidDrag::Site& x) { return site(x).u; },
+      [this, dt](const FluidDrag::Site& x, const Vec3& f, double beta) {
+        Site& y = site(x);
+        y.impulse += f * dt;
+        y.beta_dt += beta * dt;
       });
 }
 
@@ -86,9 +102,9 @@ ExchangeFields GridCoupling::exchange_fields(const System& s, double interval,
   std::vector<double> k_sl(n, 0.0);
   std::vector<Vec3> source(n, Vec3::Zero());
   if (what.momentum)
-    for (const Record& r : records_) {
-      grid_.spread(r.point, r.beta_dt * per_volume / interval, k_sl);          // (C4)
-      grid_.spread(r.point, Vec3(-r.impulse * per_volume / interval), source);  // (C3)
+    for (const Site& x : sites_) {
+      grid_.spread(x.point, x.beta_dt * per_volume / interval, k_sl);          // (C4)
+      grid_.spread(x.point, Vec3(-x.impulse * per_volume / interval), source);  // (C3)
     }
   out.drag_coefficient = std::move(k_sl);
   out.drag_source.resize(3 * n);

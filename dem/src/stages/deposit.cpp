@@ -55,7 +55,7 @@ class Deposit final : public Stage {
     s.force_hooks.pop_back();
   }
 
-  // One fluid step: the DEM sub-steps it in the fluid velocity of its start (C1), then hands the
+  // Each fluid step: the DEM sub-steps it in the fluid velocity of its start (C1), then hands the
   // exchange fields to the fluid (C3)-(C5).
   void run_coupled(StageRun& run) {
     System& s = run.system();
@@ -74,7 +74,7 @@ class Deposit final : public Stage {
     s.force_hooks.push_back([&coupling](System& sys) { coupling.apply(sys); });
     Settling settling(s, *this);
     for (int64_t k = 0; k < fluid_steps; ++k) {
-      coupling.set_fluid_velocity(fluid.velocity());
+      coupling.set_fluid_velocity(fluid.velocity(), s);
       run.advance(substeps);
       fluid.advance(coupling.exchange(s, dt_fluid, fluid.exchange()));
       if (settling.settled(s)) break;
