@@ -1,12 +1,13 @@
 /*  fibreFoam: unresolved CFD–DEM of fibre networks (docs/coupling.md).
 
     Volume-averaged incompressible Navier–Stokes, PISO, "model B" (Zhou et al. 2010, set I):
-      ∂(εu)/∂t + ∇·(φu) − ∇·(εν∇u) = −∇p + (B − K_sl u)/ρ_f                          (F1)
+      ∂(εu)/∂t + ∇·(φu) − ∇·(εν∇u) = −∇p + (B + G − K_sl u)/ρ_f                      (F1)
       ∂ε/∂t + ∇·φ = 0,   φ = ε_f u_f·S_f                                                 (F2)
     p kinematic and without the hydrostatic part (the DEM adds buoyancy), ε the void fraction,
     K_sl the drag coefficient and B = K_sl u* + S with S the beads' drag reaction averaged over the
     fluid step and u* the velocity the DEM saw (C3)-(C5): implicit in u for stability, equal to S
-    when u does not change over the step.
+    when u does not change over the step; G an optional driving pressure gradient (periodic
+    domains).
 
     The DEM (libfibredem) runs in-process: the case's DEM file (constant/couplingProperties
     `demCase`) runs its stage chain, and the stages that ask for a coupled fluid sub-step each
@@ -140,6 +141,11 @@ public:
         rho_("rho", dimDensity, coupling.get<scalar>("rho")),
         nu_("nu", dimViscosity, coupling.get<scalar>("nu")),
         maxCo_(coupling.getOrDefault<scalar>("maxCo", 1)),
+        gradP_
+        (
+            "drivingPressureGradient", dimPressure/dimLength,
+            coupling.getOrDefault<vector>("drivingPressureGradient", Zero)
+        ),
         eps_
         (
             IOobject("voidfraction", runTime.timeName(), mesh, IOobject::NO_READ,
@@ -264,7 +270,7 @@ private:
           - fvm::laplacian(nu_*epsf, U)
           - fvc::div(nu_*eps_*dev2(T(fvc::grad(U))))
          ==
-            B_/rho_ - fvm::Sp(Ksl_/rho_, U)
+            (B_ + gradP_)/rho_ - fvm::Sp(Ksl_/rho_, U)
         );
         UEqn.relax();
         if (piso_.momentumPredictor())
@@ -307,6 +313,7 @@ private:
     const dimensionedScalar rho_;
     const dimensionedScalar nu_;
     const scalar maxCo_;
+    const dimensionedVector gradP_;  // G [Pa/m]: −∇p of a mean flow through a periodic domain
     volScalarField eps_, Ksl_;
     volVectorField B_;
     label pRefCell_ = 0;

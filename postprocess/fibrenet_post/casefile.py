@@ -43,6 +43,11 @@ def _names(entries: list[Any]) -> list[str | None]:
     return names
 
 
+def stage_names(doc: dict[str, Any]) -> list[str | None]:
+    """The names fibrenet gives the case's [[stages]], in order."""
+    return _names(doc.get("stages", []))
+
+
 def _child(node: Any, part: str, where: str) -> tuple[Any, str | int]:
     """The element `part` of a table or array, and the key or index it has there."""
     if isinstance(node, dict):

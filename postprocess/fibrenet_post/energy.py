@@ -39,14 +39,24 @@ def crossover(x: np.ndarray, rising: np.ndarray, falling: np.ndarray) -> float |
     return None
 
 
-def quasi_static_ratio(curve: dict[str, np.ndarray], floor: float = 1e-2) -> float:
+def quasi_static_ratio(curve: dict[str, np.ndarray], floor: float = 1e-2, end: int | None = None) -> float:
     """Largest kinetic / strain energy where the strain energy is above `floor` of its maximum
-    (earlier both are tiny and the ratio means nothing); small (≲ 1e-2) means quasi-static."""
-    U = strain_energy(curve)
+    (earlier both are tiny and the ratio means nothing), over the points up to index `end`
+    (inclusive; all when None: a tensile test stops at the peak stress, after which breaking
+    bonds release energy); small (≲ 1e-2) means quasi-static."""
+    U = strain_energy(curve)[:None if end is None else end + 1]
     if "kinetic" not in curve or not U.max() > 0:
         return float("nan")
     keep = U > floor * U.max()
-    return float(np.max(curve["kinetic"][keep] / U[keep]))
+    return float(np.max(curve["kinetic"][:len(U)][keep] / U[keep]))
+
+
+def kinetic_ratio_at(curve: dict[str, np.ndarray], index: int) -> float:
+    """Kinetic / strain energy at one point of the curve (e.g. the peak stress of a tensile test;
+    the largest ratio of quasi_static_ratio may lie early, where a residual strain energy of the
+    formed sheet still rings)."""
+    U = strain_energy(curve)[index]
+    return float(curve["kinetic"][index] / U) if "kinetic" in curve and U > 0 else float("nan")
 
 
 def plot_partition(x: np.ndarray, shares: dict[str, np.ndarray], xlabel: str, path: Path,

@@ -112,6 +112,8 @@ def _tensile(stage: Stage, out: Path) -> Section:
                         "ε_c is the strain at peak stress. Density "
                         f"{number(attrs.get('density'))} kg/m³, bond strength factor "
                         f"{number(attrs.get('bond_strength_scale'))}.")
+    s.paragraphs.append("Quasi-static check: max kinetic/strain energy up to peak stress = "
+                        f"{number(energy.quasi_static_ratio(c, end=r.peak), digits=2)}.")
     if "broken_bonds" in c:
         s.paragraphs.append(f"Broken bonds: {c['broken_bonds'][r.peak]:.0f} at peak stress, "
                             f"{c['broken_bonds'][-1]:.0f} at the end.")

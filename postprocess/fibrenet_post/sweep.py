@@ -10,6 +10,7 @@ import csv
 import itertools
 import re
 import shlex
+import shutil
 import subprocess
 import tomllib
 from concurrent.futures import ThreadPoolExecutor
@@ -39,6 +40,36 @@ class Run:
     @property
     def case(self) -> Path:
         return self.directory / "case.toml"
+
+
+@dataclass(frozen=True)
+class Restart:
+    """Begin every run at `stage` (fibrenet's --from) from the checkpoints of the finished run
+    `base`, copied into each run's directory: a sweep of a test's parameters reuses one formed
+    network. Without a base, each run restarts from the checkpoints already in its directory (a
+    sweep of the same values into the same DIR, e.g. to rerun its test stage)."""
+    stage: str
+    base: Path | None = None
+
+    def check(self, case_path: Path, keys: list[str]) -> None:
+        """Raises ValueError unless the stage exists, the base has checkpoints and every key is
+        of that stage or a later one (a run from the base's checkpoint would silently ignore the
+        others)."""
+        with open(case_path, "rb") as f:
+            names = casefile.stage_names(tomllib.load(f))
+        if self.stage not in names:
+            raise ValueError(f"--from {self.stage}: the case has no such stage; its stages: "
+                             + ", ".join(n for n in names if n))
+        if self.base is None:
+            return
+        if not any(self.base.glob("*.checkpoint.h5")):
+            raise ValueError(f"--base {self.base}: no *.checkpoint.h5 there (run the case into it first)")
+        later = names[names.index(self.stage):]
+        for key in keys:
+            parts = key.split(".")
+            if parts[0] != "stages" or len(parts) < 3 or parts[1] not in later:
+                raise ValueError(f"--set {key}: with --from {self.stage} only keys of the stages "
+                                 f"{', '.join(later)} take effect (stages.NAME.KEY)")
 
 
 @dataclass
@@ -91,14 +122,20 @@ def prepare(case_path: Path, settings: list[tuple[str, list[str]]], out: Path) -
     return runs
 
 
-def execute(runs: list[Run], fibrenet: Sequence[str], jobs: int) -> None:
-    """`FIBRENET run CASE --output DIR` for every run, `jobs` at a time; output in DIR/fibrenet.log."""
+def execute(runs: list[Run], fibrenet: Sequence[str], jobs: int, restart: Restart | None = None) -> None:
+    """`FIBRENET run CASE --output DIR` for every run, `jobs` at a time; output in DIR/fibrenet.log.
+    With `restart`, the base's checkpoints are first copied into DIR and the run is `--from STAGE`."""
     def one(run: Run) -> None:
         log = run.directory / "fibrenet.log"
+        start = []
+        if restart:
+            for checkpoint in restart.base.glob("*.checkpoint.h5") if restart.base else ():
+                shutil.copyfile(checkpoint, run.directory / checkpoint.name)
+            start = ["--from", restart.stage]
         with open(log, "w") as stream:
             try:
                 run.returncode = subprocess.run(
-                    [*fibrenet, "run", str(run.case), "--output", str(run.directory)],
+                    [*fibrenet, "run", str(run.case), "--output", str(run.directory), *start],
                     stdout=stream, stderr=subprocess.STDOUT).returncode
             except OSError as error:
                 stream.write(f"cannot run {fibrenet}: {error}\n")
@@ -131,7 +168,9 @@ def analyse(run: Run, stage: Stage) -> Result:
     r = tensile.analyse(c["strain"], c["stress"])
     row.update(density=a.get("density", np.nan), bond_strength_scale=a.get("bond_strength_scale", 1.0),
                modulus=r.modulus, strength=r.strength, strain_at_failure=r.strain_at_failure,
-               elastic_strain=r.elastic_strain, inelastic_strain=r.inelastic_strain)
+               elastic_strain=r.elastic_strain, inelastic_strain=r.inelastic_strain,
+               kinetic_ratio=energy.quasi_static_ratio(c, end=r.peak),
+               kinetic_ratio_at_peak=energy.kinetic_ratio_at(c, r.peak))
     row.update({f"fibrenet_{k}": a.get(k) for k in ("modulus", "strength", "strain_at_failure",
                                                    "elastic_strain_at_failure",
                                                    "inelastic_strain_at_failure")})
@@ -187,6 +226,19 @@ def _compression_section(name: str, results: list[Result], out: Path) -> Section
     return s
 
 
+def bond_strength_exponents(rho: np.ndarray, tau: np.ndarray,
+                            sigma: np.ndarray) -> list[tuple[float, PowerLaw]]:
+    """σ_c = C τ_b^l fitted at each density that has three or more bond strength factors (runs of
+    one network: the factor acts from the bond stage on, so their densities are equal); l = 1 is
+    the linear scaling of a network in which only bonds break."""
+    out = []
+    for d in np.unique(rho):
+        k = rho == d
+        if len(np.unique(tau[k])) >= 3:
+            out.append((float(d), fit_power_law(tau[k], sigma[k], rho_th=0.0)))
+    return out
+
+
 def _tensile_section(name: str, results: list[Result], out: Path, rho_th: float | None) -> Section:
     s = Section(f"{name}: tension over the sweep",
                 ["Thesis: E ∝ (ρ − ρ_th)^n, n from 2.16 to 1.69 with density (Figure 9); "
@@ -196,11 +248,13 @@ def _tensile_section(name: str, results: list[Result], out: Path, rho_th: float 
     rho, tau = (np.array([x[k] for x in w], float) for k in ("density", "bond_strength_scale"))
     E, sigma = np.array([x["modulus"] for x in w]), np.array([x["strength"] for x in w])
     parts = [r.tension for r in results]
-    s.tables.append((["run", "ρ [kg/m³]", "τ_b factor", "E [MPa]", "σ_c [kPa]", "ε_c", "ε_c^e", "ε_c^ie"],
+    s.tables.append((["run", "ρ [kg/m³]", "τ_b factor", "E [MPa]", "σ_c [kPa]", "ε_c", "ε_c^e", "ε_c^ie",
+                      "max kinetic/strain to peak", "kinetic/strain at peak"],
                      [[x["run"], number(x["density"]), number(x["bond_strength_scale"]),
                        number(x["modulus"] / 1e6), number(x["strength"] / 1e3),
                        number(x["strain_at_failure"]), number(x["elastic_strain"]),
-                       number(x["inelastic_strain"])] for x in w]))
+                       number(x["inelastic_strain"]), number(x["kinetic_ratio"], digits=2),
+                       number(x["kinetic_ratio_at_peak"], digits=2)] for x in w]))
     fits = []
     try:
         law = fit_modulus_law(rho, E, rho_th)
@@ -226,6 +280,8 @@ def _tensile_section(name: str, results: list[Result], out: Path, rho_th: float 
                      ["σ_c: ρ_th [kg/m³]", number(strength.rho_th, strength.rho_th_err or None)]]
     except ValueError as error:
         s.paragraphs.append(f"Strength law not fitted: {error}.")
+    fits += [[f"σ_c ∝ τ_b^l at ρ = {number(d)} kg/m³: l", number(law.n, law.n_err)]
+             for d, law in bond_strength_exponents(rho, tau, sigma)]
     if fits:
         s.tables.append((["fitted", "value ± standard error"], fits))
     if len(results) > 1:
@@ -264,18 +320,27 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--fibrenet", default=str(DEFAULT_FIBRENET),
                         help="the fibrenet command (split like a shell would)")
     parser.add_argument("--rho-th", type=float, help="fix ρ_th [kg/m³] in the tensile fits")
+    parser.add_argument("--from", dest="start", metavar="STAGE",
+                        help="begin every run at STAGE from the checkpoints of --base, or else "
+                             "from those in its own directory (an earlier sweep into --out)")
+    parser.add_argument("--base", type=Path, help="with --from: a finished run of the case")
     args = parser.parse_args(argv)
+    if args.base is not None and args.start is None:
+        parser.error("--base needs --from")
     settings = []
     for item in args.set:
         key, sep, values = item.partition("=")
         if not sep or not split_values(values):
             parser.error(f"--set {item}: expected KEY=v1,v2,...")
         settings.append((key.strip(), split_values(values)))
+    restart = Restart(args.start, args.base) if args.start else None
     try:
+        if restart:
+            restart.check(args.case, [key for key, _ in settings])
         runs = prepare(args.case, settings, args.out)
-    except (KeyError, OSError, tomllib.TOMLDecodeError) as error:
+    except (KeyError, ValueError, OSError, tomllib.TOMLDecodeError) as error:
         parser.error(str(error).strip('"'))
-    execute(runs, shlex.split(args.fibrenet), args.jobs)
+    execute(runs, shlex.split(args.fibrenet), args.jobs, restart)
     results, status = collect(runs, args.stage)
     write_csv(results, args.out / "sweep.csv")
     print(write_summary(results, status, args.out, args.rho_th))

@@ -1,12 +1,14 @@
 """In-plane tension: modulus, strength and strain to failure (thesis §6, Figures 9, 11, 12, 15).
 
 Definitions (docs/postprocess.md):
-- modulus E: slope of a straight line fitted (with intercept) to stress against strain from the
+- modulus E: slope of a straight line σ_0 + E ε fitted to stress against strain from the
   start up to `fit_strain`, by default a quarter of the strain at peak stress: early enough that
   the curve is still linear and few bonds have broken, long enough to average the dynamic noise;
 - strength σ_c: the largest stress;
 - strain at failure ε_c: the strain at that largest stress (not where the stress later drops);
-- elastic part ε_c^e = σ_c / E, inelastic part ε_c^ie = ε_c − ε_c^e (bond breakage, Figure 12).
+- elastic part ε_c^e = (σ_c − σ_0) / E (the strain at which the modulus line reaches σ_c: a
+  residual stress σ_0 of the formed sheet is no strain), inelastic part ε_c^ie = ε_c − ε_c^e
+  (bond breakage, Figure 12).
 """
 from __future__ import annotations
 
@@ -44,7 +46,7 @@ def analyse(strain: np.ndarray, stress: np.ndarray, fit_strain: float | None = N
     if len(window) < 3:
         window = np.arange(min(3, len(strain)))
     slope, intercept = np.polyfit(strain[window], stress[window], 1)
-    elastic = strength / slope
+    elastic = (strength - intercept) / slope
     return TensileResult(float(slope), strength, eps_c, float(elastic), eps_c - float(elastic),
                          float(strain[window[-1]]), float(intercept), peak)
 

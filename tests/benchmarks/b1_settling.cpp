@@ -13,7 +13,8 @@
 // build, the contact loop and the wall loop; their means are scaled by the builds and steps of
 // that tenth; integration and the rest is what remains of the measured run time.
 //
-//   b1_settling [--steps N] [--write-data FILE] [--final FILE]
+//   b1_settling [--steps N] [--threads N] [--write-data FILE] [--final FILE]
+//     --threads N        OpenMP threads (integration.threads; default 1)
 //     --write-data FILE  also write the initial spheres as a LIGGGHTS data file (in.b1 reads it)
 //     --final FILE       write the final positions (id x y z vx vy vz), ids from 1 as LIGGGHTS
 #include "fibredem/system.hpp"
@@ -39,8 +40,8 @@ double seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
-// CPU time of this process [s]: on a shared machine it is far less disturbed by other work than
-// the wall clock (the program runs on one thread).
+// CPU time of this process [s], all its threads: on a shared machine it is far less disturbed by
+// other work than the wall clock.
 double cpu_seconds() {
   timespec t;
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
@@ -130,7 +131,7 @@ struct Split {
 // Times the phases on a copy of the scene (the run itself is not disturbed), per call, CPU time:
 // one neighbour-list build; the contact loop as the force evaluation less the same without pairs;
 // the wall loop as that less the same without walls (what remains is the force reset).
-Split time_phases(const System& s) {
+Split time_phases(const System& s, int threads) {
   System c = s;
   const ContactExclusion exclusion{c.contact.exclusion_bonds, nullptr};  // loose spheres
   const int reps = 5;
@@ -141,7 +142,7 @@ Split time_phases(const System& s) {
     return (cpu_seconds() - t0) / reps;
   };
   Split out;
-  out.neighbour = per_call([&] { c.neighbors.build(c.beads, c.domain, exclusion, true); });
+  out.neighbour = per_call([&] { c.neighbors.build(c.beads, c.domain, exclusion, true, nullptr, threads); });
   const double full = per_call([&] { c.compute_forces(); });
   c.neighbors.i.clear();
   c.neighbors.j.clear();
@@ -158,14 +159,16 @@ Split time_phases(const System& s) {
 
 int main(int argc, char** argv) {
   int64_t steps = 10000;
+  int threads = 1;
   const char* data = nullptr;
   const char* final_path = nullptr;
   for (int k = 1; k < argc; ++k) {
     if (!std::strcmp(argv[k], "--steps") && k + 1 < argc) steps = std::atoll(argv[++k]);
+    else if (!std::strcmp(argv[k], "--threads") && k + 1 < argc) threads = std::atoi(argv[++k]);
     else if (!std::strcmp(argv[k], "--write-data") && k + 1 < argc) data = argv[++k];
     else if (!std::strcmp(argv[k], "--final") && k + 1 < argc) final_path = argv[++k];
     else {
-      std::fprintf(stderr, "usage: %s [--steps N] [--write-data FILE] [--final FILE]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--steps N] [--threads N] [--write-data FILE] [--final FILE]\n", argv[0]);
       return 2;
     }
   }
@@ -174,10 +177,11 @@ int main(int argc, char** argv) {
   if (data) write_data(s, data);
   const size_t N = s.beads.size();
   const auto t_setup = Clock::now();
+  s.integration.threads = threads;
   s.set_up();
-  std::printf("B1 FibreNet: %zu spheres, %lld steps, dt = %.3g s, %s, kernels: %s\n", N,
-              static_cast<long long>(steps), s.dt(), "velocity Verlet",
-              s.kernel_description().c_str());
+  std::printf("B1 FibreNet: %zu spheres, %lld steps, dt = %.3g s, %s, kernels: %s, %d thread%s\n",
+              N, static_cast<long long>(steps), s.dt(), "velocity Verlet",
+              s.kernel_description().c_str(), threads, threads == 1 ? "" : "s");
   std::printf("set-up: %.3f s\n", seconds(t_setup, Clock::now()));
 
   // The timed run, in ten chunks; the phases are sampled on a copy before and after each chunk
@@ -186,7 +190,7 @@ int main(int argc, char** argv) {
   Split split;
   const int chunks = steps >= 10 ? 10 : 1;
   int64_t done = 0, builds_before = s.neighbors.builds;
-  Split before = time_phases(s);
+  Split before = time_phases(s, threads);
   for (int c = 0; c < chunks; ++c) {
     const int64_t n = (c + 1) * steps / chunks - done;
     const auto t0 = Clock::now();
@@ -195,7 +199,7 @@ int main(int argc, char** argv) {
     run_cpu += cpu_seconds() - c0;
     run_time += seconds(t0, Clock::now());
     done += n;
-    const Split after = time_phases(s);
+    const Split after = time_phases(s, threads);
     const double builds = static_cast<double>(s.neighbors.builds - builds_before);
     builds_before = s.neighbors.builds;
     split.neighbour += 0.5 * (before.neighbour + after.neighbour) * builds;

@@ -1,10 +1,12 @@
 // B2 (issue #6): 500 fibres × 20 beads settling under gravity onto a floor, fibre–fibre contacts
-// with friction (linear k_n = πE_t a/2), periodic in x and y. Prints bead-steps per second.
-//   usage: b2_deposition [steps=2000] [fibres=500]
+// with friction (linear k_n = πE_t a/2), periodic in x and y. Prints bead-steps per second by
+// the wall clock and by the process CPU time (all threads).
+//   usage: b2_deposition [steps=2000] [fibres=500] [threads=1]
 #include "fibredem/system.hpp"
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <random>
 
 using namespace fibredem;
@@ -12,6 +14,7 @@ using namespace fibredem;
 int main(int argc, char** argv) {
   const int steps = argc > 1 ? std::atoi(argv[1]) : 2000;
   const int fibres = argc > 2 ? std::atoi(argv[2]) : 500;
+  const int threads = argc > 3 ? std::atoi(argv[3]) : 1;
   const int beads = 20;
   const double a = 10e-6, l = 2 * a, side = 2e-3 * std::sqrt(fibres / 500.0), height = 1e-3;
   System s;
@@ -46,17 +49,21 @@ int main(int argc, char** argv) {
   PlaneWall floor;
   floor.name = "wire";
   s.walls.push_back(floor);
+  s.integration.threads = threads;
   s.set_up();
   const TimeStepEstimate est = s.estimate_time_step();
   std::printf("critical step %.3g s (%s)\n", est.dt_critical, est.limited_by.c_str());
   s.run(100);  // warm-up
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
   s.run(steps);
   const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   const double bead_steps = static_cast<double>(s.beads.size()) * steps;
   std::printf("B2 deposition: %zu beads, %zu bonds, %zu pairs in list, dt %.3g s, kernels: %s\n",
               s.beads.size(), s.bonds.size(), s.neighbors.size(), s.dt(), s.kernel_description().c_str());
-  std::printf("B2 %d steps in %.3f s: %.3g bead-steps/s, %lld list builds\n", steps, sec,
-              bead_steps / sec, static_cast<long long>(s.neighbors.builds));
+  std::printf("B2 %d steps on %d thread%s in %.3f s (%.3f s CPU): %.3g bead-steps/s (wall "
+              "clock), %.3g (CPU time), %lld list builds\n", steps, threads, threads == 1 ? "" : "s",
+              sec, cpu, bead_steps / sec, bead_steps / cpu, static_cast<long long>(s.neighbors.builds));
   return 0;
 }

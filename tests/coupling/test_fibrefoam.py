@@ -3,6 +3,7 @@ Each test writes an OpenFOAM case, runs it with `fibrenet run CASE_DIR` and read
 Environment: FIBRENET (the fibrenet program), FIBRENET_TEST_DIR (where the cases go)."""
 import math
 import os
+import shutil
 import subprocess
 import sys
 import unittest
@@ -124,6 +125,72 @@ class FibreSedimentation(unittest.TestCase):
         self.assertLess(abs(ratio / expected - 1), 0.05)
 
 
+def internal_field(path):
+    """The internalField of an ascii OpenFOAM field file as an array (uniform: one row)."""
+    text = Path(path).read_text()
+    body = text.split("internalField", 1)[1].split(";", 1)[0].strip()
+    if body.startswith("uniform"):
+        return np.array([[float(x) for x in body[7:].strip(" ()").split()]])
+    rows = body.split("(", 1)[1].rsplit(")", 1)[0]
+    return np.array([[float(x) for x in r.strip("()").split()] for r in rows.split("\n") if r.strip("() ")])
+
+
+class FixedBed(unittest.TestCase):
+    """Flow through a fixed bed of 1331 spheres (d = 1 mm, simple cubic, solid fraction 0.403)
+    filling a periodic 12 mm cube, driven by a mean pressure gradient G, with the Koch-Hill law:
+    the superficial velocity against Kozeny-Carman with Macdonald's inertial term,
+    G = 180 mu U phi^2 / (eps^3 d^2) + 1.8 rho U^2 phi / (eps^3 d) (issue: < 10 %)."""
+
+    def test_superficial_velocity(self):
+        n, box, d = 11, 12e-3, 1e-3
+        s = box / n
+        beads = "\n".join(
+            f'[[fibres]]\nmaterial = "solid"\nradius = "0.5 mm"\nbeads = [[{(i + .5) * s!r}, '
+            f'{(j + .5) * s!r}, {(k + .5) * s!r}]]\nfixed_beads = [0]'
+            for i in range(n) for j in range(n) for k in range(n))
+        dem = f"""[domain]
+lo = [0, 0, 0]
+hi = [{box!r}, {box!r}, {box!r}]
+periodic = ["x", "y", "z"]
+[materials.solid]
+density = "2500 kg/m^3"
+youngs_modulus = "1 MPa"
+poisson_ratio = 0.3
+restitution = 0.5
+friction = 0.3
+{beads}
+[integration]
+dt = "0.1 ms"          # the beads are fixed: no interaction sets a step
+[[stages]]
+type = "deposit"
+fluid = "coupled"
+sphere_drag = "KochHill"
+buoyancy = false
+duration = "30 ms"
+min_duration = "30 ms"
+"""
+        G = 137.0
+        cyc = Patch("cyclic")
+        case = FoamCase(lo=(0.0, 0.0, 0.0), hi=(box,) * 3, cells=(4, 4, 4),
+                        patches={side: cyc for side in ("xmin", "xmax", "ymin", "ymax", "zmin", "zmax")},
+                        delta_t=1e-3, end_time=0.03, dem_case=dem,
+                        extra_coupling={"drivingPressureGradient": f"(0 0 {G})"}, **WATER)
+        out, r = run(case, "fixed_bed")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        u = internal_field(out / "0.03" / "U")[:, 2]
+        eps_cells = internal_field(out / "0.03" / "voidfraction")[:, 0]
+        superficial = float(np.mean(eps_cells * u))
+        phi = n ** 3 * math.pi * d ** 3 / 6 / box ** 3
+        eps, mu, rho = 1 - phi, WATER["rho"] * WATER["nu"], WATER["rho"]
+        a2, a1 = 1.8 * rho * phi / (eps ** 3 * d), 180 * mu * phi ** 2 / (eps ** 3 * d ** 2)
+        expected = (-a1 + math.sqrt(a1 * a1 + 4 * a2 * G)) / (2 * a2)
+        error = superficial / expected - 1
+        print(f"fixed bed (phi = {phi:.4f}, void fraction in the cells {eps_cells.min():.4f}-"
+              f"{eps_cells.max():.4f}): superficial velocity {superficial:.5g} m/s, "
+              f"Kozeny-Carman/Macdonald {expected:.5g}: error {error:+.3f}")
+        self.assertLess(abs(error), 0.10)
+
+
 class ParallelRun(unittest.TestCase):
     """Two ranks (decomposePar, simple 1 x 1 x 2) give the serial result, and each rank's DEM is
     the same."""
@@ -174,6 +241,36 @@ class Exchange(unittest.TestCase):
         _, r = run(case, "courant")
         self.assertNotEqual(r.returncode, 0)
         self.assertIn("Courant number at start", r.stderr)
+
+
+class DryFormingCase(unittest.TestCase):
+    """cases/dry_forming runs its whole chain (coupled deposit, then press, bond, ZD compression,
+    tension), forms a mat on the wire whose pressure drop grows as it forms, and its network
+    hands over to the DEM-only stages (`fibrenet run dem.toml --from press`)."""
+
+    def test_chain_and_hand_off(self):
+        src = Path(__file__).resolve().parents[2] / "cases" / "dry_forming"
+        d = WORK / "dry_forming"
+        subprocess.run(["rm", "-rf", str(d)], check=True)
+        shutil.copytree(src, d, ignore=shutil.ignore_patterns("dem", "log.*", "[0-9].*", "0.*",
+                                                              "postProcessing", "polyMesh"))
+        r = subprocess.run([FIBRENET, "run", str(d)], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        for stage in ("generate", "deposit", "press", "bond", "zd_compression", "tensile"):
+            self.assertTrue((d / "dem" / f"{stage}.h5").exists(), stage)
+        with h5py.File(d / "dem" / "deposit.h5", "r") as f:
+            st = dict(f["structure"].attrs)
+        self.assertLess(st["thickness"], 0.25e-3)  # settled from the 0.05-0.3 mm slab
+        self.assertGreater(st["contacts_per_fibre"], 1)
+        drop = np.loadtxt(d / "postProcessing" / "pressureDrop" / "0" / "surfaceFieldValue.dat")
+        early, late = drop[len(drop) // 10:len(drop) // 5, 1].min(), drop[-1, 1]
+        print(f"dry forming: mat {st['thickness'] * 1e6:.0f} um, {st['density']:.0f} kg/m^3, "
+              f"{st['contacts_per_fibre']:.1f} contacts per fibre; pressure drop "
+              f"{early * 1.2:.3g} -> {late * 1.2:.3g} Pa")
+        self.assertGreater(late, early)
+        again = subprocess.run([FIBRENET, "run", str(d / "dem.toml"), "--from", "press",
+                                "--output", str(d / "dem")], capture_output=True, text=True)
+        self.assertEqual(again.returncode, 0, again.stderr)
 
 
 if __name__ == "__main__":

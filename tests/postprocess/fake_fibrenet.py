@@ -1,5 +1,7 @@
-"""A stand-in for `fibrenet run CASE --output DIR` in the sweep tests: writes DIR/<stage>.h5 for
-every stage of the case, with a synthetic /curve whose laws are known:
+"""A stand-in for `fibrenet run CASE --output DIR [--from STAGE]` in the sweep tests: writes
+DIR/<stage>.h5 and DIR/<stage>.checkpoint.h5 for every stage of the case (from STAGE on, which
+needs the checkpoint of the stage before it, as fibrenet does), with a synthetic /curve whose
+laws are known:
 - tensile: ρ = generate.basis_weight / press.thickness, E = 1e3 (ρ − ρ_th)^N_E,
   σ_c = 50 (ρ − ρ_th)^M τ_b^L (τ_b = the tensile stage's bond_strength_scale), ε_c = 1.5 σ_c / E,
   times a deterministic ±1 % scatter;
@@ -23,15 +25,22 @@ def zd_exponent(transverse_modulus: float) -> float:
 
 
 def main(argv: list[str]) -> int:
-    if len(argv) != 4 or argv[0] != "run" or argv[2] != "--output":
-        print("usage: fake_fibrenet.py run CASE --output DIR", file=sys.stderr)
+    if len(argv) not in (4, 6) or argv[0] != "run" or argv[2] != "--output" or argv[4:5] not in ([], ["--from"]):
+        print("usage: fake_fibrenet.py run CASE --output DIR [--from STAGE]", file=sys.stderr)
         return 2
     text = Path(argv[1]).read_text()
     case = tomllib.loads(text)
     out = Path(argv[3])
+    out.mkdir(parents=True, exist_ok=True)
     stages = {s.get("name", s["type"]): s for s in case["stages"]}
+    names = list(stages)
+    first = names.index(argv[5]) if len(argv) == 6 else 0
+    if first > 0 and not (out / f"{names[first - 1]}.checkpoint.h5").exists():
+        print(f"--from {argv[5]}: no checkpoint of {names[first - 1]}", file=sys.stderr)
+        return 1
     scatter = 1 + 0.01 * ((zlib.crc32(text.encode()) % 201) / 100 - 1)
-    for name, stage in stages.items():
+    for name in names[first:]:
+        stage = stages[name]
         if stage["type"] == "tensile":
             rho = stages["generate"]["basis_weight"] / stages["press"]["thickness"]
             tau = stage.get("bond_strength_scale", 1.0)
@@ -44,6 +53,7 @@ def main(argv: list[str]) -> int:
         else:
             curve = None
         synthetic.write_stage(out / f"{name}.h5", text, curve=curve)
+        synthetic.write_stage(out / f"{name}.checkpoint.h5", text)
     return 0
 
 

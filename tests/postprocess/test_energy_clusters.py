@@ -16,6 +16,16 @@ class EnergyTest(unittest.TestCase):
         np.testing.assert_allclose(total[1:], 1.0)
         self.assertTrue(np.isnan(total[0]))  # no strain energy at ε = 0
 
+    def test_quasi_static_ratio_up_to_a_point(self):
+        # strain energy 0, 1, …, 9 J (the first point below 1 % of the maximum is left out),
+        # kinetic 0.01 J until index 5, then 5 J (bonds breaking after the peak)
+        U = np.arange(10.0)
+        c = {"energy_bending": U, "kinetic": np.where(np.arange(10) <= 5, 0.01, 5.0)}
+        self.assertAlmostEqual(energy.quasi_static_ratio(c, end=5), 0.01)
+        self.assertAlmostEqual(energy.quasi_static_ratio(c), 5.0 / 6.0)
+        self.assertAlmostEqual(energy.kinetic_ratio_at(c, 4), 0.01 / 4)
+        self.assertTrue(np.isnan(energy.kinetic_ratio_at(c, 0)))
+
     def test_missing_mode_is_left_out(self):
         c, _ = synthetic.zd_curve()
         del c["energy_twist"]

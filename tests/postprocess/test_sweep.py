@@ -107,6 +107,15 @@ class SweepTest(unittest.TestCase):
             value, err = fitted(md, label)
             self.assertLess(abs(value - truth), tol, label)
             self.assertLess(abs(value - truth), 3 * err + 1e-9, label)
+        # l at each of the 5 densities from its 3 bond strengths (±1 % scatter over a factor 4 in
+        # τ_b: at most ±0.015 off); the fake's kinetic energy is 1e-3 of the strain energy
+        per_density = re.findall(r"\| σ_c ∝ τ_b\^l at ρ = [\d.e+]+ kg/m³: l \| ([-\d.e+]+) ± [-\d.e+]+ \|", md)
+        self.assertEqual(len(per_density), 5)
+        for value in per_density:
+            self.assertLess(abs(float(value) - fake_fibrenet.L), 0.015)
+        for r in rows:
+            self.assertAlmostEqual(float(r["kinetic_ratio"]), 1e-3, places=9)
+            self.assertAlmostEqual(float(r["kinetic_ratio_at_peak"]), 1e-3, places=9)
         for png in ("tensile_modulus.png", "tensile_strength.png", "tensile_envelope.png",
                     "tensile_strain_parts.png", "tensile_energy_at_peak.png"):
             self.assertTrue((out / png).exists(), png)
@@ -124,6 +133,56 @@ class SweepTest(unittest.TestCase):
             truth = fake_fibrenet.zd_exponent(float(r["transverse_modulus"]))
             self.assertAlmostEqual(float(r["n"]), truth, delta=0.05)
         self.assertTrue((out / "zd_stress_density.png").exists())
+
+    def test_restart_from_a_stage_reuses_the_base(self):
+        case = self.case("tensile", "tensile")
+        base = self.root / "base"
+        done = subprocess.run(["/usr/bin/python3", FAKE.split()[1], "run", str(case), "--output", str(base)])
+        self.assertEqual(done.returncode, 0)
+        out = self.root / "restart"
+        code = quiet_main([str(case), "--set", "stages.tensile.bond_strength_scale=0.5,2",
+                           "--from", "tensile", "--base", str(base), "--out", str(out), "--fibrenet", FAKE])
+        self.assertEqual(code, 0)
+        self.assertEqual([float(r["bond_strength_scale"]) for r in read_csv(out / "sweep.csv")], [0.5, 2.0])
+        for label in ("0.5", "2"):
+            self.assertTrue((out / label / "press.checkpoint.h5").exists())  # copied from the base
+            self.assertTrue((out / label / "tensile.h5").exists())
+            self.assertFalse((out / label / "generate.h5").exists())  # not rerun
+        # without the base's checkpoints, fibrenet (here the fake) refuses --from
+        (base / "press.checkpoint.h5").unlink()
+        code = quiet_main([str(case), "--set", "stages.tensile.bond_strength_scale=2",
+                           "--from", "tensile", "--base", str(base), "--out", str(self.root / "r2"),
+                           "--fibrenet", FAKE])
+        self.assertEqual(code, 1)
+
+    def test_restart_rejects_keys_it_would_ignore(self):
+        case = self.case("tensile", "tensile")
+        base = self.root / "base"
+        subprocess.run(["/usr/bin/python3", FAKE.split()[1], "run", str(case), "--output", str(base)])
+        for key in ("stages.press.thickness=1e-4", "materials.pulp.density=1000", "stages.nothing.x=1"):
+            with self.subTest(key), self.assertRaises(SystemExit):
+                quiet_main([str(case), "--set", key, "--from", "tensile", "--base", str(base),
+                            "--out", str(self.root / "x"), "--fibrenet", FAKE])
+        with self.assertRaises(SystemExit):  # --base without --from
+            quiet_main([str(case), "--set", "stages.tensile.bond_strength_scale=2", "--base", str(base),
+                        "--out", str(self.root / "x"), "--fibrenet", FAKE])
+
+    def test_restart_in_place_reruns_only_the_later_stages(self):
+        case = self.case("tensile", "tensile")
+        out = self.root / "grid"
+        grid = [str(case), "--set", "stages.press.thickness=1e-4,2e-4", "--out", str(out), "--fibrenet", FAKE]
+        self.assertEqual(quiet_main(grid), 0)
+        generated = {d: (out / d / "generate.h5").stat().st_mtime_ns for d in ("1e-4", "2e-4")}
+        for d in generated:
+            (out / d / "tensile.h5").unlink()
+        self.assertEqual(quiet_main(grid + ["--from", "tensile"]), 0)  # a key of an earlier stage is fine here
+        for d, mtime in generated.items():
+            self.assertTrue((out / d / "tensile.h5").exists())
+            self.assertEqual((out / d / "generate.h5").stat().st_mtime_ns, mtime)
+        self.assertEqual(len(read_csv(out / "sweep.csv")), 2)
+        # a fresh DIR has no checkpoints: the runs fail
+        self.assertEqual(quiet_main([str(case), "--set", "stages.press.thickness=1e-4", "--out",
+                                     str(self.root / "fresh"), "--fibrenet", FAKE, "--from", "tensile"]), 1)
 
     def test_failed_runs_are_reported(self):
         out = self.root / "failed"

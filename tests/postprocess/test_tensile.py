@@ -27,6 +27,10 @@ class TensileTest(unittest.TestCase):
         r = analyse(c["strain"], c["stress"] + 1e3)
         self.assertAlmostEqual(r.modulus / 5e7, 1.0, places=8)
         self.assertAlmostEqual(r.intercept, 1e3, places=3)
+        # the residual stress is no strain: the elastic part is where the line reaches σ_c
+        # (σ_c − σ_0) / E = 2e5 / 5e7, not σ_c / E = 2.01e5 / 5e7
+        self.assertAlmostEqual(r.elastic_strain, 2e5 / 5e7, places=12)
+        self.assertAlmostEqual(r.inelastic_strain, 0.01 - 2e5 / 5e7, places=12)
 
 
 if __name__ == "__main__":

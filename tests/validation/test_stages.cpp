@@ -41,6 +41,22 @@ double curve_attribute(const fs::path& file, const std::string& name) {
   return v;
 }
 
+std::vector<double> curve_column(const fs::path& file, const std::string& name) {
+  std::vector<double> v;
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) return v;
+  const hid_t d = H5Dopen2(f, ("/curve/" + name).c_str(), H5P_DEFAULT);
+  if (d >= 0) {
+    const hid_t sp = H5Dget_space(d);
+    v.resize(static_cast<size_t>(H5Sget_simple_extent_npoints(sp)));
+    H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+    H5Sclose(sp);
+    H5Dclose(d);
+  }
+  H5Fclose(f);
+  return v;
+}
+
 // A small chain: a few fibres generated in a slab above the wire.
 const char* kScene = R"(
 [domain]
@@ -171,9 +187,10 @@ steps = 3000
 
 namespace {
 
-// One straight fibre along x (or two overlapping by one bead pair, side by side in y) between the
-// tensile grips; no contacts matter. Strengths other than shear are infinite.
-std::string strip(bool joint, double shear_strength, double scale) {
+// One straight fibre along x (or two side by side in y, overlapping by `lap_um` µm beyond their
+// one common bead pair, every touching pair bonded: lap_um / 20 + 1 bonds) between the tensile
+// grips; no contacts matter. Strengths other than shear are infinite.
+std::string strip(bool joint, double shear_strength, double scale, int lap_um = 0, double max_strain = 2e-4) {
   std::string text = R"(
 [domain]
 lo = [0, 0, 0]
@@ -207,7 +224,7 @@ points = [["0.01 mm", "0.1 mm", "0.1 mm"], ["0.31 mm", "0.1 mm", "0.1 mm"]]
 [[fibres]]
 material = "pulp"
 radius = "10 um"
-points = [["0.31 mm", "0.1198 mm", "0.1 mm"], ["0.61 mm", "0.1198 mm", "0.1 mm"]]
+points = [[")" + std::to_string(310 - lap_um) + R"( um", "0.1198 mm", "0.1 mm"], ["0.61 mm", "0.1198 mm", "0.1 mm"]]
 
 [[stages]]
 type = "bond"
@@ -221,11 +238,25 @@ strength_scale = )" + std::to_string(scale) + "\n";
 type = "tensile"
 duration = "1 ms"
 strain_rate = "10 1/s"
-max_strain = 2e-4
+max_strain = )" + std::to_string(max_strain) + R"(
 record_strain = 1e-6
 grip_length = "0.1 mm"
 )";
   return text;
+}
+
+// Runs the joint of strip() and returns its tensile stage file.
+fs::path run_joint(const std::string& name, double shear_strength, double scale, int lap_um = 0,
+                   double max_strain = 2e-4) {
+  const fs::path dir = run_dir(name);
+  run(strip(true, shear_strength, scale, lap_um, max_strain), dir);
+  return dir / "tensile.h5";
+}
+
+// The peak grip force of a tensile test: strength × width × thickness.
+double peak_force(const fs::path& tensile) {
+  return curve_attribute(tensile, "strength") * curve_attribute(tensile, "width") *
+         curve_attribute(tensile, "thickness");
 }
 
 }  // namespace
@@ -249,13 +280,31 @@ TEST(Stages, BondedJointBreaksAtItsStrengthAndScalesWithTheFactor) {
   double force[2];
   for (int k = 0; k < 2; ++k) {
     const double scale = k == 0 ? 1.0 : 2.0;
-    const fs::path dir = run_dir("joint" + std::to_string(k));
-    run(strip(true, Fs0, scale), dir);
-    const fs::path f = dir / "tensile.h5";
-    force[k] = curve_attribute(f, "strength") * curve_attribute(f, "width") * curve_attribute(f, "thickness");
+    force[k] = peak_force(run_joint("joint" + std::to_string(k), Fs0, scale));
     EXPECT_NEAR(force[k] / (scale * Fs0), 1.0, 3e-2) << "scale " << scale;
   }
   EXPECT_NEAR(force[1] / force[0], 2.0, 2 * 3e-2);
+}
+
+// A lap joint of six bonds in a row: they share the load unequally (the end bonds most), the
+// joint fails by a cascade of bond breaks starting below 6 F_s0, and with only bonds breaking
+// its strength doubles exactly when the bond strength factor doubles (a linear network loaded
+// quasi-statically; thesis §6, l ≈ 1). Measured: 2.75 F_s0, ratio 1.987; tolerance 1 %.
+TEST(Stages, LapJointStrengthScalesLinearlyWithTheBondStrengthFactor) {
+  const double Fs0 = 2e-4;
+  double force[2];
+  for (int k = 0; k < 2; ++k) {
+    const double scale = k == 0 ? 1.0 : 2.0;
+    const fs::path f = run_joint("lap" + std::to_string(k), Fs0, scale, 100, 2e-3);
+    force[k] = peak_force(f);
+    const auto broken = curve_column(f, "broken_bonds"), fibre = curve_column(f, "broken_fibre_bonds");
+    ASSERT_FALSE(broken.empty());
+    EXPECT_GE(broken.back(), 2.0) << "scale " << scale;
+    EXPECT_EQ(fibre.back(), 0.0) << "a fibre bond broke";
+    EXPECT_GT(force[k] / (scale * Fs0), 1.2) << "scale " << scale;
+    EXPECT_LT(force[k] / (scale * Fs0), 6.0) << "scale " << scale;
+  }
+  EXPECT_NEAR(force[1] / force[0], 2.0, 2 * 1e-2);
 }
 
 // The emboss platen's pattern: the protrusion's gradient matches finite differences, it repeats
@@ -306,26 +355,6 @@ pattern_pitch = "300 um"
   EXPECT_LE(under, 30e-6 + 60e-6 * 0.1 + 1e-6);
   EXPECT_GT(between, 30e-6 + 10e-6) << "nothing stands above the tips between the bumps";
 }
-
-namespace {
-
-std::vector<double> curve_column(const fs::path& file, const std::string& name) {
-  std::vector<double> v;
-  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (f < 0) return v;
-  const hid_t d = H5Dopen2(f, ("/curve/" + name).c_str(), H5P_DEFAULT);
-  if (d >= 0) {
-    const hid_t sp = H5Dget_space(d);
-    v.resize(static_cast<size_t>(H5Sget_simple_extent_npoints(sp)));
-    H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
-    H5Sclose(sp);
-    H5Dclose(d);
-  }
-  H5Fclose(f);
-  return v;
-}
-
-}  // namespace
 
 // ZD compression of a stack of three fibres (2 beads each, touching) between the floor and the
 // platen, slowly and heavily damped (issue #4: the platen stress from the bead–wall forces): the

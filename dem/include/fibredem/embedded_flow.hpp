@@ -11,6 +11,8 @@ struct EmbeddedFlow {
   double density = 1.2;           // fluid density [kg/m³] (air)
   double viscosity = 1.8e-5;      // dynamic viscosity [Pa s] (air)
   FluidDrag::Law drag = FluidDrag::Law::Segment;
+  // Loose beads (and all beads with drag = Sphere); the flow is dilute (ε = 1).
+  fibrecfd::SphereDragLaw sphere_law = fibrecfd::SphereDragLaw::SchillerNaumann;
   bool buoyancy = true;           // −ρ_f V g on each bead (V = bead mass / wall density)
 };
 

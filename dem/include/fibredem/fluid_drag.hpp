@@ -15,7 +15,11 @@ class FluidDrag {
   // always take the sphere law unless None. In the order of the deposit stage's `drag` choices.
   enum class Law { Segment, Sphere, None };
   // Fibre aspect ratios p = L / (2a) come from the fibres' contour lengths in `s` as it is now.
-  FluidDrag(const System& s, Law law, double density, double viscosity, bool buoyancy);
+  // Sphere-law beads take `sphere_law`; the dense-suspension laws (Di Felice, Koch–Hill) are
+  // divided by the local void fraction ε, the whole fluid force of Zhou et al. (2010) set I that
+  // fibreFoam's momentum equation (F1) balances.
+  FluidDrag(const System& s, Law law, double density, double viscosity, bool buoyancy,
+            fibrecfd::SphereDragLaw sphere_law = fibrecfd::SphereDragLaw::SchillerNaumann);
 
   // Where a drag force acts: a fibre bond (key = its gid) at its midpoint, or a bead that takes
   // a sphere law (key = −1 − its gid) at its centre.
@@ -26,11 +30,16 @@ class FluidDrag {
   // Calls f(site, bond index or −1, bead index or −1) for every drag site of `s` as it is now.
   template <class F>
   void for_each_site(const System& s, F&& f) const;
-  // Adds buoyancy −ρ_f V g and the drag at the fluid velocity u(site) to the forces, and reports
-  // each drag force with its secant coefficient β [kg/s] (segments: a third of the resistance's
-  // trace) to record(site, force, β).
-  template <class Velocity, class Record>
-  void apply(System& s, Velocity&& u, Record&& record) const;
+  // The fluid at a site: velocity and void fraction.
+  struct Local {
+    Vec3 u;
+    double eps = 1;
+  };
+  // Adds buoyancy −ρ_f V g and the drag in the fluid fluid(site) (a Local) to the forces, and
+  // reports each drag force with its secant coefficient β [kg/s] (segments: a third of the
+  // resistance's trace) to record(site, force, β).
+  template <class Fluid, class Record>
+  void apply(System& s, Fluid&& fluid, Record&& record) const;
 
   double density() const { return density_; }
   double viscosity() const { return viscosity_; }
@@ -41,6 +50,8 @@ class FluidDrag {
   Law law_;
   double density_, viscosity_;
   bool buoyancy_;
+  fibrecfd::SphereDragLaw sphere_law_;
+  bool dense_;  // a dense-suspension sphere law
   std::vector<double> aspect_;                          // per fibre id
   std::vector<fibrecfd::SlenderResistance> low_re_;     // per fibre id
 };
@@ -62,8 +73,8 @@ void FluidDrag::for_each_site(const System& s, F&& f) const {
     if (law_ == Law::Sphere || !in_fibre[i]) f(Site{-1 - b.gid[i], b.x[i]}, -1, int(i));
 }
 
-template <class Velocity, class Record>
-void FluidDrag::apply(System& s, Velocity&& u, Record&& record) const {
+template <class Fluid, class Record>
+void FluidDrag::apply(System& s, Fluid&& fluid, Record&& record) const {
   Beads& b = s.beads;
   if (buoyancy_ && density_ > 0)
     for (size_t i = 0; i < b.size(); ++i)
@@ -73,16 +84,19 @@ void FluidDrag::apply(System& s, Velocity&& u, Record&& record) const {
       const int bi = s.bonds.i[k], bj = s.bonds.j[k], fibre = b.fibre[bi];
       const Vec3 r = s.domain.minimum_image(b.x[bj] - b.x[bi]);
       const auto d = fibrecfd::segment_drag(r, r.norm(), b.radius[bi], aspect_[fibre],
-                                            low_re_[fibre], u(site) - 0.5 * (b.v[bi] + b.v[bj]),
-                                            density_, viscosity_);
+                                            low_re_[fibre],
+                                            fluid(site).u - 0.5 * (b.v[bi] + b.v[bj]), density_,
+                                            viscosity_);
       b.f[bi] += 0.5 * d.force;
       b.f[bj] += 0.5 * d.force;
       record(site, d.force, d.resistance.trace() / 3);
     } else {
-      const auto d = fibrecfd::schiller_naumann_drag(b.radius[i], u(site) - b.v[i], density_,
-                                                     viscosity_);
-      b.f[i] += d.force;
-      record(site, d.force, d.beta);
+      const Local at = fluid(site);
+      const auto d = fibrecfd::sphere_drag(sphere_law_, b.radius[i], at.u - b.v[i], density_,
+                                           viscosity_, at.eps);
+      const double whole = dense_ ? 1 / at.eps : 1;  // set I
+      b.f[i] += whole * d.force;
+      record(site, whole * d.force, whole * d.beta);
     }
   });
 }

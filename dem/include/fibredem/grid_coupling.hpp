@@ -1,7 +1,7 @@
 // The DEM side of the exchange with a CFD solver on a uniform grid (docs/coupling.md,
 // "Exchange", (C1)-(C5)). At the start of each fluid step the fluid velocity is interpolated with
 // the void-fraction kernel's weights at every drag site (segment midpoints, loose beads) and held
-// over the DEM sub-steps; after them the void fraction, the drag coefficient K_sl and the drag
+// over the DEM sub-steps, with the void fraction of the beads there; after them the void fraction, the drag coefficient K_sl and the drag
 // reaction are spread back from the same sites with the same weights, so the momentum the fluid
 // receives is minus the beads' drag impulse to round-off.
 #pragma once
@@ -31,15 +31,18 @@ class GridCoupling {
   // A drag site over one fluid step: where the velocity was interpolated, that velocity, and the
   // drag impulse and ∫β dt accumulated over the sub-steps.
   struct Site {
-    Vec3 point, u, impulse;
+    Vec3 point;
+    FluidDrag::Local fluid;
+    Vec3 impulse;
     double beta_dt;
   };
   Site& site(const FluidDrag::Site& s);  // adds a site that appeared during the step
-  Vec3 velocity_at(const Vec3& x) const;
-  ExchangeFields exchange_fields(const System& s, double interval, const Exchange& what);
+  FluidDrag::Local fluid_at(const Vec3& x) const;
+  void fill_void_fraction(const System& s);
   fibrecfd::VoidFractionGrid grid_;
   FluidDrag drag_;
   std::vector<Vec3> u_;
+  std::vector<double> eps_;
   std::vector<Site> sites_;
   std::vector<int> bond_slot_, bead_slot_;  // by gid: index into sites_, or −1
 };

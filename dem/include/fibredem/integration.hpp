@@ -17,6 +17,7 @@ struct IntegrationSettings {
   int check_every = 100;         // steps between stability checks
   double max_step_fraction = 0.2;  // a bead moving more than this × its radius in one step is unstable
   int sort_every = 1000;         // steps between spatial sorts (0: never)
+  int threads = 0;               // OpenMP threads; 0: OMP_NUM_THREADS if set, else 1
 };
 
 // The critical step and the interaction that sets it.

@@ -30,9 +30,9 @@ struct NeighborList {
   int64_t builds = 0;
 
   size_t size() const { return i.size(); }
+  // The beads in cell order go to *cell_order if given. The list does not depend on `threads`.
   void build(const Beads& beads, const Domain& domain, const ContactExclusion& excluded,
-             bool keep_history,
-             std::vector<int>* cell_order = nullptr);
+             bool keep_history, std::vector<int>* cell_order = nullptr, int threads = 1);
 };
 
 }  // namespace fibredem

@@ -1,5 +1,7 @@
 // TOML case file → System (the mapping of docs/case_files.md onto dem/include/fibredem/system.hpp).
 #include "fibredem/case_file.hpp"
+#include <cctype>
+#include <cmath>
 #include <fmt/format.h>
 #include <fstream>
 #include <sstream>
@@ -12,11 +14,14 @@ void read_domain(Section& top, System& s, toml::table& out) {
   Section d(top.table("domain"), case_table("domain"), "domain");
   s.domain.lo = d.vector("lo");
   s.domain.hi = d.vector("hi");
-  for (int k = 0; k < 3; ++k)
+  for (int k = 0; k < 3; ++k) {
     if (!(s.domain.hi[k] > s.domain.lo[k]))
       d.fail("hi", fmt::format("the domain is empty in {}: hi = {} is not above lo = {}", "xyz"[k],
                                format_quantity(s.domain.hi[k], dim::length),
                                format_quantity(s.domain.lo[k], dim::length)));
+    if (!std::isfinite(s.domain.hi[k] - s.domain.lo[k]))
+      d.fail("hi", fmt::format("the domain's size in {} overflows", "xyz"[k]));
+  }
   for (const std::string& axis : d.names("periodic")) s.domain.periodic[axis[0] - 'x'] = true;
   out.insert("domain", std::move(d.resolved));
 }
@@ -90,6 +95,26 @@ std::vector<Vec3> fibre_centres(Section& f, double a) {
   return beads;
 }
 
+// Before `more` beads join the scene from section `f`: the case file's total within kMaxCaseBeads.
+void check_bead_count(const Section& f, const System& s, size_t more) {
+  if (static_cast<double>(s.beads.size() + more) > kMaxCaseBeads)
+    f.fail("radius", fmt::format("{} more beads would make {}, more than the {:.0e} a case file may "
+                                 "list (generate larger scenes)",
+                                 more, s.beads.size() + more, kMaxCaseBeads));
+}
+
+// After beads from `first` on joined with section `f`'s radius: their mass and inertia (ρπa²ℓ
+// or 4/3ρπa³, and ⅖ma²) finite and positive, which absurd radii overflow or underflow.
+void check_bead_masses(const Section& f, const System& s, size_t first) {
+  for (size_t k = first; k < s.beads.size(); ++k) {
+    const double m = s.beads.mass[k], I = s.beads.inertia[k];
+    if (!(m > 0 && I > 0 && std::isfinite(m) && std::isfinite(I)))
+      f.fail("radius", fmt::format("a radius of {} gives beads of mass {:.3g} kg and inertia {:.3g} "
+                                   "kg m^2, outside the range of a double",
+                                   format_quantity(s.beads.radius[k], dim::length), m, I));
+  }
+}
+
 void read_fibres(Section& top, System& s, const std::vector<std::string>& materials,
                  toml::table& out) {
   toml::array resolved;
@@ -101,7 +126,9 @@ void read_fibres(Section& top, System& s, const std::vector<std::string>& materi
     const Vec3 velocity = f.vector("velocity");
     const std::vector<int64_t> fixed = f.indices("fixed_beads");
     const int first = static_cast<int>(s.beads.size()), n = static_cast<int>(centres.size());
+    check_bead_count(f, s, centres.size());
     s.add_fibre(centres, a, material, f.boolean("mass_correction"));
+    check_bead_masses(f, s, first);
     for (int k = first; k < first + n; ++k) s.beads.v[k] = velocity;
     for (int64_t i : fixed) {
       if (i < -n || i >= n)
@@ -121,10 +148,14 @@ void read_spheres(Section& top, System& s, const std::vector<std::string>& mater
     const int material = static_cast<int>(g.choice("material", materials));
     const double a = g.quantity("radius");
     const Vec3 velocity = g.vector("velocity");
-    for (const Vec3& x : g.points("positions")) {
+    const size_t first = s.beads.size();
+    const std::vector<Vec3> positions = g.points("positions");
+    check_bead_count(g, s, positions.size());
+    for (const Vec3& x : positions) {
       s.add_fibre({x}, a, material);
       s.beads.v.back() = velocity;
     }
+    check_bead_masses(g, s, first);
     resolved.push_back(std::move(g.resolved));
   }
   out.insert("spheres", std::move(resolved));
@@ -172,6 +203,7 @@ void read_integration(Section& top, System& s, toml::table& out) {
   in.check_every = static_cast<int>(i.integer("check_every"));
   in.max_step_fraction = i.quantity("max_step_fraction");
   in.sort_every = static_cast<int>(i.integer("sort_every"));
+  in.threads = static_cast<int>(i.integer("threads"));
   out.insert("integration", std::move(i.resolved));
 }
 
@@ -185,9 +217,47 @@ OutputSchedule read_output(Section& top, toml::table& out) {
   return sched;
 }
 
+// toml++ builds nested tables recursively, and a dotted key or header of ~10⁵ parts overflows
+// the stack (its own limit, 256, covers nested arrays and inline tables only). Dotted chains
+// outside strings and comments are counted here first: a case nests 3 deep, 64 is refused.
+void check_key_depth(std::string_view text, const std::string& file_name) {
+  constexpr int kMaxDepth = 64;
+  const auto bare = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'; };
+  int line = 1, dots = 0;
+  bool in_chain = false;  // after a key part or a dot of the current chain
+  for (size_t k = 0; k < text.size(); ++k) {
+    const char c = text[k];
+    if (c == '\n') ++line;
+    if (c == '#') {  // comment: to the end of the line
+      while (k + 1 < text.size() && text[k + 1] != '\n') ++k;
+    } else if (c == '"' || c == '\'') {  // a string, single- or multi-line, is one key part
+      const std::string_view quote = text.substr(k, 3) == std::string(3, c) ? text.substr(k, 3) : text.substr(k, 1);
+      size_t end = k + quote.size();
+      while (end < text.size() && text.substr(end, quote.size()) != quote) {
+        if (text[end] == '\n') ++line;
+        end += (c == '"' && text[end] == '\\') ? 2 : 1;
+      }
+      k = std::min(text.size(), end + quote.size()) - 1;
+      in_chain = true;
+      continue;
+    } else if (c == '.' && in_chain) {
+      if (++dots > kMaxDepth)
+        throw Error(fmt::format("{}:{}: a dotted key nests deeper than {} tables", file_name,
+                                line, kMaxDepth));
+      continue;
+    } else if (bare(c) || ((c == ' ' || c == '\t') && in_chain)) {
+      in_chain = true;
+      continue;
+    }
+    in_chain = false;
+    dots = 0;
+  }
+}
+
 }  // namespace
 
 Case parse_case(std::string_view text, const std::string& file_name) {
+  check_key_depth(text, file_name);
   toml::table doc;
   try {
     doc = toml::parse(text, std::string_view(file_name));

@@ -154,7 +154,11 @@ std::vector<TableSchema> declare() {
         {"max_step_fraction", T::Quantity, dim::none, literal(in.max_step_fraction),
          "a bead moving more than this × its radius in one step is unstable", B::Positive},
         {"sort_every", T::Integer, dim::none, literal(in.sort_every),
-         "steps between spatial sorts of the beads (0: never)", B::NonNegative}}},
+         "steps between spatial sorts of the beads (0: never)", B::NonNegative},
+        {"threads", T::Integer, dim::none, literal(in.threads),
+         "OpenMP threads of the force, neighbour and integration loops (0: OMP_NUM_THREADS if "
+         "set, else 1); a run repeats bit for bit at a given count, counts differ by round-off",
+         B::NonNegative}}},
       {"output",
        "[output]",
        "What each stage writes to DIR/<stage>.h5 (DIR: fibrenet run --output), and when.",

@@ -1,6 +1,7 @@
 #include "fibredem/case_file.hpp"
 #include <algorithm>
 #include <cmath>
+#include <fmt/format.h>
 
 namespace fibredem {
 
@@ -10,7 +11,13 @@ std::vector<Vec3> resample_polyline(const std::vector<Vec3>& polyline, double sp
     s.push_back(s.back() + (polyline[k] - polyline[k - 1]).norm());
   const double L = s.back();
   if (!(L > 0)) throw Error("the polyline has no length");
-  const int n = std::max(1, static_cast<int>(std::ceil(L / spacing * (1 - 1e-12))));
+  if (!std::isfinite(L)) throw Error("the polyline's length overflows");
+  const double segments = std::ceil(L / spacing * (1 - 1e-12));
+  if (!(segments < kMaxCaseBeads))
+    throw Error(fmt::format("{:.3g} beads at a spacing of {:.3g} m over {:.3g} m: more than the "
+                            "{:.0e} a case file may list (generate larger scenes)",
+                            segments + 1, spacing, L, kMaxCaseBeads));
+  const int n = std::max(1, static_cast<int>(segments));
   std::vector<Vec3> beads;
   size_t seg = 1;
   for (int i = 0; i <= n; ++i) {

@@ -2,6 +2,7 @@
 // defaults, and the resolved record of every value read.
 #include "fibredem/parameters.hpp"
 #include <algorithm>
+#include <cmath>
 #include <fmt/format.h>
 #include <sstream>
 
@@ -129,6 +130,10 @@ double Section::to_quantity(const toml::node& n, const Parameter& p, std::string
   } else {
     fail(key, fmt::format("expected {}, got {}", describe(p.dimension), toml_text(n)));
   }
+  if (std::isnan(v)) fail(key, "is not a number (nan)");
+  // Infinite only where the declared default is (a strength or limit: "none").
+  if (std::isinf(v) && p.fallback != "inf" && p.fallback != "-inf")
+    fail(key, fmt::format("must be finite, got {}", v));
   check_bound(v, p, key);
   return v;
 }
@@ -140,6 +145,7 @@ Vec3 Section::to_vector(const toml::node& n, const Parameter& p, std::string_vie
          fmt::format("expected [x, y, z] ({} each), got {}", describe(p.dimension), toml_text(n)));
   Parameter component = p;
   component.bound = Parameter::Bound::None;
+  component.fallback = kRequired;  // no infinite components
   Vec3 v;
   for (int k = 0; k < 3; ++k) v[k] = to_quantity(*a->get(k), component, key);
   return v;

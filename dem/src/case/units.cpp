@@ -112,6 +112,8 @@ Scale symbol_scale(std::string_view token) {
   throw Error(fmt::format("unknown unit \"{}\"", token));
 }
 
+constexpr int kMaxExponent = 12;
+
 // Multiplies u by the product of "sym[^n]" tokens separated by spaces or '*', raised to `sign`.
 void multiply(Scale& u, std::string_view product, int sign) {
   size_t k = 0;
@@ -123,6 +125,8 @@ void multiply(Scale& u, std::string_view product, int sign) {
     int n = 1;
     if (caret != std::string_view::npos && !parse_int(token.substr(caret + 1), n))
       throw Error(fmt::format("bad exponent in unit \"{}\"", token));
+    if (std::abs(n) > kMaxExponent)  // keeps the sums of exponents far from int overflow
+      throw Error(fmt::format("exponent in unit \"{}\" beyond ±{}", token, kMaxExponent));
     const Scale s = symbol_scale(token.substr(0, caret));
     u.exp10 += sign * n * s.exp10;
     u.factor *= std::pow(s.factor, sign * n);
@@ -168,9 +172,10 @@ Quantity parse_quantity(std::string_view text) {
   if (u.exp10 != 0 && std::isfinite(value)) {
     // Round mantissa × 10^(its exponent + the unit's) once: "10 um" → "10e-6".
     const size_t e = number.find_first_of("eE");
-    int exponent = u.exp10, own = 0;
+    long long exponent = u.exp10, own = 0;  // "0e2147483647 GPa" parses: no int overflow
     if (e != std::string_view::npos && parse_int(number.substr(e + 1), own)) exponent += own;
-    parse_double(fmt::format("{}e{}", number.substr(0, e), exponent), value);
+    if (!parse_double(fmt::format("{}e{}", number.substr(0, e), exponent), value))
+      throw Error(fmt::format("\"{}\" is beyond the range of a double in SI units", text));
   }
   return {value * u.factor, u.dimension};
 }

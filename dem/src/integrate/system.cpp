@@ -202,7 +202,7 @@ void System::rebuild_neighbors(bool allow_sort) {
   const bool history = kernels_->friction;
   if (allow_sort && integration.sort_every > 0 && step - book.last_sort_step >= integration.sort_every) {
     std::vector<int> order;
-    neighbors.build(beads, domain, excluded, history, &order);
+    neighbors.build(beads, domain, excluded, history, &order, kernels_->threads);
     std::vector<int> new_of_old(order.size());
     for (size_t k = 0; k < order.size(); ++k) new_of_old[order[k]] = static_cast<int>(k);
     beads.permute(order);
@@ -218,16 +218,18 @@ void System::rebuild_neighbors(bool allow_sort) {
       }
     book.last_sort_step = step;
   }
-  neighbors.build(beads, domain, excluded, history);
+  neighbors.build(beads, domain, excluded, history, nullptr, kernels_->threads);
   book.max_drift2 = 0;
 }
 
 void System::compute_forces() {
   Beads& b = beads;
-  for (size_t i = 0; i < b.size(); ++i) {
-    b.f[i] = b.mass[i] * gravity;
-    b.t[i].setZero();
-  }
+  parallel::for_chunks(b.size(), kernels_->threads, [&](int, size_t begin, size_t end) FIBREDEM_LOOP_BODY {
+    for (size_t i = begin; i < end; ++i) {
+      b.f[i] = b.mass[i] * gravity;
+      b.t[i].setZero();
+    }
+  });
   kernels_->breaking.clear();
   if (kernels_->bonds[0]) kernels_->bonds[0](*this, *kernels_, nullptr);
   if (kernels_->contacts[0]) kernels_->contacts[0](*this, *kernels_, nullptr);
@@ -241,19 +243,22 @@ void System::apply_damping() {
   // Kinematic beads (prescribed motion) are not damped.
   Beads& b = beads;
   const double a = integration.global_damping, al = integration.local_damping;
-  if (a > 0)
-    for (size_t i = 0; i < b.size(); ++i)
-      if (b.inv_mass[i] > 0) {
-        b.f[i] -= a * b.mass[i] * b.v[i];
-        b.t[i] -= a * b.inertia[i] * b.w[i];
-      }
-  if (al > 0)
-    for (size_t i = 0; i < b.size(); ++i)
-      if (b.inv_mass[i] > 0)
-        for (int k = 0; k < 3; ++k) {
-          b.f[i][k] -= al * std::fabs(b.f[i][k]) * (b.v[i][k] > 0 ? 1 : b.v[i][k] < 0 ? -1 : 0);
-          b.t[i][k] -= al * std::fabs(b.t[i][k]) * (b.w[i][k] > 0 ? 1 : b.w[i][k] < 0 ? -1 : 0);
+  if (a <= 0 && al <= 0) return;
+  parallel::for_chunks(b.size(), kernels_->threads, [&](int, size_t begin, size_t end) FIBREDEM_LOOP_BODY {
+    if (a > 0)
+      for (size_t i = begin; i < end; ++i)
+        if (b.inv_mass[i] > 0) {
+          b.f[i] -= a * b.mass[i] * b.v[i];
+          b.t[i] -= a * b.inertia[i] * b.w[i];
         }
+    if (al > 0)
+      for (size_t i = begin; i < end; ++i)
+        if (b.inv_mass[i] > 0)
+          for (int k = 0; k < 3; ++k) {
+            b.f[i][k] -= al * std::fabs(b.f[i][k]) * (b.v[i][k] > 0 ? 1 : b.v[i][k] < 0 ? -1 : 0);
+            b.t[i][k] -= al * std::fabs(b.t[i][k]) * (b.w[i][k] > 0 ? 1 : b.w[i][k] < 0 ? -1 : 0);
+          }
+  });
 }
 
 void System::remove_bond(size_t n) {
@@ -314,29 +319,42 @@ static inline void rotate(Quat& q, const Vec3& w, double dt) {
   }
 }
 
+// Kick by `kick` (dt, or dt/2 in velocity Verlet), then drift by dt; returns the largest squared
+// displacement from x_ref.
+static double kick_drift(Beads& b, const std::vector<Vec3>& x_ref, double kick, double dt,
+                         int threads) {
+  const bool rot = b.has_orientation();
+  return parallel::max_over_chunks(b.size(), threads, [&](size_t begin, size_t end) FIBREDEM_LOOP_BODY {
+    const double k = kick, d = dt;  // locals: a store to b.v cannot change them
+    double drift = 0;
+    for (size_t i = begin; i < end; ++i) {
+      b.v[i] += k * b.inv_mass[i] * b.f[i];
+      b.x[i] += d * b.v[i];
+      b.w[i] += k * b.inv_inertia[i] * b.t[i];
+      if (rot) rotate(b.q[i], b.w[i], d);
+      drift = std::max(drift, (b.x[i] - x_ref[i]).squaredNorm());
+    }
+    return drift;
+  });
+}
+
 void System::integrate_first_half() {
   // Velocity Verlet: half kick, then drift.
-  Beads& b = beads;
-  const double dt = integration.dt, h = 0.5 * dt;
-  const bool rot = b.has_orientation();
-  double drift = book.max_drift2;
-  for (size_t i = 0; i < b.size(); ++i) {
-    b.v[i] += h * b.inv_mass[i] * b.f[i];
-    b.x[i] += dt * b.v[i];
-    b.w[i] += h * b.inv_inertia[i] * b.t[i];
-    if (rot) rotate(b.q[i], b.w[i], dt);
-    drift = std::max(drift, (b.x[i] - neighbors.x_ref[i]).squaredNorm());
-  }
-  book.max_drift2 = drift;
+  const double dt = integration.dt;
+  book.max_drift2 = std::max(book.max_drift2,
+                             kick_drift(beads, neighbors.x_ref, 0.5 * dt, dt, kernels_->threads));
 }
 
 void System::integrate_second_half() {
   Beads& b = beads;
   const double h = 0.5 * integration.dt;
-  for (size_t i = 0; i < b.size(); ++i) {
-    b.v[i] += h * b.inv_mass[i] * b.f[i];
-    b.w[i] += h * b.inv_inertia[i] * b.t[i];
-  }
+  parallel::for_chunks(b.size(), kernels_->threads, [&](int, size_t begin, size_t end) FIBREDEM_LOOP_BODY {
+    const double hk = h;  // a local: a store to b.v cannot change it
+    for (size_t i = begin; i < end; ++i) {
+      b.v[i] += hk * b.inv_mass[i] * b.f[i];
+      b.w[i] += hk * b.inv_inertia[i] * b.t[i];
+    }
+  });
 }
 
 void System::maybe_rebuild() {
@@ -350,21 +368,12 @@ void System::move_walls() {
 
 void System::step_once() {
   if (!kernels_) throw Error("System::set_up() must be called before stepping");
-  Beads& b = beads;
   const double dt = integration.dt;
   if (integration.scheme == Scheme::SymplecticEuler) {
     // ESyS-Particle: forces at x_n, v_{n+1} = v_n + dt a_n, x_{n+1} = x_n + dt v_{n+1}.
     compute_forces();
-    const bool rot = b.has_orientation();
-    double drift = book.max_drift2;
-    for (size_t i = 0; i < b.size(); ++i) {
-      b.v[i] += dt * b.inv_mass[i] * b.f[i];
-      b.x[i] += dt * b.v[i];
-      b.w[i] += dt * b.inv_inertia[i] * b.t[i];
-      if (rot) rotate(b.q[i], b.w[i], dt);
-      drift = std::max(drift, (b.x[i] - neighbors.x_ref[i]).squaredNorm());
-    }
-    book.max_drift2 = drift;
+    book.max_drift2 = std::max(book.max_drift2,
+                               kick_drift(beads, neighbors.x_ref, dt, dt, kernels_->threads));
     move_walls();
     time += dt;
     ++step;

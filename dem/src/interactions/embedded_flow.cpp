@@ -3,11 +3,12 @@
 namespace fibredem {
 
 std::function<void(System&)> embedded_flow_hook(const System& s, const EmbeddedFlow& flow) {
-  const FluidDrag drag(s, flow.drag, flow.density, flow.viscosity, flow.buoyancy);
-  const Vec3 u = flow.velocity;
-  return [drag, u](System& sys) {
+  const FluidDrag drag(s, flow.drag, flow.density, flow.viscosity, flow.buoyancy,
+                       flow.sphere_law);
+  const FluidDrag::Local fluid{flow.velocity, 1.0};
+  return [drag, fluid](System& sys) {
     drag.apply(
-        sys, [&u](const FluidDrag::Site&) { return u; },
+        sys, [&fluid](const FluidDrag::Site&) { return fluid; },
         [](const FluidDrag::Site&, const Vec3&, double) {});
   };
 }

@@ -4,8 +4,15 @@
 
 namespace fibredem {
 
-FluidDrag::FluidDrag(const System& s, Law law, double density, double viscosity, bool buoyancy)
-    : law_(law), density_(density), viscosity_(viscosity), buoyancy_(buoyancy) {
+FluidDrag::FluidDrag(const System& s, Law law, double density, double viscosity, bool buoyancy,
+                     fibrecfd::SphereDragLaw sphere_law)
+    : law_(law),
+      density_(density),
+      viscosity_(viscosity),
+      buoyancy_(buoyancy),
+      sphere_law_(sphere_law),
+      dense_(sphere_law == fibrecfd::SphereDragLaw::DiFelice ||
+             sphere_law == fibrecfd::SphereDragLaw::KochHill) {
   // Slender-body theory needs the whole fibre's p = L / (2a), from its contour length; at least
   // 2, the law's range.
   const Beads& b = s.beads;

@@ -13,30 +13,36 @@ template <bool Failure, bool Damping, bool WithEnergy>
 void bond_loop(System& s, ForceKernels& k, Energies* E) {
   Beads& b = s.beads;
   const Bonds& bd = s.bonds;
-  for (size_t n = 0; n < bd.size(); ++n) {
-    const int i = bd.i[n], j = bd.j[n];
-    const Vec3 r = s.domain.minimum_image(b.x[j] - b.x[i]);
-    double meff = 0, ieff = 0;
-    if constexpr (Damping) {
-      const double im = b.inv_mass[i] + b.inv_mass[j], ii = b.inv_inertia[i] + b.inv_inertia[j];
-      meff = im > 0 ? 1 / im : 0;
-      ieff = ii > 0 ? 1 / ii : 0;
-    }
-    const BondType& T = s.bond_types[bd.type[n]];
-    const auto out = bond_force<Failure, Damping, WithEnergy>(
-        T, r, b.q[i], b.q[j], bd.d_i[n], bd.q0[n], bd.length0[n], b.v[j] - b.v[i],
-        b.w[j] - b.w[i], meff, ieff, E);
-    if constexpr (Failure) {
-      if (out.ratio[0] + out.ratio[1] + out.ratio[2] + out.ratio[3] >= 1.0) {
-        k.breaking.push_back({n, {out.ratio[0], out.ratio[1], out.ratio[2], out.ratio[3]}});
-        continue;  // a bond that breaks this step carries no load
+  k.clear_parts();
+  k.scatter.run(bd.size(), k.threads, b.f, &b.t,
+                [&](int t, size_t begin, size_t end, Vec3* f, Vec3* tq) FIBREDEM_LOOP_BODY {
+    ForceKernels::Part& part = k.parts[t];
+    for (size_t n = begin; n < end; ++n) {
+      const int i = bd.i[n], j = bd.j[n];
+      const Vec3 r = s.domain.minimum_image(b.x[j] - b.x[i]);
+      double meff = 0, ieff = 0;
+      if constexpr (Damping) {
+        const double im = b.inv_mass[i] + b.inv_mass[j], ii = b.inv_inertia[i] + b.inv_inertia[j];
+        meff = im > 0 ? 1 / im : 0;
+        ieff = ii > 0 ? 1 / ii : 0;
       }
+      const BondType& T = s.bond_types[bd.type[n]];
+      const auto out = bond_force<Failure, Damping, WithEnergy>(
+          T, r, b.q[i], b.q[j], bd.d_i[n], bd.q0[n], bd.length0[n], b.v[j] - b.v[i],
+          b.w[j] - b.w[i], meff, ieff, &part.energies);
+      if constexpr (Failure) {
+        if (out.ratio[0] + out.ratio[1] + out.ratio[2] + out.ratio[3] >= 1.0) {
+          part.breaking.push_back({n, {out.ratio[0], out.ratio[1], out.ratio[2], out.ratio[3]}});
+          continue;  // a bond that breaks this step carries no load
+        }
+      }
+      f[i] += out.force_i;
+      f[j] -= out.force_i;
+      tq[i] += out.torque_i;
+      tq[j] += out.torque_j;
     }
-    b.f[i] += out.force_i;
-    b.f[j] -= out.force_i;
-    b.t[i] += out.torque_i;
-    b.t[j] += out.torque_j;
-  }
+  });
+  k.combine_parts(E);
 }
 
 template <class Normal, bool Friction, bool WithEnergy>
@@ -44,79 +50,93 @@ void contact_loop(System& s, ForceKernels& k, Energies* E) {
   Beads& b = s.beads;
   NeighborList& nl = s.neighbors;
   const double dt = s.dt();
-  for (size_t n = 0; n < nl.size(); ++n) {
-    const int i = nl.i[n], j = nl.j[n];
-    const Vec3 d = s.domain.minimum_image(b.x[i] - b.x[j]);
-    const double radsum = b.radius[i] + b.radius[j];
-    const double r2 = d.squaredNorm();
-    if (r2 >= radsum * radsum) {
-      if constexpr (Friction) nl.shear[n].setZero();
-      continue;
+  k.clear_parts();
+  k.scatter.run(nl.size(), k.threads, b.f, Friction ? &b.t : nullptr,
+                [&, dt](int t, size_t begin, size_t end, Vec3* f, Vec3* tq) FIBREDEM_LOOP_BODY {
+    Energies* Et = &k.parts[t].energies;
+    for (size_t n = begin; n < end; ++n) {
+      const int i = nl.i[n], j = nl.j[n];
+      const Vec3 d = s.domain.minimum_image(b.x[i] - b.x[j]);
+      const double radsum = b.radius[i] + b.radius[j];
+      const double r2 = d.squaredNorm();
+      if (r2 >= radsum * radsum) {
+        if constexpr (Friction) nl.shear[n].setZero();
+        continue;
+      }
+      const double r = std::sqrt(r2);
+      const Vec3 en = d / r;
+      const double delta = radsum - r;
+      const double cri = b.radius[i] - 0.5 * delta, crj = b.radius[j] - 0.5 * delta;
+      const double reff = b.radius[i] * b.radius[j] / radsum;
+      const double im = b.inv_mass[i] + b.inv_mass[j];
+      const double meff = im > 0 ? 1 / im : 0;
+      Vec3 wsum = Vec3::Zero();
+      if constexpr (Friction) wsum = cri * b.w[i] + crj * b.w[j];
+      const auto out = contact_force<Normal, Friction, WithEnergy>(
+          k.pair(b.material[i], b.material[j]), en, delta, reff, meff, cri, crj, b.v[i] - b.v[j],
+          wsum, Friction ? &nl.shear[n] : nullptr, dt, Et);
+      f[i] += out.force;
+      f[j] -= out.force;
+      if constexpr (Friction) {
+        tq[i] += out.torque_i;
+        tq[j] += out.torque_j;
+      }
     }
-    const double r = std::sqrt(r2);
-    const Vec3 en = d / r;
-    const double delta = radsum - r;
-    const double cri = b.radius[i] - 0.5 * delta, crj = b.radius[j] - 0.5 * delta;
-    const double reff = b.radius[i] * b.radius[j] / radsum;
-    const double im = b.inv_mass[i] + b.inv_mass[j];
-    const double meff = im > 0 ? 1 / im : 0;
-    Vec3 wsum = Vec3::Zero();
-    if constexpr (Friction) wsum = cri * b.w[i] + crj * b.w[j];
-    const auto out = contact_force<Normal, Friction, WithEnergy>(
-        k.pair(b.material[i], b.material[j]), en, delta, reff, meff, cri, crj, b.v[i] - b.v[j],
-        wsum, Friction ? &nl.shear[n] : nullptr, dt, E);
-    b.f[i] += out.force;
-    b.f[j] -= out.force;
-    if constexpr (Friction) {
-      b.t[i] += out.torque_i;
-      b.t[j] += out.torque_j;
-    }
-  }
+  });
+  k.combine_parts(E);
 }
 
+// Each bead touches a wall on its own: the threads write to their chunk of beads directly.
 template <class Normal, bool Friction, bool WithEnergy>
 void wall_loop(System& s, ForceKernels& k, Energies* E) {
   Beads& b = s.beads;
   const double dt = s.dt();
+  k.clear_parts();
   for (PlaneWall& wall : s.walls) {
-    Vec3 total = Vec3::Zero();
-    // Contact of bead i with the plane through p of inward unit normal n.
-    auto touch = [&](size_t i, const Vec3& p, const Vec3& n) {
-      const double delta = b.radius[i] - (b.x[i] - p).dot(n);
-      if (delta <= 0) {
-        if constexpr (Friction) wall.shear[i].setZero();
-        return;
+    parallel::for_chunks(b.size(), k.threads, [&, dt](int t, size_t begin, size_t end) FIBREDEM_LOOP_BODY {
+      ForceKernels::Part& part = k.parts[t];
+      Vec3 total = Vec3::Zero();
+      // Contact of bead i with the plane through p of inward unit normal n.
+      auto touch = [&](size_t i, const Vec3& p, const Vec3& n) {
+        const double delta = b.radius[i] - (b.x[i] - p).dot(n);
+        if (delta <= 0) {
+          if constexpr (Friction) wall.shear[i].setZero();
+          return;
+        }
+        const double cr = b.radius[i] - 0.5 * delta;
+        const double meff = b.inv_mass[i] > 0 ? 1 / b.inv_mass[i] : 0;
+        Vec3 wsum = Vec3::Zero();
+        if constexpr (Friction) wsum = cr * b.w[i];
+        Energies* Ew = nullptr;
+        Energies local;
+        if constexpr (WithEnergy) Ew = &local;
+        const auto out = contact_force<Normal, Friction, WithEnergy>(
+            k.pair(b.material[i], wall.material), n, delta, b.radius[i], meff, cr, 0,
+            b.v[i] - wall.velocity, wsum, Friction ? &wall.shear[i] : nullptr, dt, Ew);
+        if constexpr (WithEnergy) part.energies.wall += local.contact_normal + local.contact_tangential;
+        b.f[i] += out.force;
+        if constexpr (Friction) b.t[i] += out.torque_i;
+        total -= out.force;
+      };
+      if (wall.pattern.kind == WallPattern::Kind::None) {
+        for (size_t i = begin; i < end; ++i) touch(i, wall.point, wall.normal);
+      } else {
+        // Patterned (embossing) wall, normal ±z: the tangent plane of z = z_w + σ h(x, y) under
+        // each bead, σ = n_z, approximates the surface locally (bead ≪ pattern radius).
+        const double sz = wall.normal.z();
+        for (size_t i = begin; i < end; ++i) {
+          double hx, hy;
+          const double h = wall.pattern.protrusion(b.x[i].x() - wall.point.x(), b.x[i].y() - wall.point.y(), hx, hy);
+          const Vec3 p(b.x[i].x(), b.x[i].y(), wall.point.z() + sz * h);
+          touch(i, p, Vec3(-sz * hx, -sz * hy, sz).normalized());
+        }
       }
-      const double cr = b.radius[i] - 0.5 * delta;
-      const double meff = b.inv_mass[i] > 0 ? 1 / b.inv_mass[i] : 0;
-      Vec3 wsum = Vec3::Zero();
-      if constexpr (Friction) wsum = cr * b.w[i];
-      Energies* Ew = nullptr;
-      Energies local;
-      if constexpr (WithEnergy) Ew = &local;
-      const auto out = contact_force<Normal, Friction, WithEnergy>(
-          k.pair(b.material[i], wall.material), n, delta, b.radius[i], meff, cr, 0,
-          b.v[i] - wall.velocity, wsum, Friction ? &wall.shear[i] : nullptr, dt, Ew);
-      if constexpr (WithEnergy) E->wall += local.contact_normal + local.contact_tangential;
-      b.f[i] += out.force;
-      if constexpr (Friction) b.t[i] += out.torque_i;
-      total -= out.force;
-    };
-    if (wall.pattern.kind == WallPattern::Kind::None) {
-      for (size_t i = 0; i < b.size(); ++i) touch(i, wall.point, wall.normal);
-    } else {
-      // Patterned (embossing) wall, normal ±z: the tangent plane of z = z_w + σ h(x, y) under
-      // each bead, σ = n_z, approximates the surface locally (bead ≪ pattern radius).
-      const double sz = wall.normal.z();
-      for (size_t i = 0; i < b.size(); ++i) {
-        double hx, hy;
-        const double h = wall.pattern.protrusion(b.x[i].x() - wall.point.x(), b.x[i].y() - wall.point.y(), hx, hy);
-        const Vec3 p(b.x[i].x(), b.x[i].y(), wall.point.z() + sz * h);
-        touch(i, p, Vec3(-sz * hx, -sz * hy, sz).normalized());
-      }
-    }
-    wall.force = total;
+      part.wall_force = total;
+    });
+    wall.force.setZero();
+    for (int t = 0; t < k.threads; ++t) wall.force += k.parts[t].wall_force;
   }
+  k.combine_parts(E);
 }
 
 template <class Normal, bool Friction>
@@ -135,10 +155,42 @@ void choose_bonds(ForceKernels& k) {
   k.bonds[1] = bond_loop<false, Damping, true>;  // energy evaluation never breaks bonds
 }
 
+void add(Energies& E, const Energies& p) {
+  E.kinetic += p.kinetic;
+  E.rotational += p.rotational;
+  E.bond_normal += p.bond_normal;
+  E.bond_shear += p.bond_shear;
+  E.bond_bending += p.bond_bending;
+  E.bond_twist += p.bond_twist;
+  E.contact_normal += p.contact_normal;
+  E.contact_tangential += p.contact_tangential;
+  E.wall += p.wall;
+  E.potential += p.potential;
+}
+
 }  // namespace
+
+void ForceKernels::clear_parts() {
+  for (Part& p : parts) {
+    p.energies = Energies{};
+    p.wall_force.setZero();
+    p.breaking.clear();
+  }
+}
+
+// A loop's energy fields start at zero in System::energies(), so with one thread the sum is the
+// serial one bit for bit.
+void ForceKernels::combine_parts(Energies* E) {
+  for (const Part& p : parts) {
+    if (E) add(*E, p.energies);
+    breaking.insert(breaking.end(), p.breaking.begin(), p.breaking.end());
+  }
+}
 
 std::unique_ptr<ForceKernels> ForceKernels::choose(const System& s) {
   auto k = std::make_unique<ForceKernels>();
+  k->threads = parallel::thread_count(s.integration.threads);
+  k->parts.resize(k->threads);
   k->materials = static_cast<int>(s.materials.size());
   for (const Material& a : s.materials)
     for (const Material& b : s.materials) k->pairs.push_back(ContactPair::of(a, b));

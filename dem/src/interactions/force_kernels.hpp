@@ -1,8 +1,10 @@
 // The force kernels of a scene, chosen once at set-up for the physics it contains: the bond loop
 // is compiled with or without failure checks and damping, the contact loops for the normal law
 // and with or without friction; absent physics has no loop at all (STYLE.md lesson 2).
+// The loops run on `threads` threads (parallel/threads.hpp).
 #pragma once
 #include "fibredem/system.hpp"
+#include "parallel/threads.hpp"
 
 namespace fibredem {
 
@@ -25,6 +27,18 @@ class ForceKernels {
 
   struct Breaking { size_t bond; double ratio[4]; };
   std::vector<Breaking> breaking;     // bonds that reached the criterion this step
+
+  int threads = 1;                    // integration.threads resolved (parallel::thread_count)
+  parallel::Scatter scatter;
+  // What each thread of a loop sums on its own, combined in thread order after the loop.
+  struct Part {
+    Energies energies;
+    Vec3 wall_force = Vec3::Zero();
+    std::vector<Breaking> breaking;
+  };
+  std::vector<Part> parts;            // one per thread
+  void clear_parts();
+  void combine_parts(Energies* E);    // energies into *E (if not null), breaking bonds appended
 };
 
 }  // namespace fibredem

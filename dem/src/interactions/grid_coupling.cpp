@@ -43,6 +43,8 @@ void GridCoupling::set_fluid_velocity(std::vector<double> u, const System& s) {
   sites_.clear();
   std::fill(bond_slot_.begin(), bond_slot_.end(), -1);
   std::fill(bead_slot_.begin(), bead_slot_.end(), -1);
+  fill_void_fraction(s);
+  eps_ = grid_.void_fractions();
   drag_.for_each_site(s, [this](const FluidDrag::Site& x, int, int) { site(x); });
 }
 
@@ -52,14 +54,14 @@ GridCoupling::Site& GridCoupling::site(const FluidDrag::Site& x) {
   if (id >= slots.size()) slots.resize(id + 1, -1);
   if (slots[id] < 0) {
     slots[id] = static_cast<int>(sites_.size());
-    sites_.push_back({x.point, velocity_at(x.point), Vec3::Zero(), 0.0});
+    sites_.push_back({x.point, fluid_at(x.point), Vec3::Zero(), 0.0});
   }
   return sites_[slots[id]];
 }
 
-Vec3 GridCoupling::velocity_at(const Vec3& x) const {
+FluidDrag::Local GridCoupling::fluid_at(const Vec3& x) const {
   try {
-    return grid_.interpolate(u_, x);
+    return {grid_.interpolate(u_, x), grid_.interpolate(eps_, x)};
   } catch (const std::out_of_range&) {
     throw Error(fmt::format("coupling: a bead or segment at [{:.6g}, {:.6g}, {:.6g}] m left the "
                             "fluid mesh",
@@ -70,7 +72,7 @@ Vec3 GridCoupling::velocity_at(const Vec3& x) const {
 void GridCoupling::apply(System& s) {
   const double dt = s.dt();
   drag_.apply(
-      s, [this](const FluidDrag::Site& x) { return site(x).u; },
+      s, [this](const FluidDrag::Site& x) { return site(x).fluid; },
       [this, dt](const FluidDrag::Site& x, const Vec3& f, double beta) {
         Site& y = site(x);
         y.impulse += f * dt;
@@ -78,25 +80,24 @@ void GridCoupling::apply(System& s) {
       });
 }
 
-ExchangeFields GridCoupling::exchange(const System& s, double interval, const Exchange& what) {
-  try {
-    return exchange_fields(s, interval, what);
-  } catch (const std::out_of_range& e) {
-    throw Error(fmt::format("coupling: a bead left the fluid mesh ({})", e.what()));
-  }
+void GridCoupling::fill_void_fraction(const System& s) {  // (C6)
+  grid_.clear();
+  const Beads& b = s.beads;
+  for (size_t i = 0; i < b.size(); ++i) try {
+      grid_.add_bead(b.x[i], b.mass[i] / s.materials[b.material[i]].density);
+    } catch (const std::out_of_range&) {
+      throw Error(fmt::format("coupling: bead {} at [{:.6g}, {:.6g}, {:.6g}] m left the fluid mesh",
+                              b.gid[i], b.x[i][0], b.x[i][1], b.x[i][2]));
+    }
 }
 
-ExchangeFields GridCoupling::exchange_fields(const System& s, double interval,
-                                             const Exchange& what) {
+ExchangeFields GridCoupling::exchange(const System& s, double interval, const Exchange& what) {
   const size_t n = grid_.cell_count();
   const double per_volume = 1.0 / grid_.cell_volume();
   ExchangeFields out;
   out.void_fraction.assign(n, 1.0);
   if (what.voidfraction) {
-    grid_.clear();
-    const Beads& b = s.beads;
-    for (size_t i = 0; i < b.size(); ++i)
-      grid_.add_bead(b.x[i], b.mass[i] / s.materials[b.material[i]].density);
+    fill_void_fraction(s);
     out.void_fraction = grid_.void_fractions();
   }
   std::vector<double> k_sl(n, 0.0);

@@ -2,6 +2,7 @@
 // reproduces the uninterrupted run bit for bit (DESIGN.md §6: restart equal to uninterrupted run).
 #include "fibredem/output.hpp"
 #include "io/hdf5_file.hpp"
+#include <algorithm>
 #include <filesystem>
 #include <fmt/format.h>
 
@@ -177,7 +178,18 @@ void validate(const h5::File& f, const System& s) {
   expect(within(bd.i, N) && within(bd.j, N), "/bonds/i or /bonds/j is out of range");
   expect(within(bd.type, s.bond_types.size()), "/bonds/type is out of range");
   expect(within(b.material, s.materials.size()), "/beads/material is out of range");
+  // Enums are stored as int32: a damaged one must not select a kernel that does not exist.
+  const auto one_of = [](auto v, std::initializer_list<decltype(v)> valid) {
+    return std::find(valid.begin(), valid.end(), v) != valid.end();
+  };
+  expect(one_of(s.contact.normal, {NormalLaw::None, NormalLaw::Linear, NormalLaw::Hertz}),
+         "/contact/normal is not a contact law");
+  expect(one_of(s.integration.scheme, {Scheme::SymplecticEuler, Scheme::VelocityVerlet}),
+         "/integration/scheme is not a scheme");
   for (const PlaneWall& w : s.walls) {
+    expect(one_of(w.pattern.kind, {WallPattern::Kind::None, WallPattern::Kind::Bumps,
+                                   WallPattern::Kind::Ridges}),
+           "the pattern of wall '" + w.name + "' is not a pattern");
     expect(w.material >= 0 && static_cast<size_t>(w.material) < s.materials.size(),
            "the material of wall '" + w.name + "' is out of range");
     expect(w.shear.empty() || w.shear.size() == N,
@@ -193,6 +205,7 @@ void validate(const h5::File& f, const System& s) {
 void checkpoint::save(const std::string& path, const System& s) {
   if (!s.set_up_done())
     throw Error(fmt::format("checkpoint '{}': the system must be set up before saving", path));
+  s.check_stability();  // an unstable state is not worth restarting from
   // Written beside and renamed, so a failure never destroys the previous checkpoint.
   const std::string part = path + ".part";
   try {

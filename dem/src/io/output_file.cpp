@@ -39,6 +39,7 @@ OutputFile::OutputFile(const std::string& path, const std::string& resolved_para
 OutputFile::~OutputFile() = default;
 
 void OutputFile::write_snapshot(const System& s) {
+  s.check_stability();  // between the run's checks a blow-up must not reach the file as NaN
   h5::File& f = impl_->file;
   const std::string g = fmt::format("/snapshots/{:06d}", impl_->snapshots.size());
   const Beads& b = s.beads;
@@ -80,6 +81,7 @@ void OutputFile::write_snapshot(const System& s) {
 }
 
 void OutputFile::append_timeseries(System& s) {
+  s.check_stability();
   h5::File& f = impl_->file;
   const Energies E = s.energies();
   const std::pair<const char*, double> values[] = {

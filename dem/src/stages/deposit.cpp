@@ -16,6 +16,13 @@ namespace {
 using T = Parameter::Type;
 using B = Parameter::Bound;
 
+// The sphere laws a loose bead may take (fibrecfd/sphere_drag.hpp); the dense ones need a CFD
+// void fraction (with the embedded flow ε = 1).
+const std::vector<std::string>& sphere_laws() {
+  static const std::vector<std::string> names{"SchillerNaumann", "DiFelice", "KochHill"};
+  return names;
+}
+
 class Deposit final : public Stage {
  public:
   explicit Deposit(Section& k) : coupled_(k.choice("fluid") == 1) {
@@ -27,6 +34,7 @@ class Deposit final : public Stage {
     flow_.density = k.quantity("fluid_density");
     flow_.viscosity = k.quantity("fluid_viscosity");
     flow_.drag = static_cast<FluidDrag::Law>(k.choice("drag", {"segment", "stokes", "none"}));
+    flow_.sphere_law = fibrecfd::sphere_drag_law_from_name(sphere_laws()[k.choice("sphere_drag")]);
     flow_.buoyancy = k.boolean("buoyancy");
     settled_ = k.quantity("settled_fraction");
     min_duration_ = k.quantity("min_duration");
@@ -60,7 +68,8 @@ class Deposit final : public Stage {
   void run_coupled(StageRun& run) {
     System& s = run.system();
     FluidSolver& fluid = *run.fluid();
-    const FluidDrag drag(s, flow_.drag, fluid.density(), fluid.viscosity(), flow_.buoyancy);
+    const FluidDrag drag(s, flow_.drag, fluid.density(), fluid.viscosity(), flow_.buoyancy,
+                         flow_.sphere_law);
     GridCoupling coupling(s, fluid.grid(), drag, kernel_width_);
     // (C6) the DEM step divides the fluid step and is not above the DEM's own step or a fifth of
     // the shortest drag relaxation time (explicit drag).
@@ -131,6 +140,10 @@ StageType deposit_stage() {
            {"drag", T::Text, dim::none, "\"segment\"",
             "fibre drag law: anisotropic slender segments, per-bead Stokes/Schiller–Naumann, or none",
             B::None, {"segment", "stokes", "none"}},
+           {"sphere_drag", T::Text, dim::none, "\"SchillerNaumann\"",
+            "the law of loose beads: dilute Schiller–Naumann, or the dense-suspension laws of Di "
+            "Felice or Koch–Hill at the local void fraction (coupled)",
+            B::None, sphere_laws()},
            {"buoyancy", T::Boolean, dim::none, "true", "buoyancy −ρ_f V g on each bead"},
            {"settled_fraction", T::Quantity, dim::none, "1e-3",
             "the stage ends when the kinetic energy falls below this share of its peak", B::Fraction},

@@ -1,9 +1,14 @@
 // The tensile stage (thesis §6, Figures 10–15): in-plane tension of a (bonded) sheet to failure.
 // The periodic sheet is cut open in x (bonds across the x boundary removed); beads within
 // grip_length of each end become grips: the left one held, the right one pulled at the strain
-// rate. Walls and gravity are removed (a free sheet). Records stress = grip force / (width ×
-// thickness) against strain, broken bonds and energies by mode; derives the modulus from the
-// initial slope, the strength, and the strain at failure split into elastic σ_c/E and inelastic.
+// rate. Walls and gravity are removed (a free sheet); with `relax` the sheet first rests for that
+// time between the still grips (it springs back from a platen and rings down from the cut), and
+// its thickness is measured after that. The beads between the grips then start with the affine
+// velocity of the stretch, so that the test begins in steady loading instead of with a shock
+// from the grip. Records stress = grip force / (width × thickness) against strain, broken bonds
+// and energies by mode; derives the modulus from the initial slope, the strength, and the strain
+// at failure split into elastic (σ_c − σ_0)/E (σ_0 the modulus line's intercept: a residual
+// stress of the formed sheet is no strain) and inelastic.
 #include "fibredem/curve.hpp"
 #include "fibredem/sample_geometry.hpp"
 #include "mechanical_test.hpp"
@@ -21,12 +26,13 @@ using B = Parameter::Bound;
 class Tensile final : public Stage {
  public:
   explicit Tensile(Section& k)
-      : load_(k), grip_(k.quantity("grip_length")), drop_(k.quantity("stop_drop")) {}
+      : load_(k), grip_(k.quantity("grip_length")), drop_(k.quantity("stop_drop")),
+        relax_(k.quantity("relax")) {}
 
   void run(StageRun& run) override {
     System& s = run.system();
     Specimen specimen(s, load_.restore);
-    const SampleGeometry g = sample_geometry(s);
+    SampleGeometry g = sample_geometry(s);  // area and basis weight; the height after the rest
     const double L = s.domain.length().x(), width = s.domain.length().y();
     const double grip = grip_ > 0 ? grip_ : 0.1 * L;
     if (2 * grip >= L) throw Error(fmt::format("tensile: grip_length {:.4g} m leaves no gauge in a "
@@ -44,15 +50,8 @@ class Tensile final : public Stage {
     const double gauge = right_face - left_face, speed = load_.strain_rate * gauge;
     for (size_t i = 0; i < s.beads.size(); ++i) {
       const double x = s.beads.x[i].x();
-      if (x < s.domain.lo.x() + grip || x > s.domain.hi.x() - grip) {
-        s.beads.make_kinematic(static_cast<int>(i));
-        s.beads.v[i] = Vec3::Zero();
-        s.beads.w[i] = Vec3::Zero();
-      }
-      if (x > s.domain.hi.x() - grip) {
-        s.beads.v[i] = Vec3(speed, 0, 0);
-        right.push_back(static_cast<int>(i));
-      }
+      if (x < s.domain.lo.x() + grip || x > s.domain.hi.x() - grip) s.beads.make_kinematic(static_cast<int>(i));
+      if (x > s.domain.hi.x() - grip) right.push_back(static_cast<int>(i));
     }
     // Room for the sample to stretch beyond the box end.
     s.domain.hi.x() += 2 * load_.max_strain * gauge + 4 * grip;
@@ -61,6 +60,17 @@ class Tensile final : public Stage {
     s.integration.sort_every = 0;  // keep the grip indices
     s.scale_mass(load_.mass_scaling);
     s.set_up();
+    int64_t budget = run.planned_steps();
+    const int64_t rest = std::min(budget, static_cast<int64_t>(std::llround(relax_ / s.dt())));
+    run.advance(rest);
+    budget -= rest;
+    g.bottom = kInfinity;
+    g.top = -kInfinity;
+    for (size_t i = 0; i < s.beads.size(); ++i) {
+      g.bottom = std::min(g.bottom, s.beads.x[i].z() - s.beads.radius[i]);
+      g.top = std::max(g.top, s.beads.x[i].z() + s.beads.radius[i]);
+      s.beads.v[i] = Vec3(speed * std::clamp((s.beads.x[i].x() - left_face) / gauge, 0.0, 1.0), 0, 0);
+    }
 
     double scale = 1;  // the fibre–fibre bonds' strength factor (thesis τ_b), for sweeps
     for (const BondType& t : s.bond_types)
@@ -72,7 +82,6 @@ class Tensile final : public Stage {
                          {"gauge_length", gauge}, {"strain_rate", load_.strain_rate}, {"mass_scaling", load_.mass_scaling},
                          {"bond_strength_scale", scale}};
     const int64_t chunk = std::max<int64_t>(1, std::llround(load_.record_strain * gauge / speed / s.dt()));
-    int64_t budget = run.planned_steps();
     double peak = 0;
     const double t0 = s.time;
     for (;;) {
@@ -81,7 +90,7 @@ class Tensile final : public Stage {
       for (int i : right) force -= s.beads.f[i].x();
       const double stress = force / area;
       record(s, strain, stress);
-      peak = std::max(peak, stress);
+      if (strain > 0) peak = std::max(peak, stress);  // not a residual stress of the sheet at rest
       if (strain >= load_.max_strain || budget <= 0 || (peak > 0 && stress < drop_ * peak && strain > 0)) break;
       run.advance(chunk);
       budget -= chunk;
@@ -124,9 +133,9 @@ class Tensile final : public Stage {
                     {"kinetic", E.kinetic + E.rotational}});
   }
 
-  // Modulus: least-squares line (with intercept) over the points up to a quarter of the strain
-  // at peak stress (at least 3); strength: peak stress; strain at failure: the strain at the
-  // peak, split into elastic σ_c/E and inelastic (the rest). postprocess/ uses the same.
+  // Modulus: least-squares line σ_0 + E ε over the points up to a quarter of the strain at peak
+  // stress (at least 3); strength: peak stress; strain at failure: the strain at the peak, split
+  // into elastic (σ_c − σ_0)/E and inelastic (the rest). postprocess/ uses the same.
   void summarise() {
     const auto& e = curve_.column("strain");
     const auto& sig = curve_.column("stress");
@@ -137,7 +146,8 @@ class Tensile final : public Stage {
     }
     const double det = n * sxx - sx * sx;
     const double E = det > 0 ? (n * sxy - sx * sy) / det : 0;
-    const double elastic = E > 0 ? sig[ip] / E : 0;
+    const double sigma0 = n > 0 ? (sy - E * sx) / n : 0;
+    const double elastic = E > 0 ? (sig[ip] - sigma0) / E : 0;
     curve_.attributes.insert(curve_.attributes.end(),
                              {{"modulus", E}, {"strength", sig[ip]}, {"strain_at_failure", e[ip]},
                               {"elastic_strain_at_failure", std::min(elastic, e[ip])},
@@ -145,7 +155,7 @@ class Tensile final : public Stage {
   }
 
   LoadingKeys load_;
-  double grip_, drop_;
+  double grip_, drop_, relax_;
   Curve curve_;
 };
 
@@ -162,7 +172,8 @@ StageType tensile_stage() {
           LoadingKeys::declare(
               "50", "0.3", "0.002",
               {{"grip_length", T::Quantity, dim::length, "0", "length of each grip; 0: a tenth of the sample", B::NonNegative},
-               {"stop_drop", T::Quantity, dim::none, "0.3", "stop once the stress falls below this share of its peak", B::Fraction}}),
+               {"stop_drop", T::Quantity, dim::none, "0.3", "stop once the stress falls below this share of its peak", B::Fraction},
+               {"relax", T::Quantity, dim::time, "0", "time the free sheet rests between the still grips before the pull", B::NonNegative}}),
           make};
 }
 
