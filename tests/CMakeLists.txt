@@ -23,7 +23,7 @@ add_test(NAME postprocess
 set_tests_properties(postprocess PROPERTIES LABELS postprocess)
 if(FIBRENET_WITH_OPENFOAM)
   # fibreFoam's validation (tests/coupling): one ctest test per class, so they run side by side.
-  foreach(cls SphereTerminalVelocity FibreSedimentation FixedBed ParallelRun Exchange
+  foreach(cls SphereTerminalVelocity FibreSedimentation FixedBed JefferyOrbit ParallelRun Exchange
               DryFormingCase)
     add_test(NAME coupling.${cls}
              COMMAND /usr/bin/python3 -m unittest -v tests.coupling.test_fibrefoam.${cls}

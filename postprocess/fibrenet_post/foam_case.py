@@ -42,7 +42,7 @@ class FoamCase:
     nu: float                       # [m^2/s]
     dem_case: str                   # the DEM case file's text (written as dem.toml)
     exchange: tuple = ("velocity", "momentum", "voidfraction")
-    initial_velocity: tuple = (0.0, 0.0, 0.0)
+    initial_velocity: object = (0.0, 0.0, 0.0)  # a vector, or a function of the cell centre
     write_interval: float = 0.0     # [s]; 0: only the end
     extra_coupling: dict = field(default_factory=dict)
     pressure_probe: str = ""        # a side whose mean pressure is logged (postProcessing/)
@@ -96,6 +96,18 @@ class FoamCase:
         return (f'demCase "dem.toml";\ndemOutput "dem";\nrho {self.rho!r};\nnu {self.nu!r};\n'
                 f"exchange ({' '.join(self.exchange)});\n" + extra)
 
+    def _cell_values(self, f):
+        """A nonuniform internal field of f(cell centre), in blockMesh's order (x fastest)."""
+        n = self.cells
+        h = [(self.hi[a] - self.lo[a]) / n[a] for a in range(3)]
+        rows = []
+        for k in range(n[2]):
+            for j in range(n[1]):
+                for i in range(n[0]):
+                    c = [self.lo[a] + (idx + 0.5) * h[a] for a, idx in enumerate((i, j, k))]
+                    rows.append("({!r} {!r} {!r})".format(*f(*c)))
+        return f"nonuniform List<vector> {len(rows)}\n(\n" + "\n".join(rows) + "\n)"
+
     def _field(self, dims, vector):
         fmt = (lambda v: f"uniform ({v[0]!r} {v[1]!r} {v[2]!r})") if vector else \
               (lambda v: "uniform 0")
@@ -111,7 +123,10 @@ class FoamCase:
                 bc = "type fixedValue; value uniform 0;" if p.kind == "outlet" else \
                      "type zeroGradient;"
             bcs.append(f"    {side} {{ {bc} }}")
-        internal = fmt(self.initial_velocity) if vector else fmt(zero)
+        if vector and callable(self.initial_velocity):
+            internal = self._cell_values(self.initial_velocity)
+        else:
+            internal = fmt(self.initial_velocity) if vector else fmt(zero)
         return (f"dimensions {dims};\ninternalField {internal};\n"
                 f"boundaryField\n{{\n" + "\n".join(bcs) + "\n}\n")
 

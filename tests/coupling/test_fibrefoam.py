@@ -191,6 +191,75 @@ min_duration = "30 ms"
         self.assertLess(abs(error), 0.10)
 
 
+class JefferyOrbit(unittest.TestCase):
+    """A rigid fibre (11 beads, p = 10) in the simple shear of a Couette flow (gamma = 10 1/s,
+    one-way: the flow is the exact linear profile) tumbles with Jeffery's period
+    T = 4 pi / (gamma sqrt(1 - lambda^2)) (issue: < 5 %). The chain's lambda = A / (A + B) follows
+    from its resistances: A = xi_n l sum s_k^2 of the segments at distances s_k from the centre,
+    B = 11 * 8 pi mu a^3 of the beads' rotational drag (R1); Jeffery's equivalent aspect ratio is
+    r_e = sqrt((1 + lambda) / (1 - lambda))."""
+
+    def test_half_period(self):
+        a, l, n, gamma, mu = 0.5e-3, 1e-3, 11, 10.0, 1.0
+        beads = ", ".join(f'[0.015, 0.015, {(k - 5) * l!r}]' for k in range(n))
+        dem = f"""[domain]
+lo = [0, 0, -0.015]
+hi = [0.03, 0.03, 0.015]
+periodic = ["x", "y"]
+[materials.solid]
+density = "1000 kg/m^3"
+youngs_modulus = "10 MPa"
+poisson_ratio = 0.3
+restitution = 0.5
+friction = 0.3
+[[fibres]]
+material = "solid"
+radius = "{a * 1e3} mm"
+beads = [{beads}]
+[output]
+snapshot_every = "10 ms"
+[[stages]]
+type = "deposit"
+fluid = "coupled"
+rotational_drag = true
+buoyancy = false
+duration = "2 s"
+min_duration = "2 s"
+"""
+        cyc, U = Patch("cyclic"), gamma * 0.015
+        case = FoamCase(lo=(0.0, 0.0, -0.015), hi=(0.03, 0.03, 0.015), cells=(12, 12, 12),
+                        patches={"xmin": cyc, "xmax": cyc, "ymin": cyc, "ymax": cyc,
+                                 "zmin": Patch("wall", (-U, 0.0, 0.0)),
+                                 "zmax": Patch("wall", (U, 0.0, 0.0))},
+                        delta_t=0.01, end_time=2.0, rho=1000.0, nu=mu / 1000.0, dem_case=dem,
+                        exchange=("velocity",), initial_velocity=lambda x, y, z: (gamma * z, 0.0, 0.0))
+        d, r = run(case, "jeffery")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        times, angles = [], []
+        with h5py.File(d / "dem" / "deposit.h5", "r") as f:
+            for name in sorted(f["snapshots"]):
+                g = f["snapshots"][name]
+                x = g["position"][()][np.argsort(g["global_id"][()])]
+                e = x[-1] - x[0]
+                times.append(g.attrs["time"])
+                angles.append(math.atan2(e[2], e[0]))
+        theta = np.unwrap(angles)
+        turned = theta[0] - theta  # the fibre turns clockwise in the x-z plane
+        k = int(np.argmax(turned >= math.pi))
+        self.assertGreater(k, 0, "the fibre did not turn half a revolution")
+        t_half = times[k - 1] + (math.pi - turned[k - 1]) / (turned[k] - turned[k - 1]) * (times[k] - times[k - 1])
+        t_half -= times[0]
+        xi_n = tirado(10.0)[1] * mu
+        A = xi_n * l * sum(((k - 4.5) * l) ** 2 for k in range(n - 1))
+        B = n * 8 * math.pi * mu * a ** 3
+        lam = A / (A + B)
+        expected = 2 * math.pi / (gamma * math.sqrt(1 - lam * lam))
+        error = t_half / expected - 1
+        print(f"Jeffery orbit: lambda {lam:.4f} (r_e {math.sqrt((1 + lam) / (1 - lam)):.3f}), "
+              f"half period {t_half:.4f} s vs {expected:.4f} s: error {error:+.2e}")
+        self.assertLess(abs(error), 0.05)
+
+
 class ParallelRun(unittest.TestCase):
     """Two ranks (decomposePar, simple 1 x 1 x 2) give the serial result, and each rank's DEM is
     the same."""

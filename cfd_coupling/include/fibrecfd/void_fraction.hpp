@@ -74,6 +74,8 @@ class VoidFractionGrid {
   GridCell cell(std::size_t index) const;
   Vec3 cell_centre(const GridCell& c) const;
   Vec3 cell_size() const { return dx_; }
+  const std::array<int, 3>& cell_counts() const { return n_; }
+  bool periodic(int axis) const { return periodic_[axis]; }
   double cell_volume() const { return cell_volume_; }
   double kernel_half_width() const { return h_; }
 

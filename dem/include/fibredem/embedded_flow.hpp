@@ -13,6 +13,7 @@ struct EmbeddedFlow {
   FluidDrag::Law drag = FluidDrag::Law::Segment;
   // Loose beads (and all beads with drag = Sphere); the flow is dilute (ε = 1).
   fibrecfd::SphereDragLaw sphere_law = fibrecfd::SphereDragLaw::SchillerNaumann;
+  bool rotation = false;          // rotational Stokes drag of each bead (fluid_drag.hpp, (R1))
   bool buoyancy = true;           // −ρ_f V g on each bead (V = bead mass / wall density)
 };
 

@@ -18,8 +18,11 @@ class FluidDrag {
   // Sphere-law beads take `sphere_law`; the dense-suspension laws (Di Felice, Koch–Hill) are
   // divided by the local void fraction ε, the whole fluid force of Zhou et al. (2010) set I that
   // fibreFoam's momentum equation (F1) balances.
+  // `rotation` adds each bead's rotational Stokes drag (R1), which gives a rigid fibre its
+  // finite Jeffery period.
   FluidDrag(const System& s, Law law, double density, double viscosity, bool buoyancy,
-            fibrecfd::SphereDragLaw sphere_law = fibrecfd::SphereDragLaw::SchillerNaumann);
+            fibrecfd::SphereDragLaw sphere_law = fibrecfd::SphereDragLaw::SchillerNaumann,
+            bool rotation = false);
 
   // Where a drag force acts: a fibre bond (key = its gid) at its midpoint, or a bead that takes
   // a sphere law (key = −1 − its gid) at its centre.
@@ -41,6 +44,12 @@ class FluidDrag {
   template <class Fluid, class Record>
   void apply(System& s, Fluid&& fluid, Record&& record) const;
 
+  // (R1) T = 8πμa³(Ω − ω) on every bead, Ω = spin(bead index) half the fluid's vorticity there;
+  // the fluid receives no torque (as in CFDEMcoupling). Nothing unless `rotation`.
+  template <class Spin>
+  void apply_rotation(System& s, Spin&& spin) const;
+  bool rotation() const { return rotation_; }
+
   double density() const { return density_; }
   double viscosity() const { return viscosity_; }
   // Shortest drag relaxation time m / β of a bead at rest (segment: its half of a bond) [s].
@@ -52,6 +61,7 @@ class FluidDrag {
   bool buoyancy_;
   fibrecfd::SphereDragLaw sphere_law_;
   bool dense_;  // a dense-suspension sphere law
+  bool rotation_;
   std::vector<double> aspect_;                          // per fibre id
   std::vector<fibrecfd::SlenderResistance> low_re_;     // per fibre id
 };
@@ -99,6 +109,16 @@ void FluidDrag::apply(System& s, Fluid&& fluid, Record&& record) const {
       record(site, whole * d.force, whole * d.beta);
     }
   });
+}
+
+template <class Spin>
+void FluidDrag::apply_rotation(System& s, Spin&& spin) const {
+  if (!rotation_) return;
+  Beads& b = s.beads;
+  for (size_t i = 0; i < b.size(); ++i) {
+    const double a = b.radius[i];
+    b.t[i] += 8 * M_PI * viscosity_ * a * a * a * (spin(i) - b.w[i]);
+  }
 }
 
 }  // namespace fibredem

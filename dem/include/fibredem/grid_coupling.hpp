@@ -39,10 +39,13 @@ class GridCoupling {
   Site& site(const FluidDrag::Site& s);  // adds a site that appeared during the step
   FluidDrag::Local fluid_at(const Vec3& x) const;
   void fill_void_fraction(const System& s);
+  void fill_spin();
   fibrecfd::VoidFractionGrid grid_;
   FluidDrag drag_;
   std::vector<Vec3> u_;
   std::vector<double> eps_;
+  std::vector<Vec3> spin_;       // per cell: half the vorticity of u_ (central differences)
+  std::vector<Vec3> bead_spin_;  // by bead gid, interpolated at the start of the step
   std::vector<Site> sites_;
   std::vector<int> bond_slot_, bead_slot_;  // by gid: index into sites_, or −1
 };

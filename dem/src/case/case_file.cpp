@@ -222,7 +222,9 @@ OutputSchedule read_output(Section& top, toml::table& out) {
 // outside strings and comments are counted here first: a case nests 3 deep, 64 is refused.
 void check_key_depth(std::string_view text, const std::string& file_name) {
   constexpr int kMaxDepth = 64;
-  const auto bare = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'; };
+  const auto bare = [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+  };
   int line = 1, dots = 0;
   bool in_chain = false;  // after a key part or a dot of the current chain
   for (size_t k = 0; k < text.size(); ++k) {
@@ -231,7 +233,7 @@ void check_key_depth(std::string_view text, const std::string& file_name) {
     if (c == '#') {  // comment: to the end of the line
       while (k + 1 < text.size() && text[k + 1] != '\n') ++k;
     } else if (c == '"' || c == '\'') {  // a string, single- or multi-line, is one key part
-      const std::string_view quote = text.substr(k, 3) == std::string(3, c) ? text.substr(k, 3) : text.substr(k, 1);
+      const std::string_view quote = text.substr(k, text.substr(k, 3) == std::string(3, c) ? 3 : 1);
       size_t end = k + quote.size();
       while (end < text.size() && text.substr(end, quote.size()) != quote) {
         if (text[end] == '\n') ++line;

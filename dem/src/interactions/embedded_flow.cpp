@@ -4,12 +4,13 @@ namespace fibredem {
 
 std::function<void(System&)> embedded_flow_hook(const System& s, const EmbeddedFlow& flow) {
   const FluidDrag drag(s, flow.drag, flow.density, flow.viscosity, flow.buoyancy,
-                       flow.sphere_law);
+                       flow.sphere_law, flow.rotation);
   const FluidDrag::Local fluid{flow.velocity, 1.0};
   return [drag, fluid](System& sys) {
     drag.apply(
         sys, [&fluid](const FluidDrag::Site&) { return fluid; },
         [](const FluidDrag::Site&, const Vec3&, double) {});
+    drag.apply_rotation(sys, [](size_t) { return Vec3::Zero(); });  // a uniform flow has no spin
   };
 }
 

@@ -1,18 +1,20 @@
 #include "fibredem/fluid_drag.hpp"
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace fibredem {
 
 FluidDrag::FluidDrag(const System& s, Law law, double density, double viscosity, bool buoyancy,
-                     fibrecfd::SphereDragLaw sphere_law)
+                     fibrecfd::SphereDragLaw sphere_law, bool rotation)
     : law_(law),
       density_(density),
       viscosity_(viscosity),
       buoyancy_(buoyancy),
       sphere_law_(sphere_law),
       dense_(sphere_law == fibrecfd::SphereDragLaw::DiFelice ||
-             sphere_law == fibrecfd::SphereDragLaw::KochHill) {
+             sphere_law == fibrecfd::SphereDragLaw::KochHill),
+      rotation_(rotation) {
   // Slender-body theory needs the whole fibre's p = L / (2a), from its contour length; at least
   // 2, the law's range.
   const Beads& b = s.beads;
@@ -49,6 +51,8 @@ double FluidDrag::relaxation_time(const System& s) const {
   for (size_t i = 0; i < b.size(); ++i) {
     if (beta[i] == 0) beta[i] = 6 * M_PI * viscosity_ * b.radius[i];  // sphere, Stokes limit
     if (b.inv_mass[i] > 0) tau = std::min(tau, b.mass[i] / beta[i]);
+    if (rotation_ && b.inv_inertia[i] > 0)  // (R1) spin relaxation I / (8πμa³)
+      tau = std::min(tau, b.inertia[i] / (8 * M_PI * viscosity_ * std::pow(b.radius[i], 3)));
   }
   return tau;
 }

@@ -1,4 +1,5 @@
 #include "fibredem/grid_coupling.hpp"
+#include <algorithm>
 #include <fmt/format.h>
 #include <stdexcept>
 
@@ -46,6 +47,12 @@ void GridCoupling::set_fluid_velocity(std::vector<double> u, const System& s) {
   fill_void_fraction(s);
   eps_ = grid_.void_fractions();
   drag_.for_each_site(s, [this](const FluidDrag::Site& x, int, int) { site(x); });
+  if (drag_.rotation()) {
+    fill_spin();
+    bead_spin_.assign(1 + *std::max_element(s.beads.gid.begin(), s.beads.gid.end()), Vec3::Zero());
+    for (size_t i = 0; i < s.beads.size(); ++i)
+      bead_spin_[s.beads.gid[i]] = grid_.interpolate(spin_, s.beads.x[i]);
+  }
 }
 
 GridCoupling::Site& GridCoupling::site(const FluidDrag::Site& x) {
@@ -69,6 +76,35 @@ FluidDrag::Local GridCoupling::fluid_at(const Vec3& x) const {
   }
 }
 
+// Ω = ½ ∇×u by central differences (one-sided at closed boundaries).
+void GridCoupling::fill_spin() {
+  const Vec3 dx = grid_.cell_size();
+  spin_.assign(u_.size(), Vec3::Zero());
+  for (size_t c = 0; c < u_.size(); ++c) {
+    const fibrecfd::GridCell g = grid_.cell(c);
+    Eigen::Matrix3d grad;  // grad(i, a) = ∂u_i/∂x_a
+    for (int a = 0; a < 3; ++a) {
+      fibrecfd::GridCell lo = g, hi = g;
+      int* lo_a = a == 0 ? &lo.i : a == 1 ? &lo.j : &lo.k;
+      int* hi_a = a == 0 ? &hi.i : a == 1 ? &hi.j : &hi.k;
+      const int n = grid_.cell_counts()[a];
+      --*lo_a;
+      ++*hi_a;
+      if (grid_.periodic(a)) {
+        *lo_a = (*lo_a + n) % n;
+        *hi_a %= n;
+      } else {
+        *lo_a = std::max(*lo_a, 0);
+        *hi_a = std::min(*hi_a, n - 1);
+      }
+      const int span = grid_.periodic(a) ? 2 : (*hi_a - *lo_a);
+      grad.col(a) = span > 0 ? Vec3((u_[grid_.index(hi)] - u_[grid_.index(lo)]) / (span * dx[a]))
+                             : Vec3::Zero();
+    }
+    spin_[c] = 0.5 * Vec3(grad(2, 1) - grad(1, 2), grad(0, 2) - grad(2, 0), grad(1, 0) - grad(0, 1));
+  }
+}
+
 void GridCoupling::apply(System& s) {
   const double dt = s.dt();
   drag_.apply(
@@ -78,6 +114,7 @@ void GridCoupling::apply(System& s) {
         y.impulse += f * dt;
         y.beta_dt += beta * dt;
       });
+  drag_.apply_rotation(s, [this, &s](size_t i) { return bead_spin_[s.beads.gid[i]]; });
 }
 
 void GridCoupling::fill_void_fraction(const System& s) {  // (C6)

@@ -36,6 +36,7 @@ class Deposit final : public Stage {
     flow_.drag = static_cast<FluidDrag::Law>(k.choice("drag", {"segment", "stokes", "none"}));
     flow_.sphere_law = fibrecfd::sphere_drag_law_from_name(sphere_laws()[k.choice("sphere_drag")]);
     flow_.buoyancy = k.boolean("buoyancy");
+    flow_.rotation = k.boolean("rotational_drag");
     settled_ = k.quantity("settled_fraction");
     min_duration_ = k.quantity("min_duration");
   }
@@ -69,7 +70,7 @@ class Deposit final : public Stage {
     System& s = run.system();
     FluidSolver& fluid = *run.fluid();
     const FluidDrag drag(s, flow_.drag, fluid.density(), fluid.viscosity(), flow_.buoyancy,
-                         flow_.sphere_law);
+                         flow_.sphere_law, flow_.rotation);
     GridCoupling coupling(s, fluid.grid(), drag, kernel_width_);
     // (C6) the DEM step divides the fluid step and is not above the DEM's own step or a fifth of
     // the shortest drag relaxation time (explicit drag).
@@ -145,6 +146,8 @@ StageType deposit_stage() {
             "Felice or Koch–Hill at the local void fraction (coupled)",
             B::None, sphere_laws()},
            {"buoyancy", T::Boolean, dim::none, "true", "buoyancy −ρ_f V g on each bead"},
+           {"rotational_drag", T::Boolean, dim::none, "false",
+            "each bead's rotational Stokes drag 8πμa³(Ω − ω), Ω half the fluid's vorticity"},
            {"settled_fraction", T::Quantity, dim::none, "1e-3",
             "the stage ends when the kinetic energy falls below this share of its peak", B::Fraction},
            {"min_duration", T::Quantity, dim::time, "0", "the stage runs at least this long",

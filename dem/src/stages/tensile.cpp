@@ -170,7 +170,7 @@ StageType tensile_stage() {
           {"fibres"},
           {},
           LoadingKeys::declare(
-              "50", "0.3", "0.002",
+              "5", "0.3", "0.002",
               {{"grip_length", T::Quantity, dim::length, "0", "length of each grip; 0: a tenth of the sample", B::NonNegative},
                {"stop_drop", T::Quantity, dim::none, "0.3", "stop once the stress falls below this share of its peak", B::Fraction},
                {"relax", T::Quantity, dim::time, "0", "time the free sheet rests between the still grips before the pull", B::NonNegative}}),
