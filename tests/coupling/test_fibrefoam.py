@@ -23,6 +23,12 @@ WATER = dict(rho=998.0, nu=1.0e-6)  # [kg/m^3], [m^2/s]
 G = 9.81
 
 
+def material(density, youngs_modulus):
+    """The [materials.solid] table of the test scenes."""
+    return (f'[materials.solid]\ndensity = "{density}"\nyoungs_modulus = "{youngs_modulus}"\n'
+            f'poisson_ratio = 0.3\nrestitution = 0.5\nfriction = 0.3')
+
+
 def dem_scene(bodies, duration, snapshot="1 ms", material_density="2500 kg/m^3"):
     """A DEM case in a closed 40 x 40 x 80 mm box: `bodies` ([[spheres]] or [[fibres]] tables),
     gravity, linear contacts (they set the DEM's critical step), one coupled deposit stage."""
@@ -30,12 +36,7 @@ def dem_scene(bodies, duration, snapshot="1 ms", material_density="2500 kg/m^3")
 [domain]
 lo = ["-20 mm", "-20 mm", "0 mm"]
 hi = ["20 mm", "20 mm", "80 mm"]
-[materials.solid]
-density = "{material_density}"
-youngs_modulus = "1 GPa"
-poisson_ratio = 0.3
-restitution = 0.5
-friction = 0.3
+{material(material_density, "1 GPa")}
 {bodies}
 [output]
 snapshot_every = "{snapshot}"
@@ -152,12 +153,7 @@ class FixedBed(unittest.TestCase):
 lo = [0, 0, 0]
 hi = [{box!r}, {box!r}, {box!r}]
 periodic = ["x", "y", "z"]
-[materials.solid]
-density = "2500 kg/m^3"
-youngs_modulus = "1 MPa"
-poisson_ratio = 0.3
-restitution = 0.5
-friction = 0.3
+{material("2500 kg/m^3", "1 MPa")}
 {beads}
 [integration]
 dt = "0.1 ms"          # the beads are fixed: no interaction sets a step
@@ -206,12 +202,7 @@ class JefferyOrbit(unittest.TestCase):
 lo = [0, 0, -0.015]
 hi = [0.03, 0.03, 0.015]
 periodic = ["x", "y"]
-[materials.solid]
-density = "1000 kg/m^3"
-youngs_modulus = "10 MPa"
-poisson_ratio = 0.3
-restitution = 0.5
-friction = 0.3
+{material("1000 kg/m^3", "10 MPa")}
 [[fibres]]
 material = "solid"
 radius = "{a * 1e3} mm"
