@@ -228,12 +228,12 @@ def _compression_section(name: str, results: list[Result], out: Path) -> Section
 
 def bond_strength_exponents(rho: np.ndarray, tau: np.ndarray,
                             sigma: np.ndarray) -> list[tuple[float, PowerLaw]]:
-    """σ_c = C τ_b^l fitted at each density that has three or more bond strength factors (runs of
-    one network: the factor acts from the bond stage on, so their densities are equal); l = 1 is
-    the linear scaling of a network in which only bonds break."""
+    """σ_c = C τ_b^l fitted at each density that has three or more bond strength factors with a
+    positive strength (runs of one network: the factor acts from the bond stage on, so their
+    densities are equal); l = 1 is the linear scaling of a network in which only bonds break."""
     out = []
     for d in np.unique(rho):
-        k = rho == d
+        k = (rho == d) & (sigma > 0) & (tau > 0)
         if len(np.unique(tau[k])) >= 3:
             out.append((float(d), fit_power_law(tau[k], sigma[k], rho_th=0.0)))
     return out

@@ -272,6 +272,19 @@ TEST(Stages, SingleFibreBetweenGripsGivesEA) {
   EXPECT_NEAR(E * area / EA, 1.0, 2e-2);
 }
 
+// With `relax` the sheet rests between the still grips before the pull: the curve starts that
+// much later (within a step) and the fibre still gives EA.
+TEST(Stages, TensileRestsBeforeThePull) {
+  const fs::path dir = run_dir("fibre_rest");
+  run(strip(false, 0, 1) + "relax = \"50 us\"\n", dir);
+  const auto time = curve_column(dir / "tensile.h5", "time");
+  ASSERT_FALSE(time.empty());
+  EXPECT_NEAR(time[0], 50e-6, 1e-8);
+  const double E = curve_attribute(dir / "tensile.h5", "modulus");
+  const double area = curve_attribute(dir / "tensile.h5", "width") * curve_attribute(dir / "tensile.h5", "thickness");
+  EXPECT_NEAR(E * area / (30e9 * kPi * 1e-10), 1.0, 2e-2);
+}
+
 // A lap joint of two fibres held by one fibre–fibre bond fails when the grip force reaches the
 // bond's shear strength (the only finite one), and the strength scales linearly with the bond
 // strength factor (thesis §6). Tolerance 3 %.

@@ -91,7 +91,7 @@ class Tensile final : public Stage {
       const double stress = force / area;
       record(s, strain, stress);
       if (strain > 0) peak = std::max(peak, stress);  // not a residual stress of the sheet at rest
-      if (strain >= load_.max_strain || budget <= 0 || (peak > 0 && stress < drop_ * peak && strain > 0)) break;
+      if (strain >= load_.max_strain || budget <= 0 || (peak > 0 && stress < drop_ * peak)) break;
       run.advance(chunk);
       budget -= chunk;
     }
