@@ -8,15 +8,18 @@
 // Prints bead-steps per second of the timed run (System::run only; by the wall clock and by the
 // process CPU time, which a busy shared machine disturbs far less), memory per bead, the split
 // of the time between neighbour search, contacts, walls and integration, and the final bed (mean
-// centre height, top layer, kinetic energy). The split is estimated without touching the run:
-// before and after each tenth of the run, a copy of the scene times (CPU time) one neighbour-list
-// build, the contact loop and the wall loop; their means are scaled by the builds and steps of
-// that tenth; integration and the rest is what remains of the measured run time.
+// centre height, top layer, kinetic energy). The split is estimated without touching the run
+// (bench_timing.hpp): before and after each tenth of the run, a copy of the scene times (CPU
+// time) one neighbour-list build and each force loop; their means are scaled by the builds and
+// steps of that tenth; integration and the rest is what remains of the measured run time.
 //
-//   b1_settling [--steps N] [--threads N] [--write-data FILE] [--final FILE]
+//   b1_settling [--steps N] [--threads N] [--write-data FILE] [--final FILE] [--checkpoint FILE]
 //     --threads N        OpenMP threads (integration.threads; default 1)
 //     --write-data FILE  also write the initial spheres as a LIGGGHTS data file (in.b1 reads it)
 //     --final FILE       write the final positions (id x y z vx vy vz), ids from 1 as LIGGGHTS
+//     --checkpoint FILE  write the final state as a checkpoint (the settled bed of skips.sh)
+#include "bench_timing.hpp"
+#include "fibredem/output.hpp"
 #include "fibredem/system.hpp"
 #include <algorithm>
 #include <chrono>
@@ -26,32 +29,15 @@
 #include <numeric>
 #include <random>
 #include <string>
-#include <time.h>
 
 using namespace fibredem;
-using Clock = std::chrono::steady_clock;
+using bench::Clock;
+using bench::seconds;
 
 namespace {
 
 constexpr double kRadius = 1e-3, kRho = 2500, kPitch = 2.5e-3, kBox = 50e-3, kTop = 70e-3;
 constexpr int kNx = 20, kNy = 20, kNz = 25;
-
-double seconds(Clock::time_point a, Clock::time_point b) {
-  return std::chrono::duration<double>(b - a).count();
-}
-
-// CPU time of this process [s], all its threads: on a shared machine it is far less disturbed by
-// other work than the wall clock.
-double cpu_seconds() {
-  timespec t;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
-template <class T>
-size_t bytes(const std::vector<T>& v) {
-  return v.capacity() * sizeof(T);
-}
 
 System make_scene() {
   System s;
@@ -110,51 +96,6 @@ void write_data(const System& s, const char* path) {
   std::fclose(f);
 }
 
-// Bytes held per bead by the state the run uses: the bead arrays, the neighbour list (pairs,
-// their history, the reference positions) and the walls' per-bead history.
-double memory_per_bead(const System& s) {
-  const Beads& b = s.beads;
-  size_t n = bytes(b.x) + bytes(b.v) + bytes(b.f) + bytes(b.w) + bytes(b.t) + bytes(b.q) +
-             bytes(b.radius) + bytes(b.mass) + bytes(b.inertia) + bytes(b.inv_mass) +
-             bytes(b.inv_inertia) + bytes(b.gid) + bytes(b.fibre) + bytes(b.position_in_fibre) +
-             bytes(b.chain) + bytes(b.material);
-  const NeighborList& nl = s.neighbors;
-  n += bytes(nl.i) + bytes(nl.j) + bytes(nl.shear) + bytes(nl.x_ref);
-  for (const PlaneWall& w : s.walls) n += bytes(w.shear);
-  return static_cast<double>(n) / static_cast<double>(b.size());
-}
-
-struct Split {
-  double neighbour = 0, contacts = 0, walls = 0;
-};
-
-// Times the phases on a copy of the scene (the run itself is not disturbed), per call, CPU time:
-// one neighbour-list build; the contact loop as the force evaluation less the same without pairs;
-// the wall loop as that less the same without walls (what remains is the force reset).
-Split time_phases(const System& s, int threads) {
-  System c = s;
-  const ContactExclusion exclusion{c.contact.exclusion_bonds, nullptr};  // loose spheres
-  const int reps = 5;
-  auto per_call = [&](auto&& f) {
-    f();  // warm the caches
-    const double t0 = cpu_seconds();
-    for (int r = 0; r < reps; ++r) f();
-    return (cpu_seconds() - t0) / reps;
-  };
-  Split out;
-  out.neighbour = per_call([&] { c.neighbors.build(c.beads, c.domain, exclusion, true, nullptr, threads); });
-  const double full = per_call([&] { c.compute_forces(); });
-  c.neighbors.i.clear();
-  c.neighbors.j.clear();
-  c.neighbors.shear.clear();
-  const double no_pairs = per_call([&] { c.compute_forces(); });
-  c.walls.clear();
-  const double bare = per_call([&] { c.compute_forces(); });
-  out.contacts = std::max(0.0, full - no_pairs);
-  out.walls = std::max(0.0, no_pairs - bare);
-  return out;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -162,13 +103,15 @@ int main(int argc, char** argv) {
   int threads = 1;
   const char* data = nullptr;
   const char* final_path = nullptr;
+  const char* checkpoint_path = nullptr;
   for (int k = 1; k < argc; ++k) {
     if (!std::strcmp(argv[k], "--steps") && k + 1 < argc) steps = std::atoll(argv[++k]);
     else if (!std::strcmp(argv[k], "--threads") && k + 1 < argc) threads = std::atoi(argv[++k]);
     else if (!std::strcmp(argv[k], "--write-data") && k + 1 < argc) data = argv[++k];
     else if (!std::strcmp(argv[k], "--final") && k + 1 < argc) final_path = argv[++k];
+    else if (!std::strcmp(argv[k], "--checkpoint") && k + 1 < argc) checkpoint_path = argv[++k];
     else {
-      std::fprintf(stderr, "usage: %s [--steps N] [--threads N] [--write-data FILE] [--final FILE]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--steps N] [--threads N] [--write-data FILE] [--final FILE] [--checkpoint FILE]\n", argv[0]);
       return 2;
     }
   }
@@ -184,32 +127,16 @@ int main(int argc, char** argv) {
               s.kernel_description().c_str(), threads, threads == 1 ? "" : "s");
   std::printf("set-up: %.3f s\n", seconds(t_setup, Clock::now()));
 
-  // The timed run, in ten chunks; the phases are sampled on a copy before and after each chunk
-  // and the two samples averaged (the bed, and so the cost of a step, changes within a chunk).
-  double run_time = 0, run_cpu = 0;
-  Split split;
+  // The timed run, in ten chunks; the phases are sampled on a copy before and after each chunk.
   const int chunks = steps >= 10 ? 10 : 1;
-  int64_t done = 0, builds_before = s.neighbors.builds;
-  Split before = time_phases(s, threads);
+  bench::TimedRun timed(threads, steps / chunks);
+  int64_t done = 0;
   for (int c = 0; c < chunks; ++c) {
     const int64_t n = (c + 1) * steps / chunks - done;
-    const auto t0 = Clock::now();
-    const double c0 = cpu_seconds();
-    s.run(n);
-    run_cpu += cpu_seconds() - c0;
-    run_time += seconds(t0, Clock::now());
+    timed.run(s, n);
     done += n;
-    const Split after = time_phases(s, threads);
-    const double builds = static_cast<double>(s.neighbors.builds - builds_before);
-    builds_before = s.neighbors.builds;
-    split.neighbour += 0.5 * (before.neighbour + after.neighbour) * builds;
-    split.contacts += 0.5 * (before.contacts + after.contacts) * static_cast<double>(n);
-    split.walls += 0.5 * (before.walls + after.walls) * static_cast<double>(n);
-    before = after;
   }
-  const double rate = static_cast<double>(N) * static_cast<double>(steps) / run_time;
-  const double rate_cpu = static_cast<double>(N) * static_cast<double>(steps) / run_cpu;
-  const double rest = run_cpu - split.neighbour - split.contacts - split.walls;
+  timed.finish(s);
 
   // The bed: mean centre height, top layer (mean of the 400 highest centres, plus a), energies.
   std::vector<double> z(N);
@@ -231,17 +158,15 @@ int main(int argc, char** argv) {
   }
 
   std::printf("run: %.3f s wall, %.3f s CPU for %lld steps, %lld neighbour builds, %zu pairs in "
-              "the list, %zu contacts at the end\n", run_time, run_cpu, static_cast<long long>(steps),
+              "the list, %zu contacts at the end\n", timed.wall(), timed.cpu(), static_cast<long long>(steps),
               static_cast<long long>(s.neighbors.builds), s.neighbors.size(), contacts);
-  std::printf("bead-steps per second: %.4e (wall clock), %.4e (CPU time)\n", rate, rate_cpu);
   std::printf("memory per bead: %.0f bytes (bead arrays, neighbour list with history, wall history)\n",
-              memory_per_bead(s));
-  std::printf("time split (estimated, CPU time): neighbour search %.1f %%, contacts %.1f %%, "
-              "walls %.1f %%, integration and the rest %.1f %%\n", 100 * split.neighbour / run_cpu,
-              100 * split.contacts / run_cpu, 100 * split.walls / run_cpu, 100 * rest / run_cpu);
+              bench::memory_per_bead(s));
+  timed.print(stdout);
   std::printf("final bed: mean height %.4f mm, top layer %.4f mm, max centre %.4f mm, "
               "kinetic energy %.4e J\n", 1e3 * mean_z, 1e3 * top, 1e3 * z.back(), ke);
 
+  if (checkpoint_path) checkpoint::save(checkpoint_path, s);
   if (final_path) {
     FILE* f = std::fopen(final_path, "w");
     if (!f) {

@@ -1,12 +1,12 @@
 // B2 (issue #6): 500 fibres × 20 beads settling under gravity onto a floor, fibre–fibre contacts
 // with friction (linear k_n = πE_t a/2), periodic in x and y. Prints bead-steps per second by
-// the wall clock and by the process CPU time (all threads).
+// the wall clock and by the process CPU time (all threads), memory per bead and the time split
+// (bench_timing.hpp).
 //   usage: b2_deposition [steps=2000] [fibres=500] [threads=1]
+#include "bench_timing.hpp"
 #include "fibredem/system.hpp"
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
 #include <random>
 
 using namespace fibredem;
@@ -54,16 +54,16 @@ int main(int argc, char** argv) {
   const TimeStepEstimate est = s.estimate_time_step();
   std::printf("critical step %.3g s (%s)\n", est.dt_critical, est.limited_by.c_str());
   s.run(100);  // warm-up
-  const auto t0 = std::chrono::steady_clock::now();
-  const std::clock_t c0 = std::clock();
-  s.run(steps);
-  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
-  const double bead_steps = static_cast<double>(s.beads.size()) * steps;
+  bench::TimedRun timed(threads, std::max(1, steps / 10));
+  for (int c = 0; c < 10; ++c) timed.run(s, (c + 1) * steps / 10 - c * steps / 10);
+  timed.finish(s);
   std::printf("B2 deposition: %zu beads, %zu bonds, %zu pairs in list, dt %.3g s, kernels: %s\n",
               s.beads.size(), s.bonds.size(), s.neighbors.size(), s.dt(), s.kernel_description().c_str());
   std::printf("B2 %d steps on %d thread%s in %.3f s (%.3f s CPU): %.3g bead-steps/s (wall "
               "clock), %.3g (CPU time), %lld list builds\n", steps, threads, threads == 1 ? "" : "s",
-              sec, cpu, bead_steps / sec, bead_steps / cpu, static_cast<long long>(s.neighbors.builds));
+              timed.wall(), timed.cpu(), timed.bead_steps() / timed.wall(),
+              timed.bead_steps() / timed.cpu(), static_cast<long long>(timed.builds()));
+  std::printf("memory per bead: %.0f bytes\n", bench::memory_per_bead(s));
+  timed.print(stdout);
   return 0;
 }

@@ -77,6 +77,10 @@ class System {
   void check_stability() const;
   Energies energies();                 // by mode, at the current state
   void compute_forces();               // forces and torques of the current state
+  // One pseudo-time step of an energy minimiser (relax(), relaxation.hpp): kicks every bead by
+  // dt F/m and dt T/I with the current forces, drifts it by dt and rebuilds the neighbour list
+  // when due (without sorting, so bead indices stay); walls, time and step do not advance.
+  void advance_beads(double dt);
 
   // Mass scaling for quasi-static stages: every mass and inertia × factor (the critical step
   // grows by sqrt(factor) at the next set-up); factor 1/previous undoes it.
@@ -94,7 +98,7 @@ class System {
   void integrate_first_half();
   void integrate_second_half();
   void apply_damping();
-  void maybe_rebuild();
+  void maybe_rebuild(bool allow_sort);
   void rebuild_neighbors(bool allow_sort);
   void break_bonds();
 

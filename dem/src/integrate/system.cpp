@@ -357,9 +357,16 @@ void System::integrate_second_half() {
   });
 }
 
-void System::maybe_rebuild() {
+void System::maybe_rebuild(bool allow_sort) {
   const double half = 0.5 * neighbors.skin;
-  if (book.max_drift2 > half * half) rebuild_neighbors(true);
+  if (book.max_drift2 > half * half) rebuild_neighbors(allow_sort);
+}
+
+void System::advance_beads(double dt) {
+  if (!kernels_) throw Error("System::set_up() must be called before relaxing");
+  book.max_drift2 = std::max(book.max_drift2,
+                             kick_drift(beads, neighbors.x_ref, dt, dt, kernels_->threads));
+  maybe_rebuild(false);
 }
 
 void System::move_walls() {
@@ -377,13 +384,13 @@ void System::step_once() {
     move_walls();
     time += dt;
     ++step;
-    maybe_rebuild();
+    maybe_rebuild(true);
   } else {
     integrate_first_half();
     move_walls();
     time += dt;
     ++step;
-    maybe_rebuild();
+    maybe_rebuild(true);
     compute_forces();
     integrate_second_half();
   }
