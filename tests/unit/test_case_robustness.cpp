@@ -159,6 +159,10 @@ TEST(CaseRobustness, MalformedValuesNameTheKey) {
       {"gravity =", "stages = [1, 2]\ngravity =", "", "TOML syntax error"},
       {"duration = \"200 us\"", "duration = \"1 us\"\n[stages.a.b]", "stages.a", "unknown key"},
       {"type = \"dynamics\"", "type = 5", "stages.type", "expected a string"},
+      {"[output]", "[integration]\ncheck_every = 3000000000\n[output]", "integration.check_every",
+       "beyond the range of this key"},
+      {"model = \"none\"", "model = \"none\"\nexclusion_bonds = 4294967297", "contact.exclusion_bonds",
+       "beyond the range of this key"},
   };
   for (const Bad& b : cases) {
     SCOPED_TRACE(b.to);

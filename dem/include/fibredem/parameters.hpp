@@ -72,6 +72,7 @@ class Section {
   double quantity(std::string_view key, double derived);         // derived default
   std::optional<double> quantity_or_auto(std::string_view key);  // nullopt: "auto"
   int64_t integer(std::string_view key);
+  int small_integer(std::string_view key);  // an integer the program keeps in an int
   bool boolean(std::string_view key);
   std::string text(std::string_view key);
   std::string text(std::string_view key, const std::string& derived);

@@ -184,7 +184,7 @@ void read_contact(Section& top, System& s, toml::table& out) {
   const NormalLaw laws[] = {NormalLaw::Hertz, NormalLaw::Linear, NormalLaw::None};  // as declared
   s.contact.normal = laws[c.choice("model")];
   s.contact.friction = c.boolean("friction");
-  s.contact.exclusion_bonds = static_cast<int>(c.integer("exclusion_bonds"));
+  s.contact.exclusion_bonds = c.small_integer("exclusion_bonds");
   s.contact.skin = c.quantity_or_auto("skin").value_or(-1);
   out.insert("contact", std::move(c.resolved));
 }
@@ -200,10 +200,10 @@ void read_integration(Section& top, System& s, toml::table& out) {
   in.safety = i.quantity("safety");
   in.global_damping = i.quantity("global_damping");
   in.local_damping = i.quantity("local_damping");
-  in.check_every = static_cast<int>(i.integer("check_every"));
+  in.check_every = i.small_integer("check_every");
   in.max_step_fraction = i.quantity("max_step_fraction");
-  in.sort_every = static_cast<int>(i.integer("sort_every"));
-  in.threads = static_cast<int>(i.integer("threads"));
+  in.sort_every = i.small_integer("sort_every");
+  in.threads = i.small_integer("threads");
   out.insert("integration", std::move(i.resolved));
 }
 

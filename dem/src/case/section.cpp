@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <limits>
 #include <sstream>
 
 namespace fibredem {
@@ -187,6 +188,14 @@ int64_t Section::integer(std::string_view key) {
   check_bound(static_cast<double>(v), p, key);
   resolved.insert_or_assign(key, v);
   return v;
+}
+
+int Section::small_integer(std::string_view key) {
+  const int64_t v = integer(key);
+  if (v > std::numeric_limits<int>::max() || v < std::numeric_limits<int>::min())
+    fail(key, fmt::format("{} is beyond the range of this key (|value| ≤ {})", v,
+                          std::numeric_limits<int>::max()));
+  return static_cast<int>(v);
 }
 
 bool Section::boolean(std::string_view key) {

@@ -40,11 +40,11 @@ class Generate final : public Stage {
  public:
   explicit Generate(Section& k) {
     spec_.basis_weight = k.quantity("basis_weight");
-    spec_.fibre_count = static_cast<int>(k.integer("fibre_count"));
+    spec_.fibre_count = k.small_integer("fibre_count");
     spec_.z0 = k.quantity("slab_bottom");
     spec_.z1 = k.quantity("slab_top");
     spec_.seed = static_cast<uint64_t>(k.integer("seed"));
-    spec_.max_tries = static_cast<int>(k.integer("max_tries"));
+    spec_.max_tries = k.small_integer("max_tries");
     if ((spec_.basis_weight > 0) == (spec_.fibre_count > 0))
       k.fail("basis_weight", "give either basis_weight or fibre_count (> 0), not both");
     if (spec_.z1 <= spec_.z0) k.fail("slab_top", "the slab must be above slab_bottom");
@@ -63,7 +63,7 @@ class Generate final : public Stage {
       fu.length.min = f.quantity("length_min");
       fu.length.max = f.quantity("length_max");
       fu.shape_factor = f.quantity("shape_factor");
-      fu.kinks = static_cast<int>(f.integer("kinks"));
+      fu.kinks = f.small_integer("kinks");
       fu.kink_angle = f.quantity("kink_angle");
       fu.twist = f.quantity("twist");
       fu.anisotropy = f.quantity("anisotropy");
