@@ -279,7 +279,7 @@ TEST(Stability, HeavyOverlapAtStartRuns) {
 
 // A straight fibre 1.5 times as long as its periodic box overlaps its own
 // periodic image (beads k and k + 19 of 30 lie 10 µm apart); the run must stop
-// with a reason, not NaN.
+// with that reason, not NaN.
 TEST(Stability, FibreLongerThanThePeriodicBoxIsRefused) {
   System s;
   s.add_material(material(10e9));
@@ -299,5 +299,7 @@ TEST(Stability, FibreLongerThanThePeriodicBoxIsRefused) {
   }
   std::printf("fibre longer than the box: %s\n", message.c_str());
   EXPECT_NE(message.find("overlap"), std::string::npos) << message;
+  EXPECT_NE(message.find("meets its own image through the periodic boundary"), std::string::npos)
+      << message;
   for (const Vec3& x : s.beads.x) EXPECT_TRUE(x.allFinite());
 }

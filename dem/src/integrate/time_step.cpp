@@ -6,6 +6,7 @@
 #include "../interactions/contact_force.hpp"
 #include <cmath>
 #include <fmt/format.h>
+#include <limits>
 
 namespace fibredem {
 
@@ -96,11 +97,25 @@ void System::check_stability() const {
     const double d = domain.minimum_image(beads.x[i] - beads.x[j]).norm();
     const double reff = beads.radius[i] * beads.radius[j] / (beads.radius[i] + beads.radius[j]);
     const double overlap = beads.radius[i] + beads.radius[j] - d;
-    if (overlap > limit * 2 * reff)
-      throw Error(fmt::format("unstable at step {} (t = {:.6g} s): beads {} and {} overlap by "
-                              "{:.3g} of their contact radius (limit {}); the contact is too soft "
-                              "for the load or dt = {:.4g} s is too large",
-                              step, time, beads.gid[i], beads.gid[j], overlap / (2 * reff), limit, dt));
+    if (overlap <= limit * 2 * reff) continue;
+    const std::string where = fmt::format("unstable at step {} (t = {:.6g} s): beads {} and {} overlap by "
+                                          "{:.3g} of their contact radius (limit {})",
+                                          step, time, beads.gid[i], beads.gid[j], overlap / (2 * reff), limit);
+    // Two beads of one fibre further apart along it than a periodic box edge: most likely the
+    // fibre is longer than the box and meets its own image.
+    double edge = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a)
+      if (domain.periodic[a]) edge = std::min(edge, domain.length()[a]);
+    const double along = std::abs(beads.position_in_fibre[i] - beads.position_in_fibre[j]) *
+                         (beads.radius[i] + beads.radius[j]);
+    if (beads.fibre[i] == beads.fibre[j] && along + beads.radius[i] + beads.radius[j] > edge)
+      throw Error(fmt::format("{}: both are beads of fibre {}, {:.4g} m apart along it, as much as "
+                              "the periodic box's {:.4g} m, so the fibre most likely meets its own "
+                              "image through the periodic boundary; enlarge the box or shorten "
+                              "the fibre",
+                              where, beads.fibre[i], along, edge));
+    throw Error(fmt::format("{}; the contact is too soft for the load or dt = {:.4g} s is too large",
+                            where, dt));
   }
 }
 
