@@ -49,6 +49,8 @@ class FluidDrag {
   template <class Spin>
   void apply_rotation(System& s, Spin&& spin) const;
   bool rotation() const { return rotation_; }
+  // Whether a site's void fraction enters the drag (a dense-suspension sphere law).
+  bool uses_void_fraction() const { return dense_; }
 
   double density() const { return density_; }
   double viscosity() const { return viscosity_; }

@@ -43,7 +43,7 @@ class GridCoupling {
   fibrecfd::VoidFractionGrid grid_;
   FluidDrag drag_;
   std::vector<Vec3> u_;
-  std::vector<double> eps_;
+  std::vector<double> eps_;      // per cell, at the start of the step; 1 unless the drag uses it
   std::vector<Vec3> spin_;       // per cell: half the vorticity of u_ (central differences)
   std::vector<Vec3> bead_spin_;  // by bead gid, interpolated at the start of the step
   std::vector<Site> sites_;

@@ -1,5 +1,6 @@
 #include "fibredem/grid_coupling.hpp"
 #include <algorithm>
+#include <array>
 #include <fmt/format.h>
 #include <stdexcept>
 
@@ -35,7 +36,10 @@ fibrecfd::VoidFractionGrid make_grid(const System& s, const FluidGrid& g, double
 
 GridCoupling::GridCoupling(const System& s, const FluidGrid& grid, const FluidDrag& drag,
                            double kernel_width_factor)
-    : grid_(make_grid(s, grid, kernel_width_factor)), drag_(drag), u_(grid.size(), Vec3::Zero()) {}
+    : grid_(make_grid(s, grid, kernel_width_factor)),
+      drag_(drag),
+      u_(grid.size(), Vec3::Zero()),
+      eps_(grid.size(), 1.0) {}
 
 void GridCoupling::set_fluid_velocity(std::vector<double> u, const System& s) {
   if (u.size() != 3 * u_.size())
@@ -44,8 +48,10 @@ void GridCoupling::set_fluid_velocity(std::vector<double> u, const System& s) {
   sites_.clear();
   std::fill(bond_slot_.begin(), bond_slot_.end(), -1);
   std::fill(bead_slot_.begin(), bead_slot_.end(), -1);
-  fill_void_fraction(s);
-  eps_ = grid_.void_fractions();
+  if (drag_.uses_void_fraction()) {
+    fill_void_fraction(s);
+    eps_ = grid_.void_fractions();
+  }
   drag_.for_each_site(s, [this](const FluidDrag::Site& x, int, int) { site(x); });
   if (drag_.rotation()) {
     fill_spin();
@@ -68,7 +74,8 @@ GridCoupling::Site& GridCoupling::site(const FluidDrag::Site& x) {
 
 FluidDrag::Local GridCoupling::fluid_at(const Vec3& x) const {
   try {
-    return {grid_.interpolate(u_, x), grid_.interpolate(eps_, x)};
+    return {grid_.interpolate(u_, x),
+            drag_.uses_void_fraction() ? grid_.interpolate(eps_, x) : 1.0};
   } catch (const std::out_of_range&) {
     throw Error(fmt::format("coupling: a bead or segment at [{:.6g}, {:.6g}, {:.6g}] m left the "
                             "fluid mesh",
@@ -79,27 +86,23 @@ FluidDrag::Local GridCoupling::fluid_at(const Vec3& x) const {
 // Ω = ½ ∇×u by central differences (one-sided at closed boundaries).
 void GridCoupling::fill_spin() {
   const Vec3 dx = grid_.cell_size();
+  const std::array<int, 3>& n = grid_.cell_counts();
   spin_.assign(u_.size(), Vec3::Zero());
   for (size_t c = 0; c < u_.size(); ++c) {
     const fibrecfd::GridCell g = grid_.cell(c);
     Eigen::Matrix3d grad;  // grad(i, a) = ∂u_i/∂x_a
     for (int a = 0; a < 3; ++a) {
-      fibrecfd::GridCell lo = g, hi = g;
-      int* lo_a = a == 0 ? &lo.i : a == 1 ? &lo.j : &lo.k;
-      int* hi_a = a == 0 ? &hi.i : a == 1 ? &hi.j : &hi.k;
-      const int n = grid_.cell_counts()[a];
-      --*lo_a;
-      ++*hi_a;
+      std::array<int, 3> lo{g.i, g.j, g.k}, hi = lo;
       if (grid_.periodic(a)) {
-        *lo_a = (*lo_a + n) % n;
-        *hi_a %= n;
+        lo[a] = (lo[a] - 1 + n[a]) % n[a];
+        hi[a] = (hi[a] + 1) % n[a];
       } else {
-        *lo_a = std::max(*lo_a, 0);
-        *hi_a = std::min(*hi_a, n - 1);
+        lo[a] = std::max(lo[a] - 1, 0);
+        hi[a] = std::min(hi[a] + 1, n[a] - 1);
       }
-      const int span = grid_.periodic(a) ? 2 : (*hi_a - *lo_a);
-      grad.col(a) = span > 0 ? Vec3((u_[grid_.index(hi)] - u_[grid_.index(lo)]) / (span * dx[a]))
-                             : Vec3::Zero();
+      const int span = grid_.periodic(a) ? 2 : hi[a] - lo[a];
+      const Vec3 du = u_[grid_.index({hi[0], hi[1], hi[2]})] - u_[grid_.index({lo[0], lo[1], lo[2]})];
+      grad.col(a) = span > 0 ? Vec3(du / (span * dx[a])) : Vec3::Zero();
     }
     spin_[c] = 0.5 * Vec3(grad(2, 1) - grad(1, 2), grad(0, 2) - grad(2, 0), grad(1, 0) - grad(0, 1));
   }
