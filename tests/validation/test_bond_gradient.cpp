@@ -100,3 +100,20 @@ TEST(BondGradientExact, BendingAndTwistForLargeRotations) {
     }
   }
 }
+
+// The plastic set (System::set_bond_shapes) releases the bond energy it reports and leaves the
+// deformed pair stress-free: no bond energy, force or torque, for any deformation.
+TEST(BondSet, SetShapeMakesTheDeformedPairStressFree) {
+  std::mt19937 rng(777);
+  for (int trial = 0; trial < 10; ++trial) {
+    System s = random_bond(rng, 0.5);
+    const double before = s.energies().bond();
+    ASSERT_GT(before, 0.0);
+    EXPECT_DOUBLE_EQ(s.set_bond_shapes(), before);
+    EXPECT_LT(s.energies().bond(), 1e-12 * before);
+    for (int b = 0; b < 2; ++b) {
+      EXPECT_LT(s.beads.f[b].norm(), 1e-12) << "force, bead " << b;
+      EXPECT_LT(s.beads.t[b].norm(), 1e-18) << "torque, bead " << b;
+    }
+  }
+}

@@ -151,6 +151,138 @@ release = false
   for (size_t i = 0; i < s.beads.size(); ++i) EXPECT_LT(s.beads.x[i].z(), 40e-6) << i;
 }
 
+// A bowed fibre (an arc 30 µm high over 200 µm, ends on the floor) pressed flat to a 25 µm gap
+// and released slowly: elastic, it springs back to its bow (thickness > 1.5 × the gap); with
+// set_shape the flattened shape is its stress-free shape and it stays flat (< 1.1 × the gap).
+TEST(Stages, PressWithSetShapeKeepsTheFlattenedFibre) {
+  double after[2];
+  for (int set = 0; set < 2; ++set) {
+    const fs::path dir = run_dir(set ? "press_set" : "press_elastic");
+    run(R"(
+[domain]
+lo = [0, 0, 0]
+hi = ["0.3 mm", "0.3 mm", "0.2 mm"]
+periodic = ["x", "y"]
+
+[materials.pulp]
+youngs_modulus = "30 GPa"
+transverse_modulus = "1 GPa"
+friction = 0.3
+
+[[walls]]
+name = "floor"
+point = [0, 0, 0]
+normal = [0, 0, 1]
+material = "pulp"
+
+[contact]
+model = "linear"
+
+[integration]
+global_damping = "2e5 1/s"
+
+[[fibres]]
+material = "pulp"
+radius = "10 um"
+beads = [["50.00 um", "150 um", "10.00 um"], ["66.67 um", "150 um", "17.76 um"], ["83.33 um", "150 um", "25.00 um"], ["100.00 um", "150 um", "31.21 um"], ["116.67 um", "150 um", "35.98 um"], ["133.33 um", "150 um", "38.98 um"], ["150.00 um", "150 um", "40.00 um"], ["166.67 um", "150 um", "38.98 um"], ["183.33 um", "150 um", "35.98 um"], ["200.00 um", "150 um", "31.21 um"], ["216.67 um", "150 um", "25.00 um"], ["233.33 um", "150 um", "17.76 um"], ["250.00 um", "150 um", "10.00 um"]]
+
+[[stages]]
+type = "press"
+duration = "3 ms"
+target_thickness = "25 um"
+speed = "0.2 m/s"
+hold = "50 us"
+release_speed = "0.05 m/s"
+relax = "0.2 ms"
+set_shape = )" + std::string(set ? "true" : "false") + "\n", dir);
+    after[set] = curve_attribute(dir / "press.h5", "thickness_after");
+    EXPECT_NEAR(curve_attribute(dir / "press.h5", "pressed_thickness") / 25e-6, 1.0, 1e-2);
+  }
+  EXPECT_GT(after[0], 1.5 * 25e-6) << "the elastic fibre should spring back";
+  EXPECT_LT(after[1], 1.1 * 25e-6) << "the set fibre should stay flat";
+}
+
+// Bonding in the pressed state: a stack of three fibres (touching, 60 µm) pressed to 54 µm and
+// held (release = false), then released by a second press stage. Without bonds the contacts
+// spring back to 60 µm; bonded under the held platen, the stack keeps the thickness it had under
+// the platen (within 1 %; only the overlaps with the platen and floor recover).
+TEST(Stages, BondedUnderTheHeldPlatenKeepsThePressedThickness) {
+  double after[2], held = 0;
+  for (int bonded = 0; bonded < 2; ++bonded) {
+    const fs::path dir = run_dir(bonded ? "press_bonded" : "press_unbonded");
+    run(R"(
+[domain]
+lo = [0, 0, 0]
+hi = ["0.2 mm", "0.2 mm", "0.2 mm"]
+periodic = ["x", "y"]
+
+[materials.pulp]
+transverse_modulus = "1 GPa"
+friction = 0
+
+[[walls]]
+name = "floor"
+point = [0, 0, 0]
+normal = [0, 0, 1]
+material = "pulp"
+
+[contact]
+model = "linear"
+
+[integration]
+global_damping = "3e6 1/s"
+
+[[fibres]]
+material = "pulp"
+radius = "10 um"
+beads = [["90 um", "100 um", "10 um"], ["110 um", "100 um", "10 um"]]
+[[fibres]]
+material = "pulp"
+radius = "10 um"
+beads = [["90 um", "100 um", "30 um"], ["110 um", "100 um", "30 um"]]
+[[fibres]]
+material = "pulp"
+radius = "10 um"
+beads = [["90 um", "100 um", "50 um"], ["110 um", "100 um", "50 um"]]
+
+[[stages]]
+type = "press"
+duration = "1 ms"
+target_thickness = "54 um"
+speed = "0.02 m/s"
+release = false
+)" + std::string(bonded ? R"(
+[[stages]]
+type = "bond"
+steps = 100
+criterion = "gap"
+gap = "0.1 um"
+youngs_modulus = "10 GPa"
+normal_strength = "1 N"
+shear_strength = "1 N"
+)" : "") + R"(
+[[stages]]
+type = "press"
+name = "release"
+duration = "1 ms"
+release_speed = "0.02 m/s"
+relax = "0.1 ms"
+)", dir);
+    after[bonded] = curve_attribute(dir / "release.h5", "thickness_after");
+    held = curve_attribute(dir / "press.h5", "thickness_after");
+  }
+  EXPECT_LT(held, 0.95 * 60e-6);
+  // A press with neither target only releases a held platen; without one it is refused.
+  try {
+    run(std::string(kScene) + "[[stages]]\ntype = \"press\"\nduration = \"1 us\"\n", run_dir("press_none"));
+    ADD_FAILURE() << "a press with no target and no held platen ran";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("give target_thickness or target_pressure"), std::string::npos) << e.what();
+  }
+  EXPECT_NEAR(after[0] / 60e-6, 1.0, 1e-2) << "unbonded contacts spring back";
+  EXPECT_NEAR(after[1] / held, 1.0, 1e-2) << "the bonds hold the pressed stack";
+}
+
 // Restart from a stage equals the uninterrupted chain, bit for bit; the chain is deterministic.
 TEST(Stages, RestartFromAStageEqualsTheUninterruptedChain) {
   const std::string chain = std::string(kScene) + R"(

@@ -11,10 +11,8 @@ struct Energies {
   double wall = 0;        // elastic energy of bead–wall contacts
   double potential = 0;   // gravity, relative to z = 0
 
-  double strain() const {
-    return bond_normal + bond_shear + bond_bending + bond_twist + contact_normal +
-           contact_tangential + wall;
-  }
+  double bond() const { return bond_normal + bond_shear + bond_bending + bond_twist; }
+  double strain() const { return bond() + contact_normal + contact_tangential + wall; }
   double total() const { return kinetic + rotational + strain() + potential; }
 };
 

@@ -19,6 +19,9 @@ SampleGeometry sample_geometry(const System& s);
 // Index of the wall whose normal is +z (the wire or lower platen), or −1.
 int floor_wall(const System& s);
 
+// Index of a wall whose normal is −z (a top platen left in place), or −1.
+int top_platen(const System& s);
+
 // Adds a platen (a wall facing down, of the floor's material) at height z moving at vz; returns
 // its index. The system must be set up again.
 int add_top_platen(System& s, double z, double vz, int floor);

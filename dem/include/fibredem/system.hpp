@@ -62,6 +62,10 @@ class System {
   // Removes bond n (keeps the gid order); a cut fibre becomes two chains, an unbonded pair may
   // touch again (from the next neighbour-list build).
   void remove_bond(size_t n);
+  // Plastic set: every bond's reference state (length, bond vector, relative orientation) becomes
+  // its present one, so the present shape of the fibres is stress-free (a wet-pressed sheet dried
+  // in its pressed shape). Returns the bond strain energy released [J].
+  double set_bond_shapes();
   int add_material(const Material& m);
   int add_bond_type(const BondType& t);
 

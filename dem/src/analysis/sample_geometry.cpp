@@ -26,6 +26,12 @@ int floor_wall(const System& s) {
   return -1;
 }
 
+int top_platen(const System& s) {
+  for (size_t k = 0; k < s.walls.size(); ++k)
+    if (s.walls[k].normal.z() < -0.999) return static_cast<int>(k);
+  return -1;
+}
+
 int add_top_platen(System& s, double z, double vz, int floor) {
   PlaneWall platen;
   platen.name = "platen";

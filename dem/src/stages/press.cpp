@@ -1,10 +1,18 @@
 // The press and emboss stages (thesis §4.2: "pressing the surface of the simulated network
 // either with flat or patterned surfaces"): a platen driven down onto the network on the floor at
 // `speed` until the gap reaches `target_thickness` or the platen pressure reaches
-// `target_pressure`, held for `hold`, then lifted off (`release`) and the network left to spring
-// back for `relax`. The emboss platen carries bumps or ridges (WallPattern); its gap is measured
-// at the pattern's tips. The elastic spring-back (thickness after release against the pressed
-// gap) is reported.
+// `target_pressure`, held for `hold`, then lifted off at `release_speed` (`release`) and the
+// network left to spring back for `relax`. The emboss platen carries bumps or ridges
+// (WallPattern); its gap is measured at the pattern's tips. The spring-back (thickness after
+// release against the pressed gap) is reported.
+//
+// To keep a density (thesis §6: networks "compressed to a range of densities"):
+// - `set_shape`: the fibres' shape at the end of the hold becomes their stress-free shape
+//   (System::set_bond_shapes; a wet-pressed sheet dried under the press). The contacts stay
+//   elastic, so the sheet still springs back by their overlaps.
+// - bonding in the pressed state: a press with `release = false` leaves its platen held, a bond
+//   stage bonds the network under it, and the next press stage presses on with that platen (or,
+//   with neither target, holds it where it is) and releases it.
 #include "fibredem/curve.hpp"
 #include "fibredem/network_report.hpp"
 #include "fibredem/sample_geometry.hpp"
@@ -25,9 +33,10 @@ class Press final : public Stage {
   Press(Section& k, bool emboss)
       : thickness_(k.quantity("target_thickness")), pressure_(k.quantity("target_pressure")),
         speed_(k.quantity("speed")), hold_(k.quantity("hold")), release_(k.boolean("release")),
-        relax_(k.quantity("relax")) {
-    if ((thickness_ > 0) == (pressure_ > 0))
-      k.fail("target_thickness", "give either target_thickness or target_pressure (> 0), not both");
+        release_speed_(k.quantity("release_speed")),
+        relax_(k.quantity("relax")), set_shape_(k.boolean("set_shape")) {
+    if (thickness_ > 0 && pressure_ > 0)
+      k.fail("target_thickness", "give either target_thickness or target_pressure, not both");
     if (emboss) {
       pattern_.kind = static_cast<WallPattern::Kind>(1 + k.choice("pattern", {"bumps", "ridges"}));
       pattern_.height = k.quantity("pattern_height");
@@ -44,15 +53,25 @@ class Press final : public Stage {
     if (floor < 0) throw Error("press needs a floor: a wall with normal [0, 0, 1]");
     const SampleGeometry g = sample_geometry(s);
     const double z0 = s.walls[floor].point.z();
-    if (thickness_ > 0 && thickness_ >= g.top - z0)
-      throw Error(fmt::format("press: target_thickness {:.4g} m is not below the network's "
-                              "thickness {:.4g} m", thickness_, g.top - z0));
-    const int top = add_top_platen(s, g.top + pattern_.height, -speed_, floor);
-    s.walls[top].pattern = pattern_;
+    int top = top_platen(s);  // held by an earlier press (release = false): pressed on as it is
+    if (top < 0) {
+      if (thickness_ == 0 && pressure_ == 0)
+        throw Error("press: give target_thickness or target_pressure (only a press that releases "
+                    "a platen held by an earlier press may have neither)");
+      if (thickness_ > 0 && thickness_ >= g.top - z0)
+        throw Error(fmt::format("press: target_thickness {:.4g} m is not below the network's "
+                                "thickness {:.4g} m", thickness_, g.top - z0));
+      top = add_top_platen(s, g.top + pattern_.height, -speed_, floor);
+      s.walls[top].pattern = pattern_;
+    } else {
+      s.walls[top].velocity = Vec3(0, 0, -speed_);
+    }
+    const double tip = s.walls[top].pattern.height;
     s.set_up();
-    const int64_t chunk = std::max<int64_t>(1, std::llround(2e-3 * (g.top - z0) / speed_ / s.dt()));
+    // Steps per recorded point: the platen moves 0.2 % of the sheet's thickness.
+    auto chunk = [&](double v) { return std::max<int64_t>(1, std::llround(2e-3 * (g.top - z0) / v / s.dt())); };
     int64_t budget = run.planned_steps();
-    auto gap = [&] { return s.walls[top].point.z() - pattern_.height - z0; };  // at the tips
+    auto gap = [&] { return s.walls[top].point.z() - tip - z0; };  // at the tips
     auto pressure = [&] { return s.walls[top].force.z() / g.area; };
     auto advance = [&](int64_t n) {
       n = std::min(n, budget);
@@ -61,21 +80,23 @@ class Press final : public Stage {
       curve_.add_row({{"time", s.time}, {"gap", gap()}, {"stress", pressure()}});
       return budget > 0;
     };
-    while ((thickness_ > 0 ? gap() > thickness_ : pressure() < pressure_) && advance(chunk)) {}
+    auto pressing = [&] { return thickness_ > 0 ? gap() > thickness_ : pressure() < pressure_; };
+    while (pressing() && advance(chunk(speed_))) {}
     s.walls[top].velocity.setZero();
     const double pressed = gap();
     advance(std::llround(hold_ / s.dt()));
     const double peak = pressure();
+    const double released = set_shape_ ? s.set_bond_shapes() : 0;
     if (release_) {
-      s.walls[top].velocity = Vec3(0, 0, speed_);
-      while (s.walls[top].force.z() > 0 && advance(chunk)) {}
+      s.walls[top].velocity = Vec3(0, 0, release_speed_);
+      while (s.walls[top].force.z() > 0 && advance(chunk(release_speed_))) {}
       s.walls.erase(s.walls.begin() + top);
       s.set_up();
       advance(std::llround(relax_ / s.dt()));
     }
     const NetworkReport r = report_network(s);
     curve_.attributes = {{"pressed_thickness", pressed}, {"pressure_at_hold", peak},
-                         {"thickness_after", r.thickness},
+                         {"thickness_after", r.thickness}, {"set_energy", released},
                          {"spring_back", release_ ? (r.thickness - pressed) / pressed : 0}};
     std::fprintf(stderr, "fibrenet: press: pressed to %.4g m at %.4g Pa; thickness after %.4g m\n",
                  pressed, peak, r.thickness);
@@ -86,18 +107,22 @@ class Press final : public Stage {
  private:
   double thickness_, pressure_, speed_, hold_;
   bool release_;
+  double release_speed_;
   double relax_;
+  bool set_shape_;
   WallPattern pattern_;
   Curve curve_;
 };
 
 std::vector<Parameter> press_keys() {
-  return {{"target_thickness", T::Quantity, dim::length, "0", "gap to press to (or target_pressure)", B::NonNegative},
+  return {{"target_thickness", T::Quantity, dim::length, "0", "gap to press to (or target_pressure; neither: release a held platen)", B::NonNegative},
           {"target_pressure", T::Quantity, dim::pressure, "0", "platen pressure to press to (or target_thickness)", B::NonNegative},
           {"speed", T::Quantity, dim::velocity, "0.1", "platen speed", B::Positive},
           {"hold", T::Quantity, dim::time, "0", "time held at the target", B::NonNegative},
           {"release", T::Boolean, dim::none, "true", "lift the platen off afterwards"},
-          {"relax", T::Quantity, dim::time, "0", "time left to spring back after release", B::NonNegative}};
+          {"release_speed", T::Quantity, dim::velocity, "0.1", "speed of the lift-off: the sheet follows the platen up and leaves it at this speed", B::Positive},
+          {"relax", T::Quantity, dim::time, "0", "time left to spring back after release", B::NonNegative},
+          {"set_shape", T::Boolean, dim::none, "false", "the pressed shape becomes the fibres' stress-free shape before the release (plastic set)"}};
 }
 
 std::unique_ptr<Stage> make_press(Section& keys) { return std::make_unique<Press>(keys, false); }
@@ -107,8 +132,8 @@ std::unique_ptr<Stage> make_emboss(Section& keys) { return std::make_unique<Pres
 
 StageType press_stage() {
   return {"press",
-          "A flat platen pressed onto the network to a thickness or a pressure, held, released; "
-          "the duration bounds the stage.",
+          "A flat platen pressed onto the network to a thickness or a pressure, held, released "
+          "(or kept for a bond stage and released by the next press); the duration bounds the stage.",
           {"fibres"}, {}, press_keys(), make_press};
 }
 
