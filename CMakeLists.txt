@@ -15,6 +15,8 @@ option(FIBRENET_TESTS "Build the test suite" ON)
 option(FIBRENET_FUZZ "Build the libFuzzer target of the case parser, all code with ASan/UBSan (clang)" OFF)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# errno is never read: without it the compiler vectorizes loops with square roots (the contacts).
+add_compile_options(-fno-math-errno)
 if(FIBRENET_NATIVE)
   add_compile_options(-march=native)
 endif()

@@ -1,6 +1,6 @@
 // Linked cells + Verlet list with a skin (as ESyS-Particle and LAMMPS): the list holds every pair
 // closer than a_i + a_j + skin and is rebuilt when a bead has moved more than half the skin.
-// Tangential contact history lives with the pair and is carried over a rebuild by global id.
+// Tangential contact history lives with the pair and is carried over a rebuild by bead index.
 #pragma once
 #include "fibredem/beads.hpp"
 #include "fibredem/domain.hpp"

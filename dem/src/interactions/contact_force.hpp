@@ -40,47 +40,59 @@ struct LinearNormal {
   static constexpr double energy_factor = 0.5;
 };
 
+// Vectors as plain arrays: the compiler vectorizes a loop over contacts of these, not of Eigen's
+// 3-vectors (whose operations are partly SSE intrinsics).
+using V3 = double[3];
+inline double dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
 struct ContactResult {
-  Vec3 force;       // on bead i
-  Vec3 torque_i;    // on bead i
-  Vec3 torque_j;    // on bead j (bead–bead only)
+  V3 force;         // on bead i
+  V3 torque_i;      // on bead i
+  V3 torque_j;      // on bead j (bead–bead only)
 };
 
-// en: unit normal from j (or the wall) to i; vr: v_i − v_j; wsum: cri ω_i + crj ω_j.
+// en: unit normal from j (or the wall) to i; vr: v_i − v_j; wsum: cri ω_i + crj ω_j; shear: the
+// tangential history (friction only). Without branches, so that a loop over contacts vectorizes.
 template <class Normal, bool Friction, bool WithEnergy>
-inline ContactResult contact_force(const ContactPair& p, const Vec3& en, double delta, double reff,
-                                   double meff, double cri, double crj, const Vec3& vr,
-                                   const Vec3& wsum, Vec3* shear, double dt, Energies* E) {
+inline ContactResult contact_force(const ContactPair& p, const V3& en, double delta, double reff,
+                                   double meff, double cri, double crj, const V3& vr,
+                                   const V3& wsum, V3& s, double dt, Energies* E) {
   double kn, kt, d;
   Normal::stiffness(p, reff, delta, meff, kn, kt, d);
-  const double vn = vr.dot(en);
+  const double vn = dot(vr, en);
   const double Fn = kn * delta - Normal::cn(p) * d * vn;
   ContactResult out;
-  out.force = Fn * en;
+  for (int c = 0; c < 3; ++c) out.force[c] = Fn * en[c];
   if constexpr (WithEnergy) E->contact_normal += Normal::energy_factor * kn * delta * delta;
   if constexpr (Friction) {
-    const Vec3 vtr = vr - vn * en - wsum.cross(en);
-    Vec3& s = *shear;
-    s += vtr * dt;
-    s -= s.dot(en) * en;
-    Vec3 Ft = -kt * s;
+    // vtr = vr − vn en − wsum × en; the spring s grows by vtr dt, rotated into the tangent plane.
+    const V3 vtr = {vr[0] - vn * en[0] - (wsum[1] * en[2] - wsum[2] * en[1]),
+                    vr[1] - vn * en[1] - (wsum[2] * en[0] - wsum[0] * en[2]),
+                    vr[2] - vn * en[2] - (wsum[0] * en[1] - wsum[1] * en[0])};
+    for (int c = 0; c < 3; ++c) s[c] += vtr[c] * dt;
+    const double sn = dot(s, en);
+    for (int c = 0; c < 3; ++c) s[c] -= sn * en[c];
     const double Ft_friction = p.mu * std::fabs(Fn);
-    const double shear2 = kt * kt * s.squaredNorm();
-    if (shear2 > Ft_friction * Ft_friction) {
-      // Sliding: the spring is cut back to the Coulomb limit, no damping.
-      Ft *= Ft_friction / std::sqrt(shear2);
-      s = -Ft / kt;
-    } else {
-      Ft -= Normal::ct(p) * d * vtr;
+    const double shear2 = kt * kt * dot(s, s);
+    // Sliding: the spring is cut back to the Coulomb limit, no damping.
+    const bool sliding = shear2 > Ft_friction * Ft_friction;
+    const double cut = sliding ? Ft_friction / std::sqrt(shear2) : 1.0;
+    const double damping = sliding ? 0.0 : Normal::ct(p) * d;
+    V3 Ft;
+    for (int c = 0; c < 3; ++c) {
+      s[c] *= cut;
+      Ft[c] = -kt * s[c] - damping * vtr[c];
+      out.force[c] += Ft[c];
     }
-    if constexpr (WithEnergy) E->contact_tangential += 0.5 * kt * s.squaredNorm();
-    out.force += Ft;
-    const Vec3 tor = en.cross(Ft);
-    out.torque_i = -cri * tor;
-    out.torque_j = -crj * tor;
+    if constexpr (WithEnergy) E->contact_tangential += 0.5 * kt * dot(s, s);
+    const V3 tor = {en[1] * Ft[2] - en[2] * Ft[1], en[2] * Ft[0] - en[0] * Ft[2],
+                    en[0] * Ft[1] - en[1] * Ft[0]};
+    for (int c = 0; c < 3; ++c) {
+      out.torque_i[c] = -cri * tor[c];
+      out.torque_j[c] = -crj * tor[c];
+    }
   } else {
-    out.torque_i.setZero();
-    out.torque_j.setZero();
+    for (int c = 0; c < 3; ++c) out.torque_i[c] = out.torque_j[c] = 0;
   }
   return out;
 }

@@ -8,6 +8,7 @@ namespace {
 
 using detail::bond_force;
 using detail::contact_force;
+using detail::V3;
 
 template <bool Failure, bool Damping, bool WithEnergy>
 void bond_loop(System& s, ForceKernels& k, Energies* E) {
@@ -45,6 +46,22 @@ void bond_loop(System& s, ForceKernels& k, Energies* E) {
   k.combine_parts(E);
 }
 
+// The touching pairs of up to kBatch consecutive listed pairs, their inputs gathered into arrays
+// (one per component) so that the force evaluation is a loop without branches that the compiler
+// vectorizes; the forces and the history are then added to the beads in list order.
+constexpr int kBatch = 128;
+struct PairBatch {
+  int32_t pair[kBatch], apart[kBatch], i[kBatch], j[kBatch], materials[kBatch];
+  double r2[kBatch], ri[kBatch], rj[kBatch], inv_mass[kBatch];
+  double d[3][kBatch], vr[3][kBatch], wi[3][kBatch], wj[3][kBatch], shear[3][kBatch];
+  double force[3][kBatch], torque_i[3][kBatch], torque_j[3][kBatch];
+};
+
+inline Vec3 lane(const double (&a)[3][kBatch], int m) { return Vec3(a[0][m], a[1][m], a[2][m]); }
+inline void set_lane(double (&a)[3][kBatch], int m, const Vec3& v) {
+  for (int c = 0; c < 3; ++c) a[c][m] = v[c];
+}
+
 template <class Normal, bool Friction, bool WithEnergy>
 void contact_loop(System& s, ForceKernels& k, Energies* E) {
   Beads& b = s.beads;
@@ -54,32 +71,79 @@ void contact_loop(System& s, ForceKernels& k, Energies* E) {
   k.scatter.run(nl.size(), k.threads, b.f, Friction ? &b.t : nullptr,
                 [&, dt](int t, size_t begin, size_t end, Vec3* f, Vec3* tq) FIBREDEM_LOOP_BODY {
     Energies* Et = &k.parts[t].energies;
-    for (size_t n = begin; n < end; ++n) {
-      const int i = nl.i[n], j = nl.j[n];
-      const Vec3 d = s.domain.minimum_image(b.x[i] - b.x[j]);
-      const double radsum = b.radius[i] + b.radius[j];
-      const double r2 = d.squaredNorm();
-      if (r2 >= radsum * radsum) {
-        if constexpr (Friction) nl.shear[n].setZero();
-        continue;
+    PairBatch B;
+    for (size_t first = begin; first < end; first += kBatch) {
+      // The touching pairs first (with their separation), then the others, without a branch on
+      // touching (a random mix of touching and apart pairs would be mispredicted).
+      const size_t last = std::min(end, first + kBatch);
+      int touching = 0, apart = 0;
+      for (size_t n = first; n < last; ++n) {
+        const int i = nl.i[n], j = nl.j[n];
+        const Vec3 d = s.domain.minimum_image(b.x[i] - b.x[j]);
+        const double radsum = b.radius[i] + b.radius[j];
+        const double r2 = d.squaredNorm();
+        const bool touch = r2 < radsum * radsum;
+        B.pair[touching] = B.apart[apart] = static_cast<int32_t>(n);
+        B.r2[touching] = r2;
+        set_lane(B.d, touching, d);
+        touching += touch;
+        apart += !touch;
       }
-      const double r = std::sqrt(r2);
-      const Vec3 en = d / r;
-      const double delta = radsum - r;
-      const double cri = b.radius[i] - 0.5 * delta, crj = b.radius[j] - 0.5 * delta;
-      const double reff = b.radius[i] * b.radius[j] / radsum;
-      const double im = b.inv_mass[i] + b.inv_mass[j];
-      const double meff = im > 0 ? 1 / im : 0;
-      Vec3 wsum = Vec3::Zero();
-      if constexpr (Friction) wsum = cri * b.w[i] + crj * b.w[j];
-      const auto out = contact_force<Normal, Friction, WithEnergy>(
-          k.pair(b.material[i], b.material[j]), en, delta, reff, meff, cri, crj, b.v[i] - b.v[j],
-          wsum, Friction ? &nl.shear[n] : nullptr, dt, Et);
-      f[i] += out.force;
-      f[j] -= out.force;
-      if constexpr (Friction) {
-        tq[i] += out.torque_i;
-        tq[j] += out.torque_j;
+      if constexpr (Friction)
+        for (int a = 0; a < apart; ++a) nl.shear[B.apart[a]].setZero();
+      for (int m = 0; m < touching; ++m) {
+        const int n = B.pair[m], i = nl.i[n], j = nl.j[n];
+        B.i[m] = i;
+        B.j[m] = j;
+        B.materials[m] = k.pair_index(b.material[i], b.material[j]);
+        B.ri[m] = b.radius[i];
+        B.rj[m] = b.radius[j];
+        B.inv_mass[m] = b.inv_mass[i] + b.inv_mass[j];
+        set_lane(B.vr, m, b.v[i] - b.v[j]);
+        if constexpr (Friction) {
+          set_lane(B.wi, m, b.w[i]);
+          set_lane(B.wj, m, b.w[j]);
+          set_lane(B.shear, m, nl.shear[n]);
+        }
+      }
+      for (int m = 0; m < touching; ++m) {
+        const double r = std::sqrt(B.r2[m]), inv_r = 1 / r;
+        const double radsum = B.ri[m] + B.rj[m];
+        const double delta = radsum - r;
+        const double cri = B.ri[m] - 0.5 * delta, crj = B.rj[m] - 0.5 * delta;
+        const double reff = B.ri[m] * B.rj[m] / radsum;
+        // 1 / (1/m_i + 1/m_j), 0 for two kinematic beads (without a branch).
+        const double moving = B.inv_mass[m] > 0 ? 1.0 : 0.0;
+        const double meff = moving / (B.inv_mass[m] + (1 - moving));
+        V3 en, vr, wsum = {0, 0, 0}, shear = {0, 0, 0};
+        for (int c = 0; c < 3; ++c) {
+          en[c] = B.d[c][m] * inv_r;
+          vr[c] = B.vr[c][m];
+          if constexpr (Friction) {
+            wsum[c] = cri * B.wi[c][m] + crj * B.wj[c][m];
+            shear[c] = B.shear[c][m];
+          }
+        }
+        const auto out = contact_force<Normal, Friction, WithEnergy>(
+            k.pairs[B.materials[m]], en, delta, reff, meff, cri, crj, vr, wsum, shear, dt, Et);
+        for (int c = 0; c < 3; ++c) {
+          B.force[c][m] = out.force[c];
+          if constexpr (Friction) {
+            B.torque_i[c][m] = out.torque_i[c];
+            B.torque_j[c][m] = out.torque_j[c];
+            B.shear[c][m] = shear[c];
+          }
+        }
+      }
+      for (int m = 0; m < touching; ++m) {
+        const Vec3 F = lane(B.force, m);
+        f[B.i[m]] += F;
+        f[B.j[m]] -= F;
+        if constexpr (Friction) {
+          tq[B.i[m]] += lane(B.torque_i, m);
+          tq[B.j[m]] += lane(B.torque_j, m);
+          nl.shear[B.pair[m]] = lane(B.shear, m);
+        }
       }
     }
   });
@@ -105,18 +169,29 @@ void wall_loop(System& s, ForceKernels& k, Energies* E) {
         }
         const double cr = b.radius[i] - 0.5 * delta;
         const double meff = b.inv_mass[i] > 0 ? 1 / b.inv_mass[i] : 0;
-        Vec3 wsum = Vec3::Zero();
-        if constexpr (Friction) wsum = cr * b.w[i];
+        V3 en, vr, wsum = {0, 0, 0}, shear = {0, 0, 0};
+        for (int c = 0; c < 3; ++c) {
+          en[c] = n[c];
+          vr[c] = b.v[i][c] - wall.velocity[c];
+          if constexpr (Friction) {
+            wsum[c] = cr * b.w[i][c];
+            shear[c] = wall.shear[i][c];
+          }
+        }
         Energies* Ew = nullptr;
         Energies local;
         if constexpr (WithEnergy) Ew = &local;
         const auto out = contact_force<Normal, Friction, WithEnergy>(
-            k.pair(b.material[i], wall.material), n, delta, b.radius[i], meff, cr, 0,
-            b.v[i] - wall.velocity, wsum, Friction ? &wall.shear[i] : nullptr, dt, Ew);
+            k.pair(b.material[i], wall.material), en, delta, b.radius[i], meff, cr, 0, vr, wsum,
+            shear, dt, Ew);
         if constexpr (WithEnergy) part.energies.wall += local.contact_normal + local.contact_tangential;
-        b.f[i] += out.force;
-        if constexpr (Friction) b.t[i] += out.torque_i;
-        total -= out.force;
+        const Vec3 F(out.force[0], out.force[1], out.force[2]);
+        b.f[i] += F;
+        if constexpr (Friction) {
+          b.t[i] += Vec3(out.torque_i[0], out.torque_i[1], out.torque_i[2]);
+          wall.shear[i] = Vec3(shear[0], shear[1], shear[2]);
+        }
+        total -= F;
       };
       if (wall.pattern.kind == WallPattern::Kind::None) {
         for (size_t i = begin; i < end; ++i) touch(i, wall.point, wall.normal);

@@ -23,7 +23,8 @@ class ForceKernels {
 
   int materials = 0;
   std::vector<ContactPair> pairs;     // materials × materials
-  const ContactPair& pair(int a, int b) const { return pairs[a * materials + b]; }
+  int pair_index(int a, int b) const { return a * materials + b; }
+  const ContactPair& pair(int a, int b) const { return pairs[pair_index(a, b)]; }
 
   struct Breaking { size_t bond; double ratio[4]; };
   std::vector<Breaking> breaking;     // bonds that reached the criterion this step
