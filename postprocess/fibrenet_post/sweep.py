@@ -100,10 +100,11 @@ def split_values(text: str) -> list[str]:
     return [p for p in parts if p]
 
 
-def prepare(case_path: Path, settings: list[tuple[str, list[str]]], out: Path) -> list[Run]:
+def prepare(case_path: Path, settings: list[tuple[str, list[str]]], out: Path,
+            write: bool = True) -> list[Run]:
     """Write OUT/<label>/case.toml for every combination of the settings' values (command-line
     text, parsed by casefile.parse_value), each the case with exactly those keys changed; the
-    label joins the values' text."""
+    label joins the values' text. With write=False only the runs are named (nothing written)."""
     with open(case_path, "rb") as f:
         doc = tomllib.load(f)
     runs: list[Run] = []
@@ -116,8 +117,9 @@ def prepare(case_path: Path, settings: list[tuple[str, list[str]]], out: Path) -
         if any(r.label == label for r in runs):
             label = f"{label}_{len(runs)}"
         run = Run(label, values, out / label)
-        run.directory.mkdir(parents=True, exist_ok=True)
-        run.case.write_text(casefile.dumps(case))
+        if write:
+            run.directory.mkdir(parents=True, exist_ok=True)
+            run.case.write_text(casefile.dumps(case))
         runs.append(run)
     return runs
 
@@ -185,7 +187,9 @@ def collect(runs: list[Run], stage: str | None = None) -> tuple[list[Result], li
         found = [] if run.returncode != 0 else [
             s for s in run_stages(run.directory) if s.kind and (stage is None or s.name == stage)]
         results += [analyse(run, s) for s in found if not s.missing]
-        if run.returncode:
+        if run.returncode is None:
+            state = "not run"
+        elif run.returncode:
             state = f"failed (exit {run.returncode})"
         elif not found:
             state = "no /curve" + (f" in stage {stage}" if stage else "")
@@ -324,6 +328,9 @@ def main(argv: Sequence[str] | None = None) -> int:
                         help="begin every run at STAGE from the checkpoints of --base, or else "
                              "from those in its own directory (an earlier sweep into --out)")
     parser.add_argument("--base", type=Path, help="with --from: a finished run of the case")
+    parser.add_argument("--no-run", action="store_true",
+                        help="run nothing: analyse the grid's runs already in --out (e.g. parts of "
+                             "the grid swept into the same DIR by earlier commands)")
     args = parser.parse_args(argv)
     if args.base is not None and args.start is None:
         parser.error("--base needs --from")
@@ -337,10 +344,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         if restart:
             restart.check(args.case, [key for key, _ in settings])
-        runs = prepare(args.case, settings, args.out)
+        runs = prepare(args.case, settings, args.out, write=not args.no_run)
     except (KeyError, ValueError, OSError, tomllib.TOMLDecodeError) as error:
         parser.error(str(error).strip('"'))
-    execute(runs, shlex.split(args.fibrenet), args.jobs, restart)
+    if args.no_run:
+        for run in runs:  # a finished run has its log; its stages say whether it got through
+            run.returncode = 0 if (run.directory / "fibrenet.log").exists() else None
+    else:
+        execute(runs, shlex.split(args.fibrenet), args.jobs, restart)
     results, status = collect(runs, args.stage)
     write_csv(results, args.out / "sweep.csv")
     print(write_summary(results, status, args.out, args.rho_th))

@@ -184,6 +184,21 @@ class SweepTest(unittest.TestCase):
         self.assertEqual(quiet_main([str(case), "--set", "stages.press.thickness=1e-4", "--out",
                                      str(self.root / "fresh"), "--fibrenet", FAKE, "--from", "tensile"]), 1)
 
+    def test_no_run_analyses_parts_of_a_grid_swept_separately(self):
+        case = self.case("tensile", "tensile")
+        out = self.root / "parts"
+        for scale in ("0.5", "2"):  # two commands, one value each, into the same DIR
+            self.assertEqual(quiet_main([str(case), "--set", f"stages.tensile.bond_strength_scale={scale}",
+                                         "--out", str(out), "--fibrenet", FAKE]), 0)
+        log = (out / "2" / "fibrenet.log").stat().st_mtime_ns
+        code = quiet_main([str(case), "--set", "stages.tensile.bond_strength_scale=0.5,1,2", "--no-run",
+                           "--out", str(out), "--fibrenet", str(self.root / "no-such-fibrenet")])
+        self.assertEqual(code, 1)  # the value 1 was never run
+        self.assertEqual([float(r["bond_strength_scale"]) for r in read_csv(out / "sweep.csv")], [0.5, 2.0])
+        self.assertIn("| 1 | 1 | not run |", (out / "sweep.md").read_text())
+        self.assertFalse((out / "1").exists())  # nothing written for it
+        self.assertEqual((out / "2" / "fibrenet.log").stat().st_mtime_ns, log)  # nothing rerun
+
     def test_failed_runs_are_reported(self):
         out = self.root / "failed"
         code = quiet_main([str(self.case("tensile", "tensile")), "--set", "stages.press.thickness=1e-4",

@@ -3,13 +3,14 @@
 // grip_length of each end become grips: the left one held, the right one pulled at the strain
 // rate. Walls and gravity are removed (a free sheet); with `relax` the sheet first rests for that
 // time between the still grips (it springs back from a platen and rings down from the cut), and
-// its thickness is measured after that. The beads between the grips then start with the affine
+// its thickness is measured after that, from the height profile as in the network report. The beads between the grips then start with the affine
 // velocity of the stretch, so that the test begins in steady loading instead of with a shock
 // from the grip. Records stress = grip force / (width × thickness) against strain, broken bonds
 // and energies by mode; derives the modulus from the initial slope, the strength, and the strain
 // at failure split into elastic (σ_c − σ_0)/E (σ_0 the modulus line's intercept: a residual
 // stress of the formed sheet is no strain) and inelastic.
 #include "fibredem/curve.hpp"
+#include "fibredem/network_report.hpp"
 #include "fibredem/sample_geometry.hpp"
 #include "mechanical_test.hpp"
 #include <algorithm>
@@ -32,7 +33,7 @@ class Tensile final : public Stage {
   void run(StageRun& run) override {
     System& s = run.system();
     Specimen specimen(s, load_.restore);
-    SampleGeometry g = sample_geometry(s);  // area and basis weight; the height after the rest
+    const SampleGeometry g = sample_geometry(s);  // area and basis weight
     const double L = s.domain.length().x(), width = s.domain.length().y();
     const double grip = grip_ > 0 ? grip_ : 0.1 * L;
     if (2 * grip >= L) throw Error(fmt::format("tensile: grip_length {:.4g} m leaves no gauge in a "
@@ -64,18 +65,13 @@ class Tensile final : public Stage {
     const int64_t rest = std::min(budget, static_cast<int64_t>(std::llround(relax_ / s.dt())));
     run.advance(rest);
     budget -= rest;
-    g.bottom = kInfinity;
-    g.top = -kInfinity;
-    for (size_t i = 0; i < s.beads.size(); ++i) {
-      g.bottom = std::min(g.bottom, s.beads.x[i].z() - s.beads.radius[i]);
-      g.top = std::max(g.top, s.beads.x[i].z() + s.beads.radius[i]);
+    for (size_t i = 0; i < s.beads.size(); ++i)
       s.beads.v[i] = Vec3(speed * std::clamp((s.beads.x[i].x() - left_face) / gauge, 0.0, 1.0), 0, 0);
-    }
 
     double scale = 1;  // the fibre–fibre bonds' strength factor (thesis τ_b), for sweeps
     for (const BondType& t : s.bond_types)
       if (!t.fibre_bond) scale = t.strength_scale;
-    const double thickness = g.thickness();
+    const double thickness = thickness_from_height_profile(s);  // as the network report's
     const double area = width * thickness;
     curve_.attributes = {{"basis_weight", g.basis_weight}, {"thickness", thickness},
                          {"density", g.basis_weight / thickness}, {"width", width},
