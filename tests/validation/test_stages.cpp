@@ -27,11 +27,11 @@ void run(const std::string& text, const fs::path& dir, const std::string& from =
   std::fclose(quiet);
 }
 
-double curve_attribute(const fs::path& file, const std::string& name) {
+double curve_attribute(const fs::path& file, const std::string& name, const char* group = "/curve") {
   const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   double v = std::nan("");
   if (f >= 0) {
-    const hid_t a = H5Aopen_by_name(f, "/curve", name.c_str(), H5P_DEFAULT, H5P_DEFAULT);
+    const hid_t a = H5Aopen_by_name(f, group, name.c_str(), H5P_DEFAULT, H5P_DEFAULT);
     if (a >= 0) {
       H5Aread(a, H5T_NATIVE_DOUBLE, &v);
       H5Aclose(a);
@@ -415,6 +415,30 @@ TEST(Stages, TensileRestsBeforeThePull) {
   const double E = curve_attribute(dir / "tensile.h5", "modulus");
   const double area = curve_attribute(dir / "tensile.h5", "width") * curve_attribute(dir / "tensile.h5", "thickness");
   EXPECT_NEAR(E * area / (30e9 * kPi * 1e-10), 1.0, 2e-2);
+}
+
+// The tensile stage's density is the network's (the height profile over the sheet's own box, not
+// the box lengthened for the stretch): within 3 % of the bonded network's before the test.
+TEST(Stages, TensileDensityIsTheNetworks) {
+  const fs::path dir = run_dir("tensile_density");
+  run(std::string(kScene) + R"(
+[[stages]]
+type = "bond"
+steps = 100
+criterion = "gap"
+gap = "5 um"
+youngs_modulus = "10 GPa"
+
+[[stages]]
+type = "tensile"
+duration = "0.1 ms"
+strain_rate = "10 1/s"
+max_strain = 1e-4
+record_strain = 5e-5
+)", dir);
+  const double before = curve_attribute(dir / "bond.h5", "density", "/structure");
+  ASSERT_GT(before, 0.0);
+  EXPECT_NEAR(curve_attribute(dir / "tensile.h5", "density") / before, 1.0, 3e-2);
 }
 
 // A lap joint of two fibres held by one fibre–fibre bond fails when the grip force reaches the

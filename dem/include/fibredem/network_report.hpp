@@ -26,6 +26,9 @@ struct NetworkReport {
 // minus the lowest bead bottom (z − a) of the network; an empty column counts as height 0.
 // Fibre beads only. cells = 0 chooses columns of about ten mean fibre widths.
 double thickness_from_height_profile(const System& system, int cells = 0);
+// The same over the columns of `box` (the sheet's own periodic box, where the system's box was
+// changed, e.g. lengthened for a tensile test).
+double thickness_from_height_profile(const System& system, const Domain& box, int cells = 0);
 
 // From a scene (after any stage; a fibre broken in two counts as two).
 NetworkReport report_network(const System& system, int height_cells = 0);

@@ -135,7 +135,11 @@ NetworkReport summarise(const std::vector<Chain>& chains, const Domain& domain, 
 }  // namespace
 
 double thickness_from_height_profile(const System& system, int cells) {
-  return profile_thickness(chains_of(system), system.domain, cells);
+  return thickness_from_height_profile(system, system.domain, cells);
+}
+
+double thickness_from_height_profile(const System& system, const Domain& box, int cells) {
+  return profile_thickness(chains_of(system), box, cells);
 }
 
 NetworkReport report_network(const System& system, int height_cells) {

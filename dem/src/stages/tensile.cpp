@@ -34,6 +34,7 @@ class Tensile final : public Stage {
     System& s = run.system();
     Specimen specimen(s, load_.restore);
     const SampleGeometry g = sample_geometry(s);  // area and basis weight
+    const Domain box = s.domain;  // the sheet's periodic box, before the cut and the room to stretch
     const double L = s.domain.length().x(), width = s.domain.length().y();
     const double grip = grip_ > 0 ? grip_ : 0.1 * L;
     if (2 * grip >= L) throw Error(fmt::format("tensile: grip_length {:.4g} m leaves no gauge in a "
@@ -71,7 +72,7 @@ class Tensile final : public Stage {
     double scale = 1;  // the fibre–fibre bonds' strength factor (thesis τ_b), for sweeps
     for (const BondType& t : s.bond_types)
       if (!t.fibre_bond) scale = t.strength_scale;
-    const double thickness = thickness_from_height_profile(s);  // as the network report's
+    const double thickness = thickness_from_height_profile(s, box);  // as the network report's
     const double area = width * thickness;
     curve_.attributes = {{"basis_weight", g.basis_weight}, {"thickness", thickness},
                          {"density", g.basis_weight / thickness}, {"width", width},
