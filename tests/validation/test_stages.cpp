@@ -587,3 +587,54 @@ record_strain = 0.002
   const double F = stress[k] * area, delta = strain[k] * h0;
   EXPECT_NEAR((contact[k] + wall[k]) / (0.5 * F * delta), 1.0, 2e-2);
 }
+
+// A test that goes unstable keeps what it recorded: contacts far too soft for the load (E_t = 1 kPa)
+// compressed to 60 % overlap beyond the contact law's bound; the error still reaches the caller,
+// and the curve up to it is in zd_compression.h5, marked stopped_by_error.
+TEST(Stages, AnUnstableTestKeepsItsCurve) {
+  const fs::path dir = run_dir("zd_unstable");
+  EXPECT_THROW(run(R"(
+[domain]
+lo = [0, 0, 0]
+hi = ["0.2 mm", "0.2 mm", "0.2 mm"]
+periodic = ["x", "y"]
+
+[materials.pulp]
+transverse_modulus = "1 kPa"
+friction = 0
+
+[[walls]]
+name = "floor"
+point = [0, 0, 0]
+normal = [0, 0, 1]
+material = "pulp"
+
+[contact]
+model = "linear"
+
+[integration]
+global_damping = "3e6 1/s"
+
+[[fibres]]
+material = "pulp"
+radius = "10 um"
+beads = [["90 um", "100 um", "10 um"], ["110 um", "100 um", "10 um"]]
+[[fibres]]
+material = "pulp"
+radius = "10 um"
+beads = [["90 um", "100 um", "30 um"], ["110 um", "100 um", "30 um"]]
+[[fibres]]
+material = "pulp"
+radius = "10 um"
+beads = [["90 um", "100 um", "50 um"], ["110 um", "100 um", "50 um"]]
+
+[[stages]]
+type = "zd_compression"
+duration = "5 ms"
+strain_rate = "200 1/s"
+max_strain = 0.6
+record_strain = 0.01
+)", dir), Error);
+  EXPECT_EQ(curve_attribute(dir / "zd_compression.h5", "stopped_by_error"), 1.0);
+  EXPECT_GT(curve_column(dir / "zd_compression.h5", "stress").size(), 3u);
+}

@@ -2,6 +2,7 @@
 // specimen tested at rest, on a copy unless `restore` is false (the next stage then gets the
 // network as it was before the test, as from a fresh sample).
 #pragma once
+#include "fibredem/curve.hpp"
 #include "fibredem/stage.hpp"
 
 namespace fibredem {
@@ -50,5 +51,19 @@ class Specimen {
   bool restore_;
   System saved_;
 };
+
+// Runs a test's loading. If it stops with an Error (an instability at a large strain, say), the
+// points recorded so far are still written, marked by the attribute stopped_by_error = 1, and the
+// error goes on to the caller.
+template <class Loading>
+void load_keeping_the_curve(StageRun& run, Curve& curve, Loading&& loading) {
+  try {
+    loading();
+  } catch (const Error&) {
+    curve.attributes.emplace_back("stopped_by_error", 1.0);
+    run.output().write_curve(curve);
+    throw;
+  }
+}
 
 }  // namespace fibredem

@@ -81,17 +81,19 @@ class Tensile final : public Stage {
     const int64_t chunk = std::max<int64_t>(1, std::llround(load_.record_strain * gauge / speed / s.dt()));
     double peak = 0;
     const double t0 = s.time;
-    for (;;) {
-      const double strain = speed * (s.time - t0) / gauge;
-      double force = 0;  // the sample pulls the right grip back: −Σ f_x on its beads
-      for (int i : right) force -= s.beads.f[i].x();
-      const double stress = force / area;
-      record(s, strain, stress);
-      if (strain > 0) peak = std::max(peak, stress);  // not a residual stress of the sheet at rest
-      if (strain >= load_.max_strain || budget <= 0 || (peak > 0 && stress < drop_ * peak)) break;
-      run.advance(chunk);
-      budget -= chunk;
-    }
+    load_keeping_the_curve(run, curve_, [&] {
+      for (;;) {
+        const double strain = speed * (s.time - t0) / gauge;
+        double force = 0;  // the sample pulls the right grip back: −Σ f_x on its beads
+        for (int i : right) force -= s.beads.f[i].x();
+        const double stress = force / area;
+        record(s, strain, stress);
+        if (strain > 0) peak = std::max(peak, stress);  // not a residual stress of the sheet at rest
+        if (strain >= load_.max_strain || budget <= 0 || (peak > 0 && stress < drop_ * peak)) break;
+        run.advance(chunk);
+        budget -= chunk;
+      }
+    });
     summarise();
     run.output().write_curve(curve_);
     if (!specimen.put_back()) s.scale_mass(1 / load_.mass_scaling);

@@ -48,12 +48,14 @@ class ZdCompression final : public Stage {
       record(s, g, z0, h0, top, floor);
       return budget > 0;
     };
-    record(s, g, z0, h0, top, floor);
-    while (strain() < load_.max_strain && step()) {}
-    if (unload_) {
-      s.walls[top].velocity = Vec3(0, 0, speed);
-      while (strain() > 0 && s.walls[top].force.z() > 0 && step()) {}
-    }
+    load_keeping_the_curve(run, curve_, [&] {
+      record(s, g, z0, h0, top, floor);
+      while (strain() < load_.max_strain && step()) {}
+      if (unload_) {
+        s.walls[top].velocity = Vec3(0, 0, speed);
+        while (strain() > 0 && s.walls[top].force.z() > 0 && step()) {}
+      }
+    });
     run.output().write_curve(curve_);
     if (!specimen.put_back()) {  // the tested network goes on: without the platen, real masses
       s.walls.erase(s.walls.begin() + top);
