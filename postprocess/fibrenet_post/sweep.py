@@ -181,16 +181,20 @@ def analyse(run: Run, stage: Stage) -> Result:
 
 
 def collect(runs: list[Run], stage: str | None = None) -> tuple[list[Result], list[dict[str, Any]]]:
-    """The results of the runs that finished, and a status row per run for the table."""
+    """The results of the runs that finished, and a status row per run for the table. Of a
+    failed run, a test stage that stopped on the error (its curve marked stopped_by_error) is
+    analysed up to it."""
     results, status = [], []
     for run in runs:
-        found = [] if run.returncode != 0 else [
-            s for s in run_stages(run.directory) if s.kind and (stage is None or s.name == stage)]
+        found = [] if run.returncode is None else [
+            s for s in run_stages(run.directory) if s.kind and (stage is None or s.name == stage)
+            and (run.returncode == 0 or s.curve_attrs.get("stopped_by_error") == 1)]
         results += [analyse(run, s) for s in found if not s.missing]
         if run.returncode is None:
             state = "not run"
         elif run.returncode:
-            state = f"failed (exit {run.returncode})"
+            state = f"failed (exit {run.returncode})" + "".join(
+                f"; {s.name}: the curve up to the error" for s in found)
         elif not found:
             state = "no /curve" + (f" in stage {stage}" if stage else "")
         else:

@@ -6,6 +6,8 @@ laws are known:
   σ_c = 50 (ρ − ρ_th)^M τ_b^L (τ_b = the tensile stage's bond_strength_scale), ε_c = 1.5 σ_c / E,
   times a deterministic ±1 % scatter;
 - zd_compression: n rising from 2.67 to 4.1 as log E_t goes 1.1 → 100 GPa ([materials.pulp]).
+A stage with `unstable = true` stops as fibrenet does on an instability: its curve (the first
+half) is written marked stopped_by_error = 1, then the run exits with 1.
 """
 import math
 import sys
@@ -52,6 +54,13 @@ def main(argv: list[str]) -> int:
             curve = synthetic.zd_curve(n=zd_exponent(E_t), noise=0.01, transverse_modulus=E_t)
         else:
             curve = None
+        if stage.get("unstable") and curve is not None:
+            columns, attrs = curve
+            half = len(next(iter(columns.values()))) // 2
+            synthetic.write_stage(out / f"{name}.h5", text, curve=(
+                {k: v[:half] for k, v in columns.items()}, {**attrs, "stopped_by_error": 1.0}))
+            print(f"fibrenet: error: unstable in stage {name}", file=sys.stderr)
+            return 1
         synthetic.write_stage(out / f"{name}.h5", text, curve=curve)
         synthetic.write_stage(out / f"{name}.checkpoint.h5", text)
     return 0

@@ -199,6 +199,18 @@ class SweepTest(unittest.TestCase):
         self.assertFalse((out / "1").exists())  # nothing written for it
         self.assertEqual((out / "2" / "fibrenet.log").stat().st_mtime_ns, log)  # nothing rerun
 
+    def test_a_test_stopped_by_an_instability_is_analysed_up_to_it(self):
+        out = self.root / "unstable"
+        code = quiet_main([str(self.case("zd_compression", "zd")), "--set",
+                           "materials.pulp.transverse_modulus=1.1e9", "--set", "stages.zd.unstable=true,false",
+                           "--stage", "zd", "--out", str(out), "--fibrenet", FAKE])
+        self.assertEqual(code, 1)
+        rows = read_csv(out / "sweep.csv")
+        self.assertEqual([r["run"] for r in rows], ["1.1e9_true", "1.1e9_false"])
+        for r in rows:  # the half curve still gives the exponent
+            self.assertAlmostEqual(float(r["n"]), fake_fibrenet.zd_exponent(1.1e9), delta=0.1)
+        self.assertIn("failed (exit 1); zd: the curve up to the error", (out / "sweep.md").read_text())
+
     def test_failed_runs_are_reported(self):
         out = self.root / "failed"
         code = quiet_main([str(self.case("tensile", "tensile")), "--set", "stages.press.thickness=1e-4",
