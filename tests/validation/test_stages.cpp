@@ -95,6 +95,46 @@ length = "0.4 mm"
 shape_factor = 0.9
 )";
 
+// Three 2-bead fibres stacked on the floor, touching (60 µm), frictionless and heavily damped;
+// transverse_modulus sets their contact stiffness.
+std::string stack_scene(const std::string& transverse_modulus) {
+  return R"(
+[domain]
+lo = [0, 0, 0]
+hi = ["0.2 mm", "0.2 mm", "0.2 mm"]
+periodic = ["x", "y"]
+
+[materials.pulp]
+transverse_modulus = ")" + transverse_modulus + R"("
+friction = 0
+
+[[walls]]
+name = "floor"
+point = [0, 0, 0]
+normal = [0, 0, 1]
+material = "pulp"
+
+[contact]
+model = "linear"
+
+[integration]
+global_damping = "3e6 1/s"
+
+[[fibres]]
+material = "pulp"
+radius = "10 um"
+beads = [["90 um", "100 um", "10 um"], ["110 um", "100 um", "10 um"]]
+[[fibres]]
+material = "pulp"
+radius = "10 um"
+beads = [["90 um", "100 um", "30 um"], ["110 um", "100 um", "30 um"]]
+[[fibres]]
+material = "pulp"
+radius = "10 um"
+beads = [["90 um", "100 um", "50 um"], ["110 um", "100 um", "50 um"]]
+)";
+}
+
 }  // namespace
 
 // A horizontal (broadside) and a vertical (end-on) straight fibre sink in water at the
@@ -210,41 +250,7 @@ TEST(Stages, BondedUnderTheHeldPlatenKeepsThePressedThickness) {
   double after[2], held = 0;
   for (int bonded = 0; bonded < 2; ++bonded) {
     const fs::path dir = run_dir(bonded ? "press_bonded" : "press_unbonded");
-    run(R"(
-[domain]
-lo = [0, 0, 0]
-hi = ["0.2 mm", "0.2 mm", "0.2 mm"]
-periodic = ["x", "y"]
-
-[materials.pulp]
-transverse_modulus = "1 GPa"
-friction = 0
-
-[[walls]]
-name = "floor"
-point = [0, 0, 0]
-normal = [0, 0, 1]
-material = "pulp"
-
-[contact]
-model = "linear"
-
-[integration]
-global_damping = "3e6 1/s"
-
-[[fibres]]
-material = "pulp"
-radius = "10 um"
-beads = [["90 um", "100 um", "10 um"], ["110 um", "100 um", "10 um"]]
-[[fibres]]
-material = "pulp"
-radius = "10 um"
-beads = [["90 um", "100 um", "30 um"], ["110 um", "100 um", "30 um"]]
-[[fibres]]
-material = "pulp"
-radius = "10 um"
-beads = [["90 um", "100 um", "50 um"], ["110 um", "100 um", "50 um"]]
-
+    run(stack_scene("1 GPa") + R"(
 [[stages]]
 type = "press"
 duration = "1 ms"
@@ -532,41 +538,7 @@ pattern_pitch = "300 um"
 // quasi-statically within 2 %.
 TEST(Stages, ZdCompressionPlatenAndFloorBalance) {
   const fs::path dir = run_dir("zd_stack");
-  run(R"(
-[domain]
-lo = [0, 0, 0]
-hi = ["0.2 mm", "0.2 mm", "0.2 mm"]
-periodic = ["x", "y"]
-
-[materials.pulp]
-transverse_modulus = "1 GPa"
-friction = 0
-
-[[walls]]
-name = "floor"
-point = [0, 0, 0]
-normal = [0, 0, 1]
-material = "pulp"
-
-[contact]
-model = "linear"
-
-[integration]
-global_damping = "3e6 1/s"
-
-[[fibres]]
-material = "pulp"
-radius = "10 um"
-beads = [["90 um", "100 um", "10 um"], ["110 um", "100 um", "10 um"]]
-[[fibres]]
-material = "pulp"
-radius = "10 um"
-beads = [["90 um", "100 um", "30 um"], ["110 um", "100 um", "30 um"]]
-[[fibres]]
-material = "pulp"
-radius = "10 um"
-beads = [["90 um", "100 um", "50 um"], ["110 um", "100 um", "50 um"]]
-
+  run(stack_scene("1 GPa") + R"(
 [[stages]]
 type = "zd_compression"
 duration = "1 ms"
@@ -593,41 +565,7 @@ record_strain = 0.002
 // and the curve up to it is in zd_compression.h5, marked stopped_by_error.
 TEST(Stages, AnUnstableTestKeepsItsCurve) {
   const fs::path dir = run_dir("zd_unstable");
-  EXPECT_THROW(run(R"(
-[domain]
-lo = [0, 0, 0]
-hi = ["0.2 mm", "0.2 mm", "0.2 mm"]
-periodic = ["x", "y"]
-
-[materials.pulp]
-transverse_modulus = "1 kPa"
-friction = 0
-
-[[walls]]
-name = "floor"
-point = [0, 0, 0]
-normal = [0, 0, 1]
-material = "pulp"
-
-[contact]
-model = "linear"
-
-[integration]
-global_damping = "3e6 1/s"
-
-[[fibres]]
-material = "pulp"
-radius = "10 um"
-beads = [["90 um", "100 um", "10 um"], ["110 um", "100 um", "10 um"]]
-[[fibres]]
-material = "pulp"
-radius = "10 um"
-beads = [["90 um", "100 um", "30 um"], ["110 um", "100 um", "30 um"]]
-[[fibres]]
-material = "pulp"
-radius = "10 um"
-beads = [["90 um", "100 um", "50 um"], ["110 um", "100 um", "50 um"]]
-
+  EXPECT_THROW(run(stack_scene("1 kPa") + R"(
 [[stages]]
 type = "zd_compression"
 duration = "5 ms"

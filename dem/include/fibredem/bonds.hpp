@@ -31,6 +31,8 @@ struct Bonds {
   std::vector<Quat> q0;            // reference relative orientation q_i* q_j
   size_t size() const { return i.size(); }
   void add(int a, int b, int64_t id, int bond_type, const Vec3& r0, const Quat& qa, const Quat& qb);
+  // Bond k's reference state from the bond vector r = x_j − x_i and the beads' orientations.
+  void set_reference(size_t k, const Vec3& r, const Quat& qa, const Quat& qb);
   void remove(size_t k);           // keeps the gid order
   void remap(const std::vector<int>& new_index_of_old);
 };

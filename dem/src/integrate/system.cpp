@@ -117,10 +117,7 @@ double System::set_bond_shapes() {
   const double released = energies().bond();
   for (size_t k = 0; k < bonds.size(); ++k) {
     const int i = bonds.i[k], j = bonds.j[k];
-    const Vec3 r = domain.minimum_image(beads.x[j] - beads.x[i]);
-    bonds.length0[k] = r.norm();
-    bonds.d_i[k] = beads.q[i].conjugate() * r;
-    bonds.q0[k] = beads.q[i].conjugate() * beads.q[j];
+    bonds.set_reference(k, domain.minimum_image(beads.x[j] - beads.x[i]), beads.q[i], beads.q[j]);
   }
   compute_forces();
   return released;

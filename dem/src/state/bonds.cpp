@@ -20,9 +20,16 @@ void Bonds::add(int a, int b, int64_t id, int bond_type, const Vec3& r0, const Q
   j.push_back(b);
   gid.push_back(id);
   type.push_back(bond_type);
-  length0.push_back(r0.norm());
-  d_i.push_back(qa.conjugate() * r0);
-  q0.push_back(qa.conjugate() * qb);
+  length0.emplace_back();
+  d_i.emplace_back();
+  q0.emplace_back();
+  set_reference(size() - 1, r0, qa, qb);
+}
+
+void Bonds::set_reference(size_t k, const Vec3& r, const Quat& qa, const Quat& qb) {
+  length0[k] = r.norm();
+  d_i[k] = qa.conjugate() * r;
+  q0[k] = qa.conjugate() * qb;
 }
 
 template <class T>
