@@ -11,6 +11,12 @@ foreach(kind unit validation)
     gtest_discover_tests(${kind}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${kind})
   endif()
 endforeach()
+# The case parser's fuzz target (tests/fuzz): its corpus replayed by this build, and a bounded
+# libFuzzer run of a separate clang build where clang++ has libFuzzer. (With FIBRENET_FUZZ=ON the
+# top-level CMakeLists.txt adds tests/fuzz itself, for the libFuzzer binary only.)
+if(NOT FIBRENET_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/CMakeLists.txt)
   add_subdirectory(benchmarks)
 endif()
@@ -20,16 +26,25 @@ endif()
 add_test(NAME postprocess
          COMMAND /usr/bin/python3 -m unittest discover -s tests/postprocess -t .
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(postprocess PROPERTIES LABELS postprocess)
-if(FIBRENET_WITH_OPENFOAM)
-  # fibreFoam's validation (tests/coupling): one ctest test per class, so they run side by side.
-  foreach(cls SphereTerminalVelocity FibreSedimentation FixedBed JefferyOrbit ParallelRun Exchange
-              DryFormingCase)
-    add_test(NAME coupling.${cls}
-             COMMAND /usr/bin/python3 -m unittest -v tests.coupling.test_fibrefoam.${cls}
+set_tests_properties(postprocess PROPERTIES LABELS postprocess
+                     ENVIRONMENT "FIBRENET=$<TARGET_FILE:fibrenet>")
+# One ctest test per class of a Python test module, so they run side by side; each gets the
+# fibrenet program (FIBRENET) and a directory of its own (FIBRENET_TEST_DIR).
+function(add_python_test_classes label module)
+  foreach(cls ${ARGN})
+    add_test(NAME ${label}.${cls} COMMAND /usr/bin/python3 -m unittest -v ${module}.${cls}
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-    set_tests_properties(coupling.${cls} PROPERTIES LABELS coupling ENVIRONMENT
-      "FIBRENET=$<TARGET_FILE:fibrenet>;FIBRENET_TEST_DIR=${CMAKE_CURRENT_BINARY_DIR}/coupling/${cls}")
+    set_tests_properties(${label}.${cls} PROPERTIES LABELS ${label} ENVIRONMENT
+      "FIBRENET=$<TARGET_FILE:fibrenet>;FIBRENET_TEST_DIR=${CMAKE_CURRENT_BINARY_DIR}/${label}/${cls}")
   endforeach()
+endfunction()
+# Faults of `fibrenet run`: concurrent runs, signals, SIGKILL, a full disk, --from, --resume.
+add_python_test_classes(faults tests.faults.test_run_faults
+                        ConcurrentRun Interrupt Kill WriteFailure FromAndResume)
+if(FIBRENET_WITH_OPENFOAM)
+  # fibreFoam's validation (tests/coupling).
+  add_python_test_classes(coupling tests.coupling.test_fibrefoam SphereTerminalVelocity
+                          FibreSedimentation FixedBed JefferyOrbit ParallelRun Exchange
+                          DryFormingCase)
   set_tests_properties(coupling.ParallelRun PROPERTIES PROCESSORS 2)
 endif()

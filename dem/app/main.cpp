@@ -2,6 +2,9 @@
 #include "fibredem/case_file.hpp"
 #include "openfoam_case.hpp"
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cmath>
+#include <csignal>
 #include <fmt/format.h>
 
 using namespace fibredem;
@@ -25,15 +28,29 @@ void check(const std::string& path) {
       s.beads.size(), s.bonds.size(), fibres, singles - fibres, s.materials.size(), s.walls.size(),
       format_quantity(s.mass_total(), dim::mass));
   fmt::print("kernels     {}\n", s.kernel_description());
-  fmt::print("critical dt {}, limited by {}\n", format_quantity(est.dt_critical, dim::time),
-             est.limited_by);
+  const bool stiff = std::isfinite(est.dt_critical), auto_dt = s.integration.auto_dt;
+  if (stiff)
+    fmt::print("critical dt {}, limited by {}\n", format_quantity(est.dt_critical, dim::time),
+               est.limited_by);
+  else
+    fmt::print("critical dt none: no stiff interaction (no bond or contact on a free bead)\n");
   fmt::print("dt          {} ({})\n", format_quantity(s.dt(), dim::time),
-             c.resolved["integration"]["dt"].is_string()
-                 ? fmt::format("auto: {} × critical", s.integration.safety)
-                 : fmt::format("given: {:.3g} × critical", s.dt() / est.dt_critical));
-  for (const PlannedStage& st : c.stages)
-    fmt::print("stage       {} ({}): {} steps = {}\n", st.name, st.type->name, st.steps_at(s.dt()),
-               format_quantity(st.steps_at(s.dt()) * s.dt(), dim::time));
+             auto_dt ? fmt::format("auto: {} × critical", s.integration.safety)
+             : stiff ? fmt::format("given: {:.3g} × critical", s.dt() / est.dt_critical)
+                     : std::string("given"));
+  for (const PlannedStage& st : c.stages) {
+    const double dt = st.dt_at(s.dt(), auto_dt), f = st.stage->mass_scaling();
+    fmt::print("stage       {} ({}): {} steps = {}{}\n", st.name, st.type->name, st.steps_at(dt),
+               format_quantity(st.steps_at(dt) * dt, dim::time),
+               f == 1 ? ""
+                      : fmt::format(" (masses × {:g}: dt {})", f, format_quantity(dt, dim::time)));
+  }
+  const auto bond = std::find_if(c.stages.begin(), c.stages.end(),
+                                 [](const PlannedStage& st) { return st.type->name == "bond"; });
+  if (auto_dt && bond != c.stages.end() && bond + 1 != c.stages.end())
+    fmt::print("note        the bonds that stage \"{}\" adds may shorten the automatic dt of the "
+               "stages after it (more steps)\n",
+               bond->name);
 }
 
 }  // namespace
@@ -54,26 +71,47 @@ int main(int argc, char** argv) {
   run->add_option(
       "--from", run_options.from,
       "start at this stage from the previous stage's checkpoint in the output directory");
+  run->add_flag("--resume", run_options.resume,
+                "go on with the interrupted stage from its partial checkpoint in the output "
+                "directory");
   run->add_option("-n,--np", processes, "OpenFOAM case: MPI processes (system/decomposeParDict)")
       ->capture_default_str();
   CLI::App* chk = app.add_subcommand("check", "build and set up a case without stepping");
   chk->add_option("case", case_path, "case file (TOML)")->required();
   CLI::App* params = app.add_subcommand("params", "print every declared case-file parameter");
   params->add_flag("--markdown", markdown, "as Markdown (docs/parameters.md)");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success))
+      return app.exit(e);  // --help
+    fmt::print(stderr, "fibrenet: error: {}\nRun with --help for more information.\n", e.what());
+    return 2;  // a usage error; 1: an error of the case or the run
+  }
 
   try {
     if (*run && is_openfoam_case(case_path)) {
-      if (run->count("--output") || run->count("--from"))
+      if (run->count("--output") || run->count("--from") || run_options.resume)
         throw Error(fmt::format("{} is an OpenFOAM case: its DEM output directory and first stage "
                                 "are demOutput and from in constant/couplingProperties",
                                 case_path));
       run_openfoam_case(case_path, processes);
     } else if (*run) {
+      // SIGINT, SIGTERM: the stage stops after its current step, its files complete; a second
+      // one ends the process at once (its files are still whole: every write is committed).
+      for (int sig : {SIGINT, SIGTERM})
+        std::signal(sig, [](int sig) {
+          if (request_stop(sig)) return;
+          std::signal(sig, SIG_DFL);
+          std::raise(sig);
+        });
       run_case(read_case(case_path), run_options);
     }
     if (*chk) check(case_path);
     if (*params) fmt::print("{}", parameter_reference(markdown));
+  } catch (const Interrupted& e) {
+    fmt::print(stderr, "fibrenet: {}\n", e.what());
+    return 128 + e.signal;  // as a shell reports a process ended by the signal
   } catch (const std::exception& e) {
     fmt::print(stderr, "fibrenet: error: {}\n", e.what());
     return 1;

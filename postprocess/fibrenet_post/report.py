@@ -13,10 +13,13 @@ from .stagefile import Stage, run_stages
 
 THESIS_ZD = ("thesis Figure 7: n = 2.67, … 4.1 for E_t = 1.1, 10, 100 GPa; bending/shear → "
              "contact at relative density 0.27 (Figure 8)")
+# (/structure attribute, label, display scale); the orientation tensor follows them, then ANISOTROPY
 STRUCTURE = [("basis_weight", "basis weight [g/m²]", 1e3), ("thickness", "thickness [µm]", 1e6),
              ("density", "density [kg/m³]", 1.0), ("relative_density", "relative density", 1.0),
-             ("fibres", "fibres", 1.0), ("contacts_per_fibre", "contacts per fibre", 1.0),
-             ("bonds_per_fibre", "bonds per fibre", 1.0)]
+             ("fibres", "fibres", 1.0), ("length_mean", "mean fibre length [mm]", 1e3),
+             ("length_sd", "fibre length s.d. [mm]", 1e3), ("shape_factor", "shape factor", 1.0),
+             ("contacts_per_fibre", "contacts per fibre", 1.0), ("bonds_per_fibre", "bonds per fibre", 1.0)]
+ANISOTROPY = ("anisotropy", "anisotropy (major/minor eigenvalue)", 1.0)
 # (TensileResult field, /curve attribute of the C++ value, label, display scale)
 TENSILE = [("modulus", "modulus", "modulus E [MPa]", 1e-6),
            ("strength", "strength", "strength σ_c [kPa]", 1e-3),
@@ -25,16 +28,24 @@ TENSILE = [("modulus", "modulus", "modulus E [MPa]", 1e-6),
            ("inelastic_strain", "inelastic_strain_at_failure", "inelastic part", 1.0)]
 
 
+def _scalar_row(stage: Stage, key: str, label: str, scale: float) -> list[list[str]]:
+    """The table row of a scalar /structure attribute; none if absent, a problem if not a number."""
+    value = stage.structure.get(key)
+    if isinstance(value, (int, float)):
+        return [[label, number(value * scale)]]
+    if value is not None:
+        stage.problem(f"/structure attribute {key} is not a number (shape {np.shape(value)}): not shown")
+    return []
+
+
 def _structure(stage: Stage, out: Path) -> Section:
     """Figures of /structure and pictures of the last snapshot (Figure 4)."""
     s = Section(f"{stage.name}: structure")
-    rows = [[label, number(stage.structure[key] * scale)] for key, label, scale in STRUCTURE
-            if isinstance(stage.structure.get(key), (int, float))]
-    a = stage.structure.get("orientation")
-    if a is not None and np.shape(a) == (2, 2):
-        w = np.linalg.eigvalsh(a)
+    rows = [row for item in STRUCTURE for row in _scalar_row(stage, *item)]
+    a = stage.structure.get("orientation")  # 2×2 (stagefile reads the layout)
+    if a is not None:
         rows.append(["orientation a_xx, a_xy, a_yy", f"{a[0, 0]:.3f}, {a[0, 1]:.3f}, {a[1, 1]:.3f}"])
-        rows.append(["anisotropy (major/minor eigenvalue)", number(w[1] / w[0] if w[0] > 0 else np.inf)])
+    rows += _scalar_row(stage, *ANISOTROPY)
     if rows:
         s.tables.append((["quantity", "value"], rows))
     snap, box = stage.last_snapshot(), stage.box()
@@ -46,9 +57,6 @@ def _structure(stage: Stage, out: Path) -> Section:
             s.images.append(f"{stage.name}_top_{colour}.png")
         structure.cross_section(snap, box, out / f"{stage.name}_section.png")
         s.images.append(f"{stage.name}_section.png")
-    if "height_map" in stage.structure:
-        structure.height_map_image(stage.structure["height_map"], box, out / f"{stage.name}_height_map.png")
-        s.images.append(f"{stage.name}_height_map.png")
     return s
 
 
@@ -140,6 +148,9 @@ def report(run_dir: str | Path) -> Path:
     for stage in stages:
         if stage.structure or stage.snapshots:
             page.sections.append(_structure(stage, out))
+        if stage.problems:
+            page.sections.append(Section(f"{stage.name}: warnings", [
+                f"Warning: {p}." for p in stage.problems]))
         if "time" in stage.timeseries:
             energy.plot_timeseries(stage.timeseries, out / f"{stage.name}_timeseries.png",
                                    f"{stage.name}: energies")

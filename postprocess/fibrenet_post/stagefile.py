@@ -1,9 +1,11 @@
 """Reading the HDF5 file a stage writes (RUN_DIR/<stage>.h5); every group but the root is optional.
 
-Layout: /parameters (the resolved case TOML), /snapshots/NNNNNN (attributes time, step; datasets
-position, velocity, radius, fibre, global_id, bonds/...), /timeseries/<name> (1-D), /curve
-(1-D datasets of equal length plus attributes, mechanical stages) and /structure (attributes,
-orientation, height_map; forming stages).
+Layout (docs/output.md): /parameters (the resolved case TOML), /snapshots/NNNNNN (attributes
+time, step; datasets position, velocity, radius, fibre, global_id, bonds/...; each an external
+link to <stage>.snapshots/NNNNNN.h5, which h5py follows), /timeseries/<name> (1-D), /curve (1-D
+datasets of equal length plus attributes, mechanical stages) and /structure (scalar attributes
+and the 4 values of the orientation tensor; forming stages). What the reader finds but cannot
+use is listed in Stage.problems (and warned about), never silently dropped.
 """
 from __future__ import annotations
 
@@ -73,6 +75,12 @@ class Stage:
     structure: dict[str, Any] = field(default_factory=dict)
     timeseries: dict[str, np.ndarray] = field(default_factory=dict)
     snapshots: list[str] = field(default_factory=list)
+    problems: list[str] = field(default_factory=list)  # what was found but could not be read
+
+    def problem(self, text: str) -> None:
+        """Record (and warn about) something in the file this reader does not understand."""
+        self.problems.append(text)
+        warnings.warn(f"{self.path}: {text}")
 
     @property
     def type(self) -> str | None:
@@ -130,6 +138,37 @@ def _parameters(f: h5py.File) -> dict[str, Any]:
         return {}
 
 
+def _structure(stage: Stage, g: h5py.Group) -> dict[str, Any]:
+    """/structure: its attributes and datasets, `orientation` as the 2×2 tensor. The file holds
+    its 4 values a_xx, a_xy, a_yx, a_yy (row-major 2×2, docs/output.md); any other shape is
+    reported as a problem and left out."""
+    s = {k: _plain(v) for k, v in g.attrs.items()}
+    s.update({k: np.asarray(v[()], float) for k, v in g.items() if isinstance(v, h5py.Dataset)})
+    if "orientation" in s:
+        a = np.asarray(s.pop("orientation"), float)
+        if a.shape == (4,):
+            s["orientation"] = a.reshape(2, 2)
+        else:
+            stage.problem(f"/structure/orientation has shape {a.shape}, not the 4 values a_xx, "
+                          "a_xy, a_yx, a_yy: orientation tensor not shown")
+    return s
+
+
+def _snapshots(stage: Stage, g: h5py.Group) -> list[str]:
+    """The names of the snapshots with bead positions; a link whose file is missing (the
+    <stage>.snapshots folder not beside the file) is reported as a problem."""
+    names = []
+    for name in sorted(g):
+        snapshot = g.get(name)
+        if snapshot is None:
+            target = getattr(g.get(name, getlink=True), "filename", name)
+            stage.problem(f"/snapshots/{name}: its file {target} is missing (keep the "
+                          f"{stage.name}.snapshots folder beside {stage.path.name}): not read")
+        elif isinstance(snapshot, h5py.Group) and "position" in snapshot:
+            names.append(name)
+    return names
+
+
 def read_stage(path: str | Path) -> Stage:
     """Read RUN_DIR/<stage>.h5 (the stage is named by the file stem)."""
     path = Path(path)
@@ -140,15 +179,11 @@ def read_stage(path: str | Path) -> Stage:
             stage.curve = _series(f["curve"])
             stage.curve_attrs = {k: _plain(v) for k, v in f["curve"].attrs.items()}
         if isinstance(f.get("structure"), h5py.Group):
-            g = f["structure"]
-            stage.structure = {k: _plain(v) for k, v in g.attrs.items()}
-            stage.structure.update({k: np.asarray(v[()], float) for k, v in g.items()
-                                    if isinstance(v, h5py.Dataset)})
+            stage.structure = _structure(stage, f["structure"])
         if isinstance(f.get("timeseries"), h5py.Group):
             stage.timeseries = _series(f["timeseries"])
         if isinstance(f.get("snapshots"), h5py.Group):
-            stage.snapshots = sorted(k for k, v in f["snapshots"].items()
-                                     if isinstance(v, h5py.Group) and "position" in v)
+            stage.snapshots = _snapshots(stage, f["snapshots"])
     return stage
 
 

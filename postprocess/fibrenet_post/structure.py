@@ -1,4 +1,4 @@
-"""Pictures of a network state (thesis Figure 4): top view, x–z cross-section and height map.
+"""Pictures of a network state (thesis Figure 4): top view and x–z cross-section.
 
 Fibres are drawn as the polylines through their bead centres, in global-id order. A periodic
 box stores each bead inside it, so a fibre that crosses a side jumps by a box length between
@@ -104,13 +104,3 @@ def cross_section(snap: Snapshot, box: Box | None, path: Path, y: float | None =
     _millimetres(ax, ("x", "z"))
     return save(fig, path)
 
-
-def height_map_image(height_map: np.ndarray, box: Box | None, path: Path) -> Path:
-    """The /structure height map (nx×ny, m) as an image."""
-    extent = None if box is None else (box.lo[0], box.hi[0], box.lo[1], box.hi[1])
-    fig, ax = plt.subplots(figsize=(6, 5))
-    image = ax.imshow(np.asarray(height_map).T * 1e6, origin="lower", extent=extent, cmap="viridis")
-    fig.colorbar(image, ax=ax, label="height [µm]")
-    ax.set(title="Height map")
-    _millimetres(ax, ("x", "y"))
-    return save(fig, path)

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <map>
 #include <optional>
 
 using namespace fibredem;
@@ -22,18 +23,23 @@ class BenchRun final : public StageRun {
   System& system() override { return s_; }
   OutputFile& output() override { return out_; }
   int64_t planned_steps() const override { return stage_.steps_at(s_.dt()); }
-  void advance(int64_t steps) override {
+  double stage_start() const override { return start_; }
+  double& saved_value(const std::string& name) override { return values_[name]; }
+  bool advance(int64_t steps) override {
     if (!timed_) {  // the stage has set its scene up: report what the steps run
       std::printf("stepping: %zu beads, %zu bonds, dt %.4g s, kernels: %s\n", s_.beads.size(),
                   s_.bonds.size(), s_.dt(), s_.kernel_description().c_str());
       timed_.emplace(threads_, INT64_MAX, 0.25);  // a phase sample every 0.25 s of CPU time
     }
     timed_->run(s_, steps);
+    return true;
   }
   std::optional<bench::TimedRun> timed_;
 
  private:
   System& s_;
+  const double start_ = s_.time;
+  std::map<std::string, double> values_;
   OutputFile& out_;
   const PlannedStage& stage_;
   int threads_;

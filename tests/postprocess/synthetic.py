@@ -74,12 +74,15 @@ def timeseries(points: int = 50) -> dict[str, np.ndarray]:
 
 
 def structure(thickness: float = 1e-4) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
-    bw = 0.02
-    return ({"orientation": np.array([[0.6, 0.05], [0.05, 0.4]]),
-             "height_map": np.random.default_rng(1).uniform(0.5, 1.0, (16, 16)) * thickness},
+    """/structure as OutputFile::write_structure writes it: the orientation tensor as 4 values
+    a_xx, a_xy, a_yx, a_yy, everything else scalar attributes."""
+    bw, a = 0.02, np.array([0.6, 0.05, 0.05, 0.4])
+    w = np.linalg.eigvalsh(a.reshape(2, 2))
+    return ({"orientation": a},
             {"basis_weight": bw, "thickness": thickness, "density": bw / thickness,
-             "relative_density": bw / thickness / FIBRE_DENSITY, "fibres": 30,
-             "contacts_per_fibre": 3.5, "bonds_per_fibre": 0.0})
+             "relative_density": bw / thickness / FIBRE_DENSITY, "fibres": 30.0, "beads": 1200.0,
+             "length_mean": 7.8e-4, "length_sd": 0.0, "shape_factor": 1.0,
+             "anisotropy": w[1] / w[0], "contacts_per_fibre": 3.5, "bonds_per_fibre": 0.0})
 
 
 def zd_curve(A: float = 2.0, n: float = 2.67, rho_th: float = 63.3, rho0: float = 50.0,

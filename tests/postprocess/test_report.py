@@ -5,6 +5,8 @@ import tempfile
 import unittest
 from pathlib import Path
 
+import h5py
+
 from fibrenet_post.report import report
 from fibrenet_post.stagefile import run_stages
 from tests.postprocess import synthetic
@@ -36,7 +38,7 @@ class ReportTest(unittest.TestCase):
         md = (out / "report.md").read_text()
         html = self.index.read_text()
         expected = [f"{s}_{k}.png" for s in ("generate", "deposit") for k in
-                    ("top_height", "top_fibre", "section", "height_map", "timeseries")]
+                    ("top_height", "top_fibre", "section", "timeseries")]
         expected += [f"zd_{k}.png" for k in ("stress_density", "energy", "transition", "clusters")]
         expected += ["tensile_stress_strain.png", "tensile_energy.png"]
         for name in expected:
@@ -44,6 +46,11 @@ class ReportTest(unittest.TestCase):
             self.assertIn(f'src="{name}"', html)
             self.assertIn(f"({name})", md)
         self.assertFalse(any("checkpoint" in p.name for p in out.iterdir()))
+        # /structure: the 4 orientation values as the 2×2 tensor, the anisotropy attribute
+        self.assertEqual(md.count("| orientation a_xx, a_xy, a_yy | 0.600, 0.050, 0.400 |"), 2)
+        self.assertEqual(md.count("| anisotropy (major/minor eigenvalue) | 1.576 |"), 2)
+        self.assertEqual(md.count("| mean fibre length [mm] | 0.78 |"), 2)
+        self.assertNotIn("Warning", md)
         # the ZD fit (truth n = 2.67, 2 % noise) and the cluster figures are in the tables
         n = float(re.search(r"\| n \| ([\d.]+) ± ([\d.]+) \|", md).group(1))
         self.assertAlmostEqual(n, 2.67, delta=0.05)
@@ -67,6 +74,25 @@ class ReportTest(unittest.TestCase):
         self.assertIn("a: ZD compression", md)
         self.assertIn("b: tension", md)
         self.assertIn("/curve lacks stress: not analysed", md)
+
+    def test_unknown_layout_is_reported(self):
+        # an orientation of another shape, a non-scalar figure and a snapshot whose linked file
+        # is missing are warned about and named in the report, not silently dropped
+        d = Path(self.dir.name) / "unknown"
+        d.mkdir()
+        data, attrs = synthetic.structure()
+        data["orientation"] = data["orientation"].reshape(2, 2)
+        attrs["thickness"] = [1e-4, 2e-4]
+        synthetic.write_stage(d / "deposit.h5", structure=(data, attrs))
+        with h5py.File(d / "deposit.h5", "a") as f:
+            f["snapshots/000000"] = h5py.ExternalLink("deposit.snapshots/000000.h5", "/")
+        with self.assertWarnsRegex(UserWarning, "orientation has shape"):
+            md = (report(d).parent / "report.md").read_text()
+        self.assertIn("Warning: /structure/orientation has shape (2, 2), not the 4 values", md)
+        self.assertIn("Warning: /structure attribute thickness is not a number (shape (2,))", md)
+        self.assertIn("Warning: /snapshots/000000: its file deposit.snapshots/000000.h5 is missing", md)
+        self.assertNotIn("orientation a_xx", md)
+        self.assertIn("| basis weight [g/m²] | 20 |", md)
 
     def test_command_line(self):
         d = Path(self.dir.name) / "cli"

@@ -60,8 +60,7 @@ class PictureTest(unittest.TestCase):
         with tempfile.TemporaryDirectory() as d:
             paths = [structure.top_view(snap, BOX, Path(d) / "top.png"),
                      structure.top_view(snap, None, Path(d) / "fibre.png", colour="fibre"),
-                     structure.cross_section(snap, BOX, Path(d) / "section.png"),
-                     structure.height_map_image(np.ones((4, 5)), BOX, Path(d) / "height.png")]
+                     structure.cross_section(snap, BOX, Path(d) / "section.png")]
             for p in paths:
                 self.assertEqual(p.read_bytes()[:8], b"\x89PNG\r\n\x1a\n")
 

@@ -7,7 +7,9 @@
 //   (2) a settling bed of 150 spheres falling onto a frictional wall in a box periodic in x and y:
 //       the same trajectories for the first 1000 steps, the same bed afterwards (mean height,
 //       top, kinetic energy) within a few per cent.
-// Both use velocity Verlet (LIGGGHTS fix nve/sphere; FibreNet Scheme::VelocityVerlet).
+// Both use velocity Verlet (LIGGGHTS fix nve/sphere; FibreNet Scheme::VelocityVerlet), and
+// FibreNet LIGGGHTS' tangential law (TangentialLaw::Liggghts; its default caps spring and dashpot
+// together, docs/model.md §4).
 // If LIGGGHTS or MPI was not found at configure time, each test skips and says why.
 #include "fibredem/system.hpp"
 #include <gtest/gtest.h>
@@ -196,6 +198,7 @@ TEST(Liggghts, ObliqueCollisionWithFrictionAndRotation) {
   for (int k = 0; k < 2; ++k) s.add_material(fibrenet_material(mat, rho[k]));
   s.contact.normal = NormalLaw::Hertz;
   s.contact.friction = true;
+  s.contact.tangential = TangentialLaw::Liggghts;  // LIGGGHTS 3.8 tangential_model_history
   s.integration.scheme = Scheme::VelocityVerlet;
   s.integration.dt = dt;
   s.domain.lo = Vec3(-5e-3, -5e-3, -5e-3);
@@ -315,6 +318,7 @@ TEST(Liggghts, SettlingBedOfSpheres) {
   s.add_material(fibrenet_material(mat, rho));
   s.contact.normal = NormalLaw::Hertz;
   s.contact.friction = true;
+  s.contact.tangential = TangentialLaw::Liggghts;  // LIGGGHTS 3.8 tangential_model_history
   s.integration.scheme = Scheme::VelocityVerlet;
   s.integration.dt = dt;
   s.gravity = Vec3(0, 0, -9.81);

@@ -235,7 +235,7 @@ TEST(Checkpoint, RandomBytesAreAnError) {
 
 TEST(Checkpoint, ForeignHdf5FileIsAnError) {
   const std::string path = path_in_temp("fibrenet_test_foreign.h5");
-  OutputFile(path, "").flush();  // an HDF5 file without the checkpoint groups
+  OutputFile(path, "").commit();  // an HDF5 file without the checkpoint groups
   expect_load_error(path, "not a FibreNet checkpoint");
 }
 

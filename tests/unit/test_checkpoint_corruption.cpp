@@ -5,7 +5,10 @@
 // bytes, a foreign file and a missing dataset.)
 #include "fibredem/case_file.hpp"
 #include "fibredem/output.hpp"
+#include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <hdf5/serial/hdf5.h>
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
@@ -93,4 +96,36 @@ TEST(CheckpointCorruption, OneBitFlippedAtManyOffsets) {
   Outcome intact;
   load_or_refuse(path, intact);
   EXPECT_EQ(intact.loaded, 1);
+}
+
+// One flipped exponent bit in a position (raw data: no HDF5 checksum) moves a bead some 1e300 m:
+// refused on load as a damaged value, never loaded to put inf into the output.
+TEST(CheckpointCorruption, FlippedExponentBitInAPositionIsRefused) {
+  const std::string path = (fs::temp_directory_path() / "fibrenet_test_exponent.h5").string();
+  saved_checkpoint(path);
+  {
+    const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    const hid_t d = H5Dopen2(f, "/beads/x", H5P_DEFAULT);
+    ASSERT_GE(d, 0);
+    std::vector<double> x(51 * 3);
+    ASSERT_GE(H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, x.data()), 0);
+    uint64_t bits;
+    std::memcpy(&bits, &x[3 * 25], sizeof bits);
+    bits ^= uint64_t{1} << 62;  // the top exponent bit of bead 25's x
+    std::memcpy(&x[3 * 25], &bits, sizeof bits);
+    ASSERT_GT(std::fabs(x[3 * 25]), 1e300);
+    ASSERT_GE(H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, x.data()), 0);
+    H5Dclose(d);
+    H5Fclose(f);
+  }
+  try {
+    checkpoint::load(path);
+    FAIL() << "the damaged checkpoint loaded";
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path), std::string::npos) << what;
+    EXPECT_NE(what.find("damaged checkpoint"), std::string::npos) << what;
+    EXPECT_NE(what.find("bond row"), std::string::npos) << what;
+  }
 }

@@ -220,11 +220,11 @@ TEST(OutputFile, XdmfNamesTheSnapshotDatasets) {
   for (const std::string& item :
        {std::string("CollectionType=\"Temporal\""), std::string("TopologyType=\"Polyline\""),
         std::string("NumberOfElements=\"8\""), std::string("GeometryType=\"XYZ\""),
-        std::string("fibrenet_test_xdmf.h5:/snapshots/000000/position"),
-        std::string("fibrenet_test_xdmf.h5:/snapshots/000001/bonds/pairs"),
-        std::string("fibrenet_test_xdmf.h5:/snapshots/000001/radius"),
-        std::string("fibrenet_test_xdmf.h5:/snapshots/000001/fibre"),
-        std::string("fibrenet_test_xdmf.h5:/snapshots/000001/velocity")})
+        std::string("fibrenet_test_xdmf.snapshots/000000.h5:/position"),
+        std::string("fibrenet_test_xdmf.snapshots/000001.h5:/bonds/pairs"),
+        std::string("fibrenet_test_xdmf.snapshots/000001.h5:/radius"),
+        std::string("fibrenet_test_xdmf.snapshots/000001.h5:/fibre"),
+        std::string("fibrenet_test_xdmf.snapshots/000001.h5:/velocity")})
     EXPECT_NE(x.find(item), std::string::npos) << item;
   size_t grids = 0;
   for (size_t at = x.find("<Time "); at != std::string::npos; at = x.find("<Time ", at + 1))
@@ -240,4 +240,24 @@ TEST(OutputFile, UnwritablePathIsAnErrorNamingIt) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
   }
+}
+
+// A state whose energy is not finite (a bead thrown far off while its bond holds) is an Error
+// naming the value, and the file keeps the rows it had.
+TEST(OutputFile, NonFiniteRowIsRefusedAndNotWritten) {
+  const std::string path = path_in_temp("fibrenet_test_nonfinite.h5");
+  System s = two_fibres();
+  OutputFile out(path, "");
+  out.append_timeseries(s);
+  s.beads.x[1].x() = 1e300;  // finite, but the bond energy k δ²/2 overflows
+  try {
+    out.append_timeseries(s);
+    FAIL() << "a non-finite row was written";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("the state is not physical"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("inf"), std::string::npos) << e.what();
+  }
+  const Reader r(path);
+  EXPECT_EQ(r.dims("/timeseries/total"), (std::vector<hsize_t>{1}));
+  EXPECT_EQ(r.dims("/timeseries/step"), (std::vector<hsize_t>{1}));
 }

@@ -1,6 +1,7 @@
 // Contact mechanics against theory: Hertz impact (peak overlap and contact time), coefficient of
 // restitution (Hertz with the LIGGGHTS damping, and linear), Coulomb friction on a wall (sliding
-// deceleration, rolling, sticking and sliding on an incline), the linear stiffness k_n = π E_t a/2,
+// deceleration, rolling, sticking and sliding on an incline, an oblique impact in gross sliding
+// against impulse theory, no friction under tension), the linear stiffness k_n = π E_t a/2,
 // and force = −∇energy for the normal contact laws. Each test states its tolerance and prints its
 // figure on a "[ figure ]" line; docs/validation.md quotes them.
 #include "fibredem/system.hpp"
@@ -434,6 +435,146 @@ TEST(Coulomb, SphereOnInclineRollsBelowAndSlidesAbove) {
     EXPECT_NEAR(acc / a, 1.0, 0.01) << "tan θ = " << tan_th;
     EXPECT_EQ(rolls, tan_th < 0.7);
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Oblique impact on a wall in gross sliding against rigid-body impulse theory with Coulomb
+// friction (Brach 1991; Stronge 2000, §5): a sphere of radius a without spin meets the wall at
+// normal speed v_n and tangential speed v_t > 7/2 μ(1+e) v_n, so its contact point slides
+// throughout and the tangential impulse is μ times the normal one:
+//   v_n' = e v_n,   v_t' = v_t − μ(1+e) v_n,   ω' = 5/2 μ(1+e) v_n / a.
+namespace {
+struct Oblique {
+  double vn = 0, vt = 0, w = 0;   // after the impact: rebound speed, tangential speed, spin
+  double tensile_impulse = 0;     // ∫ max(−F_n, 0) dt [N s]
+  int contact_steps = 0, tensile_steps = 0;
+  int tensile_with_friction = 0;  // steps with F_n ≤ 0 and a tangential force
+  int below_cap = 0;              // steps with F_n > 0 and |F_t| < μ F_n (1 − 1e-9): not sliding
+  double worst_cap = 0;           // max |F_t| / (μ F_n) over the steps with F_n > 0
+};
+Oblique oblique_impact(TangentialLaw law, double mu, double e, double vn, double vt) {
+  // E = 1 GPa at v_n = 0.5 m/s: δ_max/a = 0.7 %, so the lever arm a − δ/2 is a within 0.4 %.
+  Floor f(sphere_material(1e9, 0.3, e, mu), Vec3::Zero(), 0);
+  f.s.contact.tangential = law;
+  const Material& m = f.s.materials[f.mat];
+  const double meff = sphere_mass(kRadius);
+  const double tc = hertz_tc_constant() * hertz_delta_max(meff, kRadius, yeff(m), vn) / vn;
+  const double dt = tc / 2000;
+  f.s.integration.dt = dt;
+  f.s.add_fibre({Vec3(0, 0, kRadius + 2 * vn * dt + 1e-4 * kRadius)}, kRadius, f.mat);
+  f.s.beads.v[0] = Vec3(vt, 0, -vn);
+  f.s.set_up();
+  Oblique out;
+  bool touched = false;
+  for (int64_t n = 0; n < 10'000'000; ++n) {
+    f.s.step_once();
+    const bool touching = f.s.beads.x[0].z() < kRadius;
+    if (touching) {
+      touched = true;
+      ++out.contact_steps;
+      // No gravity: the force on the sphere is the wall's (normal +z).
+      const Vec3 F = f.s.beads.f[0];
+      const double Ft = std::hypot(F.x(), F.y());
+      if (F.z() <= 0) {
+        ++out.tensile_steps;
+        out.tensile_with_friction += Ft > 0;
+        out.tensile_impulse -= F.z() * dt;
+      } else {
+        out.worst_cap = std::max(out.worst_cap, Ft / (mu * F.z()));
+        out.below_cap += Ft < mu * F.z() * (1 - 1e-9);
+      }
+    } else if (touched) {
+      f.s.step_once();  // free flight from here on
+      out.vn = f.s.beads.v[0].z();
+      out.vt = f.s.beads.v[0].x();
+      out.w = f.s.beads.w[0].y();
+      return out;
+    }
+  }
+  ADD_FAILURE() << "the sphere never left the wall";
+  return out;
+}
+}  // namespace
+
+// Hertz, E = 1 GPa, ν = 0.3, v_n = 0.5 m/s, v_t = 2 × 7/2 μ(1+e) v_n (slides throughout), over
+// μ = 0.1, 0.3, 0.5 and e = 0.5, 0.7, 0.9, with the default law (spring and dashpot capped
+// together at μ max(F_n, 0)). The damped Hertz force turns tensile before the sphere leaves, and
+// gives no friction then, so the friction impulse is μ J₊, J₊ = m(v_n' + v_n) + J₋ the impulse of
+// the compressive part, J₋ the tensile impulse (3.4 % of m(1+e)v_n at e = 0.5, 1.1 % at 0.7,
+// 0.1 % at 0.9). Tolerances:
+//  - ω' within 0.5 % of 5/2 μ J₊/(m a), and v_t − v_t' within 0.1 % of μ J₊/m: the cap holds on
+//    every compressive step; what is left is the lever arm a − δ/2 (ω' only, ≤ δ_max/2a = 0.4 %);
+//  - ω' and v_t − v_t' within 4 % of rigid-body theory: the tensile impulse (≤ 3.4 %) less the
+//    lever arm;
+//  - v_n' within 0.5 % of e v_n (the restitution of the damped Hertz law, Restitution.*).
+// LIGGGHTS 3.8's law (spring alone capped at μ|F_n|, dashpot on top at the full slip velocity,
+// friction also under tension) gives up to 17 % more spin here, and fails both.
+TEST(Coulomb, ObliqueImpactInGrossSlidingMatchesImpulseTheory) {
+  const double vn = 0.5, mass = sphere_mass(kRadius);
+  double worst = 0, worst_old = 0, worst_pos = 0, worst_old_pos = 0;
+  for (double mu : {0.1, 0.3, 0.5})
+    for (double e : {0.5, 0.7, 0.9}) {
+      const double dv = mu * (1 + e) * vn;  // the rigid-body tangential velocity change
+      const double vt = 2 * 3.5 * dv;
+      const double w_rigid = 2.5 * dv / kRadius;
+      const Oblique got = oblique_impact(TangentialLaw::Luding, mu, e, vn, vt);
+      const Oblique old = oblique_impact(TangentialLaw::Liggghts, mu, e, vn, vt);
+      // μ J₊ / m, the friction impulse per mass of a contact that slides while it is compressive.
+      auto dv_pos = [&](const Oblique& o) { return mu * ((o.vn + vn) + o.tensile_impulse / mass); };
+      const double err = got.w / w_rigid - 1, err_old = old.w / w_rigid - 1;
+      const double err_pos = got.w / (2.5 * dv_pos(got) / kRadius) - 1;
+      const double err_old_pos = old.w / (2.5 * dv_pos(old) / kRadius) - 1;
+      const double err_vt = (vt - got.vt) / dv - 1, err_vt_pos = (vt - got.vt) / dv_pos(got) - 1;
+      figure("Coulomb oblique impact mu = %.1f, e = %.1f: spin %.4f rad/s vs rigid 5/2 mu(1+e)vn/a "
+             "= %.4f: error %+.2f %% (liggghts law %+.2f %%); vs 5/2 mu J+/(m a): %+.2f %% "
+             "(liggghts %+.2f %%); tensile impulse %.2f %% of m(1+e)vn", mu, e, got.w, w_rigid,
+             100 * err, 100 * err_old, 100 * err_pos, 100 * err_old_pos,
+             100 * got.tensile_impulse / (mass * (1 + e) * vn));
+      figure("Coulomb oblique impact mu = %.1f, e = %.1f: vt - vt' error %+.2f %% vs rigid, "
+             "%+.2e vs mu J+/m; vn'/(e vn) - 1 = %+.2e; %d contact steps, %d tensile, %d below "
+             "the cap (liggghts law %d), max |F_t|/(mu F_n) %.12f", mu, e, 100 * err_vt,
+             err_vt_pos, got.vn / (e * vn) - 1, got.contact_steps, got.tensile_steps,
+             got.below_cap, old.below_cap, got.worst_cap);
+      const std::string at = "mu = " + std::to_string(mu) + ", e = " + std::to_string(e);
+      EXPECT_NEAR(err_pos, 0, 0.005) << at;
+      EXPECT_NEAR(err_vt_pos, 0, 1e-9) << at;
+      EXPECT_NEAR(err, 0, 0.04) << at;
+      EXPECT_NEAR(err_vt, 0, 0.04) << at;
+      EXPECT_NEAR(got.vn / (e * vn), 1.0, 0.005) << at;
+      EXPECT_EQ(got.below_cap, 0) << at << ": the contact must slide while it is compressive";
+      EXPECT_LE(got.worst_cap, 1 + 1e-12) << at;
+      EXPECT_GT(got.vt - kRadius * got.w, 0) << at << ": the contact point must still slide";
+      worst = std::max(worst, std::fabs(err));
+      worst_old = std::max(worst_old, std::fabs(err_old));
+      worst_pos = std::max(worst_pos, std::fabs(err_pos));
+      worst_old_pos = std::max(worst_old_pos, std::fabs(err_old_pos));
+    }
+  figure("Coulomb oblique impact: worst spin error vs rigid theory %.2f %% (liggghts law %.2f %%), "
+         "vs 5/2 mu J+/(m a) %.2f %% (liggghts law %.2f %%)", 100 * worst, 100 * worst_old,
+         100 * worst_pos, 100 * worst_old_pos);
+  EXPECT_GT(worst_old, 0.04) << "the test must tell the two laws apart";
+  EXPECT_GT(worst_old_pos, 0.005) << "the test must tell the two laws apart";
+}
+
+// The tangential force never exceeds μ F_n, spring and dashpot together, and is zero while the
+// damped normal force is tensile (F_n ≤ 0, at the end of a damped Hertz contact): checked on
+// every contact step of an oblique impact in gross sliding (μ = 0.3, e = 0.3, whose damping makes
+// the tensile phase long): |F_t| ≤ μ F_n (1 + 1e-12), and F_t = 0 exactly when F_n ≤ 0. LIGGGHTS'
+// law is shown breaking both.
+TEST(Coulomb, NoTangentialForceWhileTheNormalForceIsTensile) {
+  const double mu = 0.3, e = 0.3, vn = 0.5, vt = 2 * 3.5 * mu * (1 + e) * vn;
+  const Oblique got = oblique_impact(TangentialLaw::Luding, mu, e, vn, vt);
+  const Oblique old = oblique_impact(TangentialLaw::Liggghts, mu, e, vn, vt);
+  figure("Coulomb tensile contact (mu = %.1f, e = %.1f): %d of %d contact steps tensile, %d of "
+         "them with a tangential force (liggghts law: %d of %d); max |F_t|/(mu F_n) %.12f "
+         "(liggghts law %.4f)", mu, e, got.tensile_steps, got.contact_steps,
+         got.tensile_with_friction, old.tensile_with_friction, old.tensile_steps, got.worst_cap,
+         old.worst_cap);
+  ASSERT_GT(got.tensile_steps, 10) << "the damped contact must turn tensile before it ends";
+  EXPECT_EQ(got.tensile_with_friction, 0);
+  EXPECT_LE(got.worst_cap, 1 + 1e-12);
+  EXPECT_GT(old.tensile_with_friction, 0);
+  EXPECT_GT(old.worst_cap, 1.01);
 }
 
 // ---------------------------------------------------------------------------------------------

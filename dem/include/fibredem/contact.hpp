@@ -1,16 +1,21 @@
 // Bead–bead and bead–wall contact laws: linear normal spring k_n = πE_t a/2 (ESyS-Particle form)
-// or Hertz (LIGGGHTS `hertz`), tangential spring with Coulomb limit and history
-// (LIGGGHTS `tangential history`), damping from a coefficient of restitution.
+// or Hertz (LIGGGHTS `hertz`), tangential spring and dashpot with history and a Coulomb limit on
+// their sum (Luding 2008, LAMMPS `pair granular`) or on the spring alone (LIGGGHTS `tangential
+// history`), damping from a coefficient of restitution (docs/model.md §4).
 #pragma once
 #include "fibredem/material.hpp"
 
 namespace fibredem {
 
 enum class NormalLaw { None, Linear, Hertz };
+// Luding: |F_t| = |−k_t ξ − γ_t v_t| ≤ μ max(F_n, 0). Liggghts: k_t|ξ| ≤ μ|F_n|, no dashpot while
+// sliding (LIGGGHTS 3.8 tangential_model_history).
+enum class TangentialLaw { Luding, Liggghts };
 
 struct ContactSettings {
   NormalLaw normal = NormalLaw::Hertz;
   bool friction = true;          // tangential spring with Coulomb limit
+  TangentialLaw tangential = TangentialLaw::Luding;
   int exclusion_bonds = 2;       // beads of one chain within this many bonds never touch
   double skin = -1;              // Verlet skin [m]; <0: 0.3 × smallest bead radius
 };

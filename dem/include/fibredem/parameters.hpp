@@ -24,7 +24,7 @@ struct Parameter {
     Table,
     Tables
   };
-  enum class Bound { None, Positive, NonNegative, Fraction };
+  enum class Bound { None, Positive, NonNegative, Fraction, PositiveFraction };
   std::string key;
   Type type;
   Dimension dimension;   // Quantity, Vector, Points

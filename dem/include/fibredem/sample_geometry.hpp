@@ -13,11 +13,17 @@ struct SampleGeometry {
   double thickness() const { return top - bottom; }
 };
 
-// Throws Error if the box is not periodic in x and y (a sheet needs an in-plane area).
+// Throws Error if the box is not periodic in x and y (check_sheet_box).
 SampleGeometry sample_geometry(const System& s);
+
+// Throws Error unless the box is periodic in x and y: a sheet needs an in-plane area.
+void check_sheet_box(const Domain& d);
 
 // Index of the wall whose normal is +z (the wire or lower platen), or −1.
 int floor_wall(const System& s);
+
+// Throws Error unless the scene has a floor (floor_wall).
+void check_floor(const System& s);
 
 // Index of a wall whose normal is −z (a top platen left in place), or −1.
 int top_platen(const System& s);

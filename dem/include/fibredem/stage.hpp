@@ -21,8 +21,15 @@ class StageRun {
   // The stage's duration (or steps) as a number of steps at the current dt.
   virtual int64_t planned_steps() const = 0;
   // Steps the system, writing snapshots, time series and checkpoints when due and the progress
-  // line on stderr.
-  virtual void advance(int64_t steps) = 0;
+  // line on stderr. In a stage resumed from a partial checkpoint the calls go on counting from
+  // the stage's start: the steps the checkpoint already holds are not stepped again, and the
+  // result is false for a call that ended before the checkpoint (its follow-up was done then).
+  virtual bool advance(int64_t steps) = 0;
+  // The simulated time the stage started at (also when resumed).
+  virtual double stage_start() const = 0;
+  // A number the stage keeps across steps (a peak, a count), saved in its partial checkpoints
+  // and restored when it resumes; 0 until set.
+  virtual double& saved_value(const std::string& name) = 0;
   // The CFD solver driving this run (fibreFoam), or none.
   virtual FluidSolver* fluid() { return nullptr; }
 };
@@ -37,6 +44,17 @@ class Stage {
   virtual void build(System&) {}
   // True when the stage needs a CFD solver (StageRun::fluid()); checked before any work.
   virtual bool needs_fluid() const { return false; }
+  // What the stage needs of the scene it starts from, given as the box, walls and materials that
+  // the case and the earlier stages leave (no beads). Throws Error with the reason; every stage
+  // is checked so before any work (check_stages, case_file.hpp).
+  virtual void check(const System&) const {}
+  // Changes the box and walls of that scene as running the stage does, for the later checks.
+  virtual void leave(System&) const {}
+  // The factor on every mass while the stage runs (quasi-static mass scaling; 1: none).
+  virtual double mass_scaling() const { return 1; }
+  // True when all the stage keeps between steps is the system and saved_value()s, so that it
+  // can go on from a partial checkpoint (fibrenet run --resume) with the uninterrupted result.
+  virtual bool resumable() const { return false; }
   // The figure on the progress line; by default the kinetic energy.
   virtual std::string figure(System& s) const;
 };
@@ -62,6 +80,9 @@ struct PlannedStage {
   std::optional<int64_t> steps;
   std::unique_ptr<Stage> stage;
   int64_t steps_at(double dt) const;
+  // The stage's time step when the scene's is dt: an automatic step grows with the stage's
+  // mass scaling f to √f dt (the critical step does), a given one stays.
+  double dt_at(double dt, bool auto_dt) const;
 };
 
 // Reads the [[stages]] entries (stage names unique, each stage's needs met by `scene_provides`

@@ -97,6 +97,20 @@ class System {
   // Local index of a bead by global id (−1 if absent).
   int index_of(int64_t gid) const;
 
+  // δ = a_i + a_j − |x_j − x_i| (minimum image): how far beads i and j overlap (< 0: their gap).
+  double overlap(int i, int j) const {
+    return beads.radius[i] + beads.radius[j] -
+           domain.minimum_image(beads.x[j] - beads.x[i]).norm();
+  }
+  // δ over the pair's contact radius 2 a_i a_j / (a_i + a_j) (a for equal beads).
+  double relative_overlap(int i, int j) const {
+    return overlap(i, j) * (beads.radius[i] + beads.radius[j]) /
+           (2 * beads.radius[i] * beads.radius[j]);
+  }
+  // The largest relative overlap of a contact: beyond it the beads tunnel through each other, an
+  // instability (check_stability) and an error in a case file.
+  static constexpr double kMaxOverlap = 0.5;
+
  private:
   void move_walls();
   void integrate_first_half();

@@ -49,4 +49,8 @@ std::string describe(const Dimension& d, bool with_unit = true);
 // A value for people, with an SI prefix where the unit takes one: "30 GPa", "2.5 µs".
 std::string format_quantity(double si_value, const Dimension& d);
 
+// `text` for a message: at most 60 characters (UTF-8 whole), longer text cut there with "…" (a
+// bad value may be a megabyte long).
+std::string excerpt(std::string_view text);
+
 }  // namespace fibredem

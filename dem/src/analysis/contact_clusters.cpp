@@ -54,7 +54,7 @@ ClusterStats contact_clusters(const System& s, int bottom, int top) {
   for (size_t n = 0; n < s.neighbors.size(); ++n) {
     const int i = s.neighbors.i[n], j = s.neighbors.j[n];
     if (b.fibre[i] == b.fibre[j]) continue;
-    const double delta = b.radius[i] + b.radius[j] - s.domain.minimum_image(b.x[j] - b.x[i]).norm();
+    const double delta = s.overlap(i, j);
     if (delta <= 0) continue;
     edges.emplace_back(i, j);
     energy.push_back(contact_elastic(s, i, j, delta).energy);

@@ -4,10 +4,14 @@
 
 namespace fibredem {
 
-SampleGeometry sample_geometry(const System& s) {
-  if (!s.domain.periodic[0] || !s.domain.periodic[1])
+void check_sheet_box(const Domain& d) {
+  if (!d.periodic[0] || !d.periodic[1])
     throw Error("a sheet needs a box periodic in x and y (domain.periodic = [\"x\", \"y\"]) to have "
                 "an in-plane area");
+}
+
+SampleGeometry sample_geometry(const System& s) {
+  check_sheet_box(s.domain);
   SampleGeometry g;
   g.area = s.domain.length()[0] * s.domain.length()[1];
   g.basis_weight = s.mass_total() / g.area;
@@ -24,6 +28,11 @@ int floor_wall(const System& s) {
   for (size_t k = 0; k < s.walls.size(); ++k)
     if (s.walls[k].normal.z() > 0.999) return static_cast<int>(k);
   return -1;
+}
+
+void check_floor(const System& s) {
+  if (floor_wall(s) < 0)
+    throw Error("the network needs a floor under it: a [[walls]] entry with normal [0, 0, 1]");
 }
 
 int top_platen(const System& s) {

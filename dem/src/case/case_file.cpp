@@ -1,7 +1,9 @@
 // TOML case file → System (the mapping of docs/case_files.md onto dem/include/fibredem/system.hpp).
 #include "fibredem/case_file.hpp"
+#include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
 #include <sstream>
@@ -9,6 +11,88 @@
 namespace fibredem {
 
 namespace {
+
+// A [[fibres]] or [[spheres]] entry and its beads, for messages about them.
+struct CaseItem {
+  std::string table;  // "fibres", "spheres"
+  size_t index;       // in its table
+  std::string where;  // of the key that placed the beads: "case.toml:12: key 'fibres.points'"
+  toml::source_index line;
+  size_t first, count;  // its beads
+  std::string bead(size_t k) const {  // "bead 3 of fibres[1]"
+    return fmt::format("{} {} of {}[{}]", table == "spheres" ? "sphere" : "bead", k - first, table,
+                       index);
+  }
+};
+
+// The entry of section `f` whose beads from `first` on were just added with `key`.
+CaseItem case_item(const Section& f, const toml::table& entry, std::string table, size_t index,
+                   std::string_view key, const System& s, size_t first) {
+  return {std::move(table), index, f.where(key), entry.get(key)->source().begin.line, first,
+          s.beads.size() - first};
+}
+
+// A warning for the first bead of `item` outside the box in a direction it is not periodic in.
+void warn_outside(const CaseItem& item, const System& s, std::vector<std::string>& warnings) {
+  for (size_t k = item.first; k < item.first + item.count; ++k)
+    for (int d = 0; d < 3; ++d) {
+      const double x = s.beads.x[k][d];
+      if (s.domain.periodic[d] || (x >= s.domain.lo[d] && x <= s.domain.hi[d])) continue;
+      warnings.push_back(fmt::format(
+          "{}: {} is outside the box in {} ({} = {}, the box [{}, {}]); beads out of a box that is "
+          "not periodic there move on freely: the box bounds only the contact search, which "
+          "puts them in its edge cells",
+          item.where, item.bead(k), "xyz"[d], "xyz"[d], format_quantity(x, dim::length),
+          format_quantity(s.domain.lo[d], dim::length),
+          format_quantity(s.domain.hi[d], dim::length)));
+      return;
+    }
+}
+
+// Beads of the case that a contact sees overlapping by more than System::kMaxOverlap: the first
+// pair in the case's order is named, at the entry of its later bead.
+void check_overlaps(const System& s, const std::vector<CaseItem>& items) {
+  if (s.contact.normal == NormalLaw::None || s.beads.size() < 2) return;
+  NeighborList near;  // the contact search, with the pairs it excludes (chain neighbours)
+  near.skin = 0;
+  // Over the beads' extent in the non-periodic directions: beads outside the box would all
+  // share its edge cells, and the search would compare each with every other.
+  Domain extent = s.domain;
+  for (size_t i = 0; i < s.beads.size(); ++i)
+    for (int k = 0; k < 3; ++k)
+      if (!extent.periodic[k]) {
+        extent.lo[k] = std::min(extent.lo[k], s.beads.x[i][k] - s.beads.radius[i]);
+        extent.hi[k] = std::max(extent.hi[k], s.beads.x[i][k] + s.beads.radius[i]);
+      }
+  near.build(s.beads, extent, {s.contact.exclusion_bonds, &s.book.bonded_pairs}, false);
+  std::pair<int, int> first{-1, -1};  // (later, earlier)
+  size_t pairs = 0;
+  for (size_t n = 0; n < near.size(); ++n) {
+    if (s.relative_overlap(near.i[n], near.j[n]) <= System::kMaxOverlap) continue;
+    const std::pair<int, int> p{near.j[n], near.i[n]};  // i < j
+    if (pairs++ == 0 || p < first) first = p;
+  }
+  if (pairs == 0) return;
+  const auto item_of = [&](int bead) -> const CaseItem& {
+    return *std::find_if(items.begin(), items.end(), [&](const CaseItem& c) {
+      return static_cast<size_t>(bead) < c.first + c.count;
+    });
+  };
+  const auto [j, i] = first;
+  const CaseItem &b = item_of(j), &a = item_of(i);
+  const int along = s.beads.position_in_fibre[j] - s.beads.position_in_fibre[i];
+  throw Error(fmt::format(
+      "{}: {} overlaps {} (line {}) by {:.3g} % of their contact radius 2 a_i a_j / (a_i + a_j); "
+      "beads that touch may overlap by {:.3g} % at most{}{}",
+      b.where, b.bead(j), a.bead(i), a.line, 100 * s.relative_overlap(i, j),
+      100 * System::kMaxOverlap,
+      s.beads.chain[i] == s.beads.chain[j]
+          ? fmt::format(" (these are {} bonds apart along one fibre, more than "
+                        "contact.exclusion_bonds = {}: raise that or the bead spacing)",
+                        along, s.contact.exclusion_bonds)
+          : "",
+      pairs > 1 ? fmt::format("; {} pairs overlap so", pairs) : ""));
+}
 
 void read_domain(Section& top, System& s, toml::table& out) {
   Section d(top.table("domain"), case_table("domain"), "domain");
@@ -35,7 +119,8 @@ std::vector<std::string> read_materials(Section& top, System& s, toml::table& ou
   for (const auto& [key, node] : all) {
     const std::string name(key.str());
     if (!node.is_table())
-      top.fail("materials", fmt::format("'{}' is not a table [materials.{}]", name, name));
+      top.fail("materials",
+               fmt::format("'{}' is not a table [materials.{}]", excerpt(name), excerpt(name)));
     Section m(*node.as_table(), case_table("materials.NAME"), "materials." + name);
     Material mat;
     mat.name = name;
@@ -116,7 +201,7 @@ void check_bead_masses(const Section& f, const System& s, size_t first) {
 }
 
 void read_fibres(Section& top, System& s, const std::vector<std::string>& materials,
-                 toml::table& out) {
+                 std::vector<CaseItem>& items, toml::table& out) {
   toml::array resolved;
   for (const toml::node& entry : top.tables("fibres")) {
     Section f(*entry.as_table(), case_table("fibres"), "fibres");
@@ -135,13 +220,15 @@ void read_fibres(Section& top, System& s, const std::vector<std::string>& materi
         f.fail("fixed_beads", fmt::format("bead {} does not exist: the fibre has {} beads", i, n));
       s.beads.make_kinematic(first + static_cast<int>(i < 0 ? n + i : i));
     }
+    items.push_back(case_item(f, *entry.as_table(), "fibres", resolved.size(),
+                              f.has("points") ? "points" : "beads", s, first));
     resolved.push_back(std::move(f.resolved));
   }
   out.insert("fibres", std::move(resolved));
 }
 
 void read_spheres(Section& top, System& s, const std::vector<std::string>& materials,
-                  toml::table& out) {
+                  std::vector<CaseItem>& items, toml::table& out) {
   toml::array resolved;
   for (const toml::node& entry : top.tables("spheres")) {
     Section g(*entry.as_table(), case_table("spheres"), "spheres");
@@ -156,6 +243,8 @@ void read_spheres(Section& top, System& s, const std::vector<std::string>& mater
       s.beads.v.back() = velocity;
     }
     check_bead_masses(g, s, first);
+    items.push_back(
+        case_item(g, *entry.as_table(), "spheres", resolved.size(), "positions", s, first));
     resolved.push_back(std::move(g.resolved));
   }
   out.insert("spheres", std::move(resolved));
@@ -184,6 +273,8 @@ void read_contact(Section& top, System& s, toml::table& out) {
   const NormalLaw laws[] = {NormalLaw::Hertz, NormalLaw::Linear, NormalLaw::None};  // as declared
   s.contact.normal = laws[c.choice("model")];
   s.contact.friction = c.boolean("friction");
+  const TangentialLaw tangential[] = {TangentialLaw::Luding, TangentialLaw::Liggghts};  // as declared
+  s.contact.tangential = tangential[c.choice("tangential")];
   s.contact.exclusion_bonds = c.small_integer("exclusion_bonds");
   s.contact.skin = c.quantity_or_auto("skin").value_or(-1);
   out.insert("contact", std::move(c.resolved));
@@ -260,26 +351,28 @@ void check_key_depth(std::string_view text, const std::string& file_name) {
 
 Case parse_case(std::string_view text, const std::string& file_name) {
   check_key_depth(text, file_name);
-  toml::table doc;
+  Case c;
+  c.file = file_name;
   try {
-    doc = toml::parse(text, std::string_view(file_name));
+    c.document = toml::parse(text, std::string_view(file_name));
   } catch (const toml::parse_error& e) {
     throw Error(fmt::format("{}:{}: TOML syntax error: {}", file_name, e.source().begin.line,
                             e.description()));
   }
-  Case c;
-  c.file = file_name;
-  Section top(doc, case_table(""), "");
+  Section top(c.document, case_table(""), "");
   System& s = c.system;
   toml::table& out = c.resolved;
   s.gravity = top.vector("gravity");
   out = std::move(top.resolved);
   read_domain(top, s, out);
   const std::vector<std::string> materials = read_materials(top, s, out);
-  read_fibres(top, s, materials, out);
-  read_spheres(top, s, materials, out);
+  std::vector<CaseItem> items;
+  read_fibres(top, s, materials, items, out);
+  read_spheres(top, s, materials, items, out);
+  for (const CaseItem& item : items) warn_outside(item, s, c.warnings);
   read_walls(top, s, materials, out);
   read_contact(top, s, out);
+  check_overlaps(s, items);
   read_integration(top, s, out);
   c.output = read_output(top, out);
   std::vector<std::string> provided;
@@ -291,15 +384,20 @@ Case parse_case(std::string_view text, const std::string& file_name) {
     throw Error(fmt::format("{}: the scene has no beads: add [[fibres]] or [[spheres]], or start "
                             "the stages with a generate stage", file_name));
   out.insert("stages", std::move(stages));
+  check_stages(c, s);
   return c;
 }
 
 Case read_case(const std::string& path) {
+  if (std::filesystem::is_directory(path))
+    throw Error(fmt::format("{}: is a directory, not a case file (TOML)", path));
   std::ifstream in(path);
   if (!in) throw Error(fmt::format("{}: cannot read the case file", path));
   std::ostringstream text;
   text << in.rdbuf();
-  return parse_case(text.str(), path);
+  Case c = parse_case(text.str(), path);
+  for (const std::string& w : c.warnings) fmt::print(stderr, "fibrenet: warning: {}\n", w);
+  return c;
 }
 
 std::string Case::resolved_toml() const { return to_toml(resolved); }
@@ -310,6 +408,67 @@ void Case::set_up() {
     system.set_up();
   } catch (const Error& e) {
     throw Error(fmt::format("{}: setting up the scene: {}", file, e.what()));
+  }
+  check_schedule(*this, system.dt());
+}
+
+namespace {
+
+// A table of the case as written (an empty one where there is none), read for its lines only.
+const toml::table& written_table(const toml::node* n) {
+  static const toml::table none;
+  return n && n->is_table() ? *n->as_table() : none;
+}
+
+Section stage_section(const Case& c, size_t k) {
+  const toml::array* all = c.document["stages"].as_array();
+  return Section(written_table(all ? all->get(k) : nullptr), case_table("stages"), "stages", false);
+}
+
+}  // namespace
+
+void check_stages(const Case& c, const System& scene, size_t first) {
+  System layout;  // what the stages find of the scene: its box, walls and materials
+  layout.domain = scene.domain;
+  layout.walls = scene.walls;
+  for (PlaneWall& w : layout.walls) w.normal.normalize();  // as set-up does (parsing refused 0)
+  layout.materials = scene.materials;
+  for (size_t k = first; k < c.stages.size(); ++k) {
+    const PlannedStage& st = c.stages[k];
+    try {
+      st.stage->check(layout);
+    } catch (const Error& e) {
+      stage_section(c, k).fail("type", fmt::format("stage \"{}\": {}", st.name, e.what()));
+    }
+    st.stage->leave(layout);
+  }
+}
+
+void check_schedule(const Case& c, double dt) {
+  const Section output(written_table(c.document.get("output")), case_table("output"), "output",
+                       false);
+  // Refused below dt: the schedule would come due many times in each step.
+  const auto interval = [&](const char* key, double every, const char* otherwise) {
+    if (every > 0 && every < dt)
+      output.fail(key, fmt::format("{} is below the time step {}: give at least one step ({})",
+                                   format_quantity(every, dim::time),
+                                   format_quantity(dt, dim::time), otherwise));
+  };
+  interval("snapshot_every", c.output.snapshot_every, "or 0: at each stage's start and end");
+  interval("timeseries_every", c.output.timeseries_every.value_or(0), "or \"auto\"");
+  interval("checkpoint_every", c.output.checkpoint_every, "or 0: at each stage's end");
+  for (size_t k = 0; k < c.stages.size(); ++k) {
+    const PlannedStage& st = c.stages[k];
+    const double step = st.dt_at(dt, c.system.integration.auto_dt);
+    const double steps = st.steps ? static_cast<double>(*st.steps) : *st.duration / step;
+    if (steps <= kMaxStageSteps) continue;
+    const std::string at = st.steps ? ""
+                                    : fmt::format("{} at its time step {} is ",
+                                                  format_quantity(*st.duration, dim::time),
+                                                  format_quantity(step, dim::time));
+    stage_section(c, k).fail(st.steps ? "steps" : "duration",
+                             fmt::format("{}{:.3g} steps, more than the {:.0e} a stage may take",
+                                         at, steps, kMaxStageSteps));
   }
 }
 

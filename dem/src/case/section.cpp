@@ -34,11 +34,11 @@ std::string quoted_list(const std::vector<std::string>& v) {
   return out;
 }
 
-// A value as written in TOML, for messages.
+// A value as written in TOML, for messages (cut to an excerpt).
 std::string toml_text(const toml::node& n) {
   std::ostringstream os;
   n.visit([&](const auto& v) { os << v; });
-  return os.str();
+  return excerpt(os.str());
 }
 
 toml::array to_array(const Vec3& v) { return toml::array{v[0], v[1], v[2]}; }
@@ -49,8 +49,11 @@ std::string nearest(std::string_view word, const std::vector<std::string>& candi
   std::string best;
   size_t best_d = std::max<size_t>(1, word.size() / 3) + 1;
   for (const std::string& c : candidates) {
+    const size_t most = std::max<size_t>(1, std::min(word.size(), c.size()) / 3);
+    if (std::max(word.size(), c.size()) - std::min(word.size(), c.size()) > most)
+      continue;  // the distance is at least the difference in length
     const size_t d = edit_distance(word, c);
-    if (d < best_d && d <= std::max<size_t>(1, std::min(word.size(), c.size()) / 3)) {
+    if (d < best_d && d <= most) {
       best = c;
       best_d = d;
     }
@@ -77,7 +80,8 @@ std::string Section::where(std::string_view key) const {
   const toml::source_region& src = n ? n->source() : table_.source();
   const toml::source_region& file = table_.source();
   const std::string name = file.path ? *file.path : std::string("case");
-  const std::string full = path_.empty() ? std::string(key) : fmt::format("{}.{}", path_, key);
+  const std::string full =
+      excerpt(path_.empty() ? std::string(key) : fmt::format("{}.{}", path_, key));
   if (src.begin.line == 0) return fmt::format("{}: key '{}'", name, full);
   return fmt::format("{}:{}: key '{}'", name, src.begin.line, full);
 }
@@ -109,6 +113,8 @@ void Section::check_bound(double v, const Parameter& p, std::string_view key) co
   if (p.bound == B::NonNegative && !(v >= 0)) fail(key, fmt::format("must be ≥ 0, got {}", v));
   if (p.bound == B::Fraction && !(v >= 0 && v <= 1))
     fail(key, fmt::format("must be in [0, 1], got {}", v));
+  if (p.bound == B::PositiveFraction && !(v > 0 && v <= 1))
+    fail(key, fmt::format("must be in (0, 1], got {}", v));
 }
 
 double Section::to_quantity(const toml::node& n, const Parameter& p, std::string_view key) const {
@@ -125,8 +131,8 @@ double Section::to_quantity(const toml::node& n, const Parameter& p, std::string
       fail(key, e.what());
     }
     if (q.dimension != p.dimension)
-      fail(key, fmt::format("expected {}, got \"{}\" ({})", describe(p.dimension), s->get(),
-                            describe(q.dimension, false)));
+      fail(key, fmt::format("expected {}, got \"{}\" ({})", describe(p.dimension),
+                            excerpt(s->get()), describe(q.dimension, false)));
     v = q.value;
   } else {
     fail(key, fmt::format("expected {}, got {}", describe(p.dimension), toml_text(n)));
@@ -235,7 +241,7 @@ size_t Section::index_in(std::string_view key, const std::string& value,
   const auto it = std::find(options.begin(), options.end(), value);
   if (it != options.end()) return static_cast<size_t>(it - options.begin());
   const std::string guess = nearest(value, options);
-  fail(key, fmt::format("unknown value \"{}\"{}; valid values: {}", value,
+  fail(key, fmt::format("unknown value \"{}\"{}; valid values: {}", excerpt(value),
                         guess.empty() ? "" : fmt::format(" (did you mean \"{}\"?)", guess),
                         quoted_list(options)));
 }

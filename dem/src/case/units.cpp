@@ -109,7 +109,7 @@ Scale symbol_scale(std::string_view token) {
     if (starts_with(token, p.name))
       if (const Symbol* s = find_symbol(token.substr(p.name.size())); s && s->prefixable)
         return {s->scale.exp10 + p.exp10, s->scale.factor, s->scale.dimension};
-  throw Error(fmt::format("unknown unit \"{}\"", token));
+  throw Error(fmt::format("unknown unit \"{}\"", excerpt(token)));
 }
 
 constexpr int kMaxExponent = 12;
@@ -124,9 +124,9 @@ void multiply(Scale& u, std::string_view product, int sign) {
     const size_t caret = token.find('^');
     int n = 1;
     if (caret != std::string_view::npos && !parse_int(token.substr(caret + 1), n))
-      throw Error(fmt::format("bad exponent in unit \"{}\"", token));
+      throw Error(fmt::format("bad exponent in unit \"{}\"", excerpt(token)));
     if (std::abs(n) > kMaxExponent)  // keeps the sums of exponents far from int overflow
-      throw Error(fmt::format("exponent in unit \"{}\" beyond ±{}", token, kMaxExponent));
+      throw Error(fmt::format("exponent in unit \"{}\" beyond ±{}", excerpt(token), kMaxExponent));
     const Scale s = symbol_scale(token.substr(0, caret));
     u.exp10 += sign * n * s.exp10;
     u.factor *= std::pow(s.factor, sign * n);
@@ -138,7 +138,7 @@ Scale unit_scale(std::string_view expression) {
   expression = trim(expression);
   const size_t slash = expression.find('/');
   if (slash != std::string_view::npos && expression.find('/', slash + 1) != std::string_view::npos)
-    throw Error(fmt::format("unit \"{}\" has more than one '/'", expression));
+    throw Error(fmt::format("unit \"{}\" has more than one '/'", excerpt(expression)));
   Scale u;
   multiply(u, expression.substr(0, slash), 1);
   if (slash != std::string_view::npos) multiply(u, expression.substr(slash + 1), -1);
@@ -158,16 +158,17 @@ Quantity parse_quantity(std::string_view text) {
   for (std::string_view inf : {"inf", "-inf", "+inf"})
     if (starts_with(t, inf)) n = inf.size();
   std::string_view number = t.substr(0, n);
-  if (number.empty()) throw Error(fmt::format("\"{}\" does not start with a number", text));
+  if (number.empty())
+    throw Error(fmt::format("\"{}\" does not start with a number", excerpt(text)));
   if (starts_with(number, "+")) number.remove_prefix(1);
   double value = 0;
   if (!parse_double(number, value))
-    throw Error(fmt::format("bad number \"{}\" in \"{}\"", t.substr(0, n), text));
+    throw Error(fmt::format("bad number \"{}\" in \"{}\"", excerpt(t.substr(0, n)), excerpt(text)));
   Scale u;
   try {
     u = unit_scale(t.substr(n));
   } catch (const Error& e) {
-    throw Error(fmt::format("{} in \"{}\"", e.what(), text));
+    throw Error(fmt::format("{} in \"{}\"", e.what(), excerpt(text)));
   }
   if (u.exp10 != 0 && std::isfinite(value)) {
     // Round mantissa × 10^(its exponent + the unit's) once: "10 um" → "10e-6".
@@ -175,9 +176,20 @@ Quantity parse_quantity(std::string_view text) {
     long long exponent = u.exp10, own = 0;  // "0e2147483647 GPa" parses: no int overflow
     if (e != std::string_view::npos && parse_int(number.substr(e + 1), own)) exponent += own;
     if (!parse_double(fmt::format("{}e{}", number.substr(0, e), exponent), value))
-      throw Error(fmt::format("\"{}\" is beyond the range of a double in SI units", text));
+      throw Error(fmt::format("\"{}\" is beyond the range of a double in SI units", excerpt(text)));
   }
   return {value * u.factor, u.dimension};
+}
+
+std::string excerpt(std::string_view text) {
+  constexpr size_t kMax = 60;
+  size_t end = 0, characters = 0;
+  while (end < text.size() && characters < kMax) {
+    ++end;
+    while (end < text.size() && (static_cast<unsigned char>(text[end]) & 0xC0) == 0x80) ++end;
+    ++characters;
+  }
+  return end == text.size() ? std::string(text) : std::string(text.substr(0, end)) + "…";
 }
 
 std::string si_unit(const Dimension& d) {

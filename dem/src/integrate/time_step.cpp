@@ -91,16 +91,13 @@ void System::check_stability() const {
                : std::string("has a non-finite position or velocity"),
         est.limited_by, est.dt_critical, dt, integration.safety * est.dt_critical));
   }
-  const double limit = 0.5;  // overlap beyond half the contact radius means tunnelling
   for (size_t n = 0; n < neighbors.size(); ++n) {
     const int i = neighbors.i[n], j = neighbors.j[n];
-    const double d = domain.minimum_image(beads.x[i] - beads.x[j]).norm();
-    const double reff = beads.radius[i] * beads.radius[j] / (beads.radius[i] + beads.radius[j]);
-    const double overlap = beads.radius[i] + beads.radius[j] - d;
-    if (overlap <= limit * 2 * reff) continue;
+    const double overlap = relative_overlap(i, j);
+    if (overlap <= kMaxOverlap) continue;
     const std::string where = fmt::format("unstable at step {} (t = {:.6g} s): beads {} and {} overlap by "
                                           "{:.3g} of their contact radius (limit {})",
-                                          step, time, beads.gid[i], beads.gid[j], overlap / (2 * reff), limit);
+                                          step, time, beads.gid[i], beads.gid[j], overlap, kMaxOverlap);
     // Two beads of one fibre further apart along it than a periodic box edge: most likely the
     // fibre is longer than the box and meets its own image.
     double edge = std::numeric_limits<double>::infinity();

@@ -62,8 +62,9 @@ inline void set_lane(double (&a)[3][kBatch], int m, const Vec3& v) {
   for (int c = 0; c < 3; ++c) a[c][m] = v[c];
 }
 
-template <class Normal, bool Friction, bool WithEnergy>
+template <class Normal, class Tangential, bool WithEnergy>
 void contact_loop(System& s, ForceKernels& k, Energies* E) {
+  constexpr bool Friction = Tangential::friction;
   Beads& b = s.beads;
   NeighborList& nl = s.neighbors;
   const double dt = s.dt();
@@ -124,7 +125,7 @@ void contact_loop(System& s, ForceKernels& k, Energies* E) {
             shear[c] = B.shear[c][m];
           }
         }
-        const auto out = contact_force<Normal, Friction, WithEnergy>(
+        const auto out = contact_force<Normal, Tangential, WithEnergy>(
             k.pairs[B.materials[m]], en, delta, reff, meff, cri, crj, vr, wsum, shear, dt, Et);
         for (int c = 0; c < 3; ++c) {
           B.force[c][m] = out.force[c];
@@ -151,8 +152,9 @@ void contact_loop(System& s, ForceKernels& k, Energies* E) {
 }
 
 // Each bead touches a wall on its own: the threads write to their chunk of beads directly.
-template <class Normal, bool Friction, bool WithEnergy>
+template <class Normal, class Tangential, bool WithEnergy>
 void wall_loop(System& s, ForceKernels& k, Energies* E) {
+  constexpr bool Friction = Tangential::friction;
   Beads& b = s.beads;
   const double dt = s.dt();
   k.clear_parts();
@@ -181,7 +183,7 @@ void wall_loop(System& s, ForceKernels& k, Energies* E) {
         Energies* Ew = nullptr;
         Energies local;
         if constexpr (WithEnergy) Ew = &local;
-        const auto out = contact_force<Normal, Friction, WithEnergy>(
+        const auto out = contact_force<Normal, Tangential, WithEnergy>(
             k.pair(b.material[i], wall.material), en, delta, b.radius[i], meff, cr, 0, vr, wsum,
             shear, dt, Ew);
         if constexpr (WithEnergy) part.energies.wall += local.contact_normal + local.contact_tangential;
@@ -214,14 +216,21 @@ void wall_loop(System& s, ForceKernels& k, Energies* E) {
   k.combine_parts(E);
 }
 
-template <class Normal, bool Friction>
+template <class Normal, class Tangential>
 void choose_contacts(ForceKernels& k, bool walls) {
-  k.contacts[0] = contact_loop<Normal, Friction, false>;
-  k.contacts[1] = contact_loop<Normal, Friction, true>;
+  k.contacts[0] = contact_loop<Normal, Tangential, false>;
+  k.contacts[1] = contact_loop<Normal, Tangential, true>;
   if (walls) {
-    k.walls[0] = wall_loop<Normal, Friction, false>;
-    k.walls[1] = wall_loop<Normal, Friction, true>;
+    k.walls[0] = wall_loop<Normal, Tangential, false>;
+    k.walls[1] = wall_loop<Normal, Tangential, true>;
   }
+}
+
+template <class Normal>
+void choose_tangential(ForceKernels& k, TangentialLaw law, bool walls) {
+  if (!k.friction) choose_contacts<Normal, detail::NoFriction>(k, walls);
+  else if (law == TangentialLaw::Liggghts) choose_contacts<Normal, detail::LiggghtsTangential>(k, walls);
+  else choose_contacts<Normal, detail::LudingTangential>(k, walls);
 }
 
 template <bool Failure, bool Damping>
@@ -294,15 +303,15 @@ std::unique_ptr<ForceKernels> ForceKernels::choose(const System& s) {
   const char* law = "no contacts";
   if (s.contact.normal == NormalLaw::Hertz) {
     law = "hertz";
-    if (k->friction) choose_contacts<detail::HertzNormal, true>(*k, walls);
-    else choose_contacts<detail::HertzNormal, false>(*k, walls);
+    choose_tangential<detail::HertzNormal>(*k, s.contact.tangential, walls);
   } else if (s.contact.normal == NormalLaw::Linear) {
     law = "linear";
-    if (k->friction) choose_contacts<detail::LinearNormal, true>(*k, walls);
-    else choose_contacts<detail::LinearNormal, false>(*k, walls);
+    choose_tangential<detail::LinearNormal>(*k, s.contact.tangential, walls);
   }
+  const bool liggghts = s.contact.tangential == TangentialLaw::Liggghts;
   k->description += fmt::format("{}{}{}{}", k->description.empty() ? "" : " + ", law,
-                                k->friction ? "/friction" : "", walls ? " + walls" : "");
+                                k->friction ? (liggghts ? "/friction(liggghts)" : "/friction") : "",
+                                walls ? " + walls" : "");
   return k;
 }
 

@@ -1,9 +1,10 @@
 // Checkpoint and restart (docs/output.md): every field of System, so that load() and running on
-// reproduces the uninterrupted run bit for bit (DESIGN.md §6: restart equal to uninterrupted run).
+// reproduces the uninterrupted run bit for bit.
 #include "fibredem/output.hpp"
 #include "io/hdf5_file.hpp"
 #include <algorithm>
-#include <filesystem>
+#include <cmath>
+#include <type_traits>
 #include <fmt/format.h>
 
 namespace fibredem {
@@ -11,7 +12,7 @@ namespace fibredem {
 namespace {
 
 constexpr const char* kTag = "fibrenet_checkpoint";  // root attribute: the layout version
-constexpr int32_t kFormat = 1;
+constexpr int32_t kFormat = 2;
 
 std::string join(const std::string& group, const char* name) {
   return group == "/" ? "/" + std::string(name) : group + "/" + name;
@@ -131,6 +132,7 @@ void visit(Io& io, S& s) {
 
   io.enter("/contact");
   io("normal", s.contact.normal); io("friction", s.contact.friction);
+  io("tangential", s.contact.tangential);
   io("exclusion_bonds", s.contact.exclusion_bonds); io("skin", s.contact.skin);
 
   auto& in = s.integration;
@@ -151,6 +153,72 @@ void visit(Io& io, S& s) {
   io("next_chain", bk.next_chain); io("next_fibre", bk.next_fibre);
   io("next_bond_gid", bk.next_bond_gid); io("next_bead_gid", bk.next_bead_gid);
   io("bonded_pairs", bk.bonded_pairs);
+}
+
+// The values a damaged file could hold that no run writes: non-finite numbers, beads outside the
+// periodic box, masses, radii and rest lengths that are not positive, a bond of a bead with
+// itself. (A flipped bit that leaves a plausible value is not detectable without a checksum.)
+void validate_values(const h5::File& f, const System& s) {
+  const auto expect = [&f](bool ok, const std::string& what) {
+    if (!ok) f.fail("damaged checkpoint: " + what);
+  };
+  const auto finite = [](const auto& values) {
+    for (const auto& v : values) {
+      if constexpr (std::is_same_v<std::decay_t<decltype(v)>, Quat>) {
+        if (!v.coeffs().allFinite()) return false;
+      } else if constexpr (std::is_arithmetic_v<std::decay_t<decltype(v)>>) {
+        if (!std::isfinite(v)) return false;
+      } else if (!v.allFinite()) {
+        return false;
+      }
+    }
+    return true;
+  };
+  const Beads& b = s.beads;
+  const std::pair<const char*, bool> arrays[] = {
+      {"/beads/x", finite(b.x)}, {"/beads/v", finite(b.v)}, {"/beads/f", finite(b.f)},
+      {"/beads/w", finite(b.w)}, {"/beads/t", finite(b.t)}, {"/beads/q", finite(b.q)},
+      {"/beads/radius", finite(b.radius)}, {"/beads/mass", finite(b.mass)},
+      {"/beads/inertia", finite(b.inertia)}, {"/beads/inv_mass", finite(b.inv_mass)},
+      {"/beads/inv_inertia", finite(b.inv_inertia)}, {"/bonds/length0", finite(s.bonds.length0)},
+      {"/bonds/d_i", finite(s.bonds.d_i)}, {"/bonds/q0", finite(s.bonds.q0)},
+      {"/neighbors/shear", finite(s.neighbors.shear)}, {"/neighbors/x_ref", finite(s.neighbors.x_ref)}};
+  for (const auto& [name, ok] : arrays) expect(ok, fmt::format("{} holds a value that is not finite", name));
+  expect(std::isfinite(s.time) && s.step >= 0, "/ time or step is not a time or a step");
+  expect(std::isfinite(s.integration.dt) && s.integration.dt > 0, "/integration/dt is not a time step");
+  expect(s.gravity.allFinite(), "/ gravity is not finite");
+  for (int a = 0; a < 3; ++a)
+    expect(std::isfinite(s.domain.lo[a]) && std::isfinite(s.domain.hi[a]) &&
+               s.domain.lo[a] < s.domain.hi[a],
+           "/domain lo and hi are not a box");
+  for (size_t i = 0; i < b.size(); ++i) {
+    for (int a = 0; a < 3; ++a) {
+      const double L = s.domain.hi[a] - s.domain.lo[a];  // wrap() keeps them in [lo, hi)
+      expect(!s.domain.periodic[a] ||
+                 (b.x[i][a] >= s.domain.lo[a] - 1e-9 * L && b.x[i][a] <= s.domain.hi[a] + 1e-9 * L),
+             fmt::format("/beads/x row {} lies outside the periodic box", i));
+    }
+    expect(b.radius[i] > 0 && b.mass[i] > 0 && b.inertia[i] > 0 && b.inv_mass[i] >= 0 &&
+               b.inv_inertia[i] >= 0,
+           fmt::format("bead row {} has a radius, mass or inertia that is not positive", i));
+  }
+  // An intact bond ten times longer than at rest cannot be: it breaks, or the run's stability
+  // check stops it, long before.
+  constexpr double kLongestBond = 10;
+  for (size_t k = 0; k < s.bonds.size(); ++k) {
+    const int i = s.bonds.i[k], j = s.bonds.j[k];
+    expect(i != j && s.bonds.length0[k] > 0,
+           fmt::format("bond row {} joins a bead to itself or has no rest length", k));
+    const double rest = s.bonds.length0[k] + b.radius[i] + b.radius[j];
+    expect(s.domain.minimum_image(b.x[i] - b.x[j]).norm() <= kLongestBond * rest,
+           fmt::format("bond row {} (beads {} and {}) is stretched beyond {} times its length: "
+                       "a position is damaged",
+                       k, b.gid[i], b.gid[j], kLongestBond));
+  }
+  for (const PlaneWall& w : s.walls)
+    expect(w.point.allFinite() && w.normal.allFinite() && w.velocity.allFinite() &&
+               std::fabs(w.normal.norm() - 1) < 1e-6,
+           "wall '" + w.name + "' has a point, normal or velocity that is not finite or a unit normal");
 }
 
 // The array lengths and indices a file could get wrong and the force loops would trust.
@@ -184,6 +252,8 @@ void validate(const h5::File& f, const System& s) {
   };
   expect(one_of(s.contact.normal, {NormalLaw::None, NormalLaw::Linear, NormalLaw::Hertz}),
          "/contact/normal is not a contact law");
+  expect(one_of(s.contact.tangential, {TangentialLaw::Luding, TangentialLaw::Liggghts}),
+         "/contact/tangential is not a tangential law");
   expect(one_of(s.integration.scheme, {Scheme::SymplecticEuler, Scheme::VelocityVerlet}),
          "/integration/scheme is not a scheme");
   for (const PlaneWall& w : s.walls) {
@@ -198,33 +268,42 @@ void validate(const h5::File& f, const System& s) {
   expect(s.neighbors.j.size() == P && (s.neighbors.shear.empty() || s.neighbors.shear.size() == P),
          "the /neighbors arrays differ in length");
   expect(within(s.neighbors.i, N) && within(s.neighbors.j, N), "/neighbors/i or j is out of range");
+  validate_values(f, s);
+}
+
+
+// The record beside the state (Provenance) under /provenance; absent from a file written
+// without one.
+template <class Io, class P>
+void visit_provenance(Io& io, P& p) {
+  io.enter("/provenance");
+  io("case", p.case_toml);
+  io("stage", p.stage);
+  io("stage_start", p.stage_start);
+  io("steps_done", p.steps_done);
+  items(io, "/provenance/stage_values", p.stage_values, [&io](auto& v) {
+    io("name", v.first);
+    io("value", v.second);
+  });
 }
 
 }  // namespace
 
-void checkpoint::save(const std::string& path, const System& s) {
+void checkpoint::save(const std::string& path, const System& s, const Provenance& provenance) {
   if (!s.set_up_done())
     throw Error(fmt::format("checkpoint '{}': the system must be set up before saving", path));
   s.check_stability();  // an unstable state is not worth restarting from
-  // Written beside and renamed, so a failure never destroys the previous checkpoint.
-  const std::string part = path + ".part";
-  try {
-    h5::File f = h5::File::create(part);
-    f.set_attribute("/", kTag, kFormat);
-    Saver io(f);
-    visit(io, s);
-    f.flush();
-  } catch (...) {
-    std::error_code ignored;
-    std::filesystem::remove(part, ignored);
-    throw;
-  }
-  std::error_code ec;
-  std::filesystem::rename(part, path, ec);
-  if (ec) throw Error(fmt::format("checkpoint '{}': cannot be written ({})", path, ec.message()));
+  // Built in memory and committed whole (written beside, synced, renamed), so a failure never
+  // destroys the previous checkpoint and a stopped process never leaves half a file.
+  h5::File f = h5::File::create(path);
+  f.set_attribute("/", kTag, kFormat);
+  Saver io(f);
+  visit(io, s);
+  visit_provenance(io, provenance);
+  f.commit();
 }
 
-System checkpoint::load(const std::string& path) {
+System checkpoint::load(const std::string& path, Provenance* provenance) {
   const h5::File f = h5::File::open(path);
   if (!f.has_attribute("/", kTag))
     f.fail(fmt::format("not a FibreNet checkpoint (no attribute '{}')", kTag));
@@ -235,7 +314,16 @@ System checkpoint::load(const std::string& path) {
   Loader io(f);
   visit(io, s);
   validate(f, s);
+  if (provenance) {
+    *provenance = {};
+    if (f.exists("/provenance")) visit_provenance(io, *provenance);
+  }
   s.resume();
+  try {  // a saved state passed this check (save() runs it)
+    s.check_stability();
+  } catch (const Error& e) {
+    f.fail(std::string("damaged checkpoint: ") + e.what());
+  }
   return s;
 }
 

@@ -1,6 +1,12 @@
 #include "io/hdf5_file.hpp"
+#include "io/superblock.hpp"
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <fcntl.h>
+#include <filesystem>
 #include <fmt/format.h>
+#include <unistd.h>
 
 namespace fibredem::h5 {
 
@@ -15,6 +21,17 @@ constexpr hsize_t kChunkRows = 256;  // rows per chunk of an extendible dataset
 // FibreNet reports HDF5 failures as Error; the library's own stack printing is turned off.
 void silence_hdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
 
+// File access in memory: the core driver without a backing store, grown 1 MiB at a time.
+Handle memory_access() {
+  const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  if (fapl >= 0 && (H5Pset_fapl_core(fapl, size_t{1} << 20, 0) < 0 ||
+                    H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_LATEST) < 0)) {
+    H5Pclose(fapl);
+    return Handle(H5I_INVALID_HID, H5Pclose);
+  }
+  return Handle(fapl, H5Pclose);
+}
+
 }  // namespace
 
 File::File(std::string path, hid_t id) : path_(std::move(path)), file_(id, H5Fclose) {}
@@ -23,20 +40,32 @@ File File::create(const std::string& path) {
   silence_hdf5();
   // The HDF5 1.10 file format checksums all metadata (object headers, chunk indices), so a
   // damaged file is reported as such instead of being parsed (and crashing the library).
-  const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
-  const hid_t id = fapl < 0 || H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_LATEST) < 0
-                       ? H5I_INVALID_HID
-                       : H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
-  if (fapl >= 0) H5Pclose(fapl);
+  const Handle fapl = memory_access();
+  const hid_t id = fapl.get() < 0 ? H5I_INVALID_HID
+                                  : H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
   if (id < 0) throw Error(fmt::format("HDF5 file '{}': cannot be created", path));
   return File(path, id);
 }
 
 File File::open(const std::string& path) {
   silence_hdf5();
+  if (std::filesystem::is_directory(path))
+    throw Error(fmt::format("HDF5 file '{}': is a directory", path));
   if (H5Fis_hdf5(path.c_str()) <= 0)
     throw Error(fmt::format("HDF5 file '{}': missing, unreadable or not an HDF5 file", path));
   const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (id < 0)
+    throw Error(fmt::format("HDF5 file '{}': cannot be opened (truncated or damaged?)", path));
+  return File(path, id);
+}
+
+File File::edit(const std::string& path) {
+  silence_hdf5();
+  if (H5Fis_hdf5(path.c_str()) <= 0)
+    throw Error(fmt::format("HDF5 file '{}': missing, unreadable or not an HDF5 file", path));
+  const Handle fapl = memory_access();
+  const hid_t id = fapl.get() < 0 ? H5I_INVALID_HID
+                                  : H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl.get());
   if (id < 0)
     throw Error(fmt::format("HDF5 file '{}': cannot be opened (truncated or damaged?)", path));
   return File(path, id);
@@ -78,7 +107,117 @@ void File::remove(const std::string& object) {
     check(H5Ldelete(file_.get(), object.c_str(), H5P_DEFAULT), "cannot remove '" + object + "'");
 }
 
-void File::flush() { check(H5Fflush(file_.get(), H5F_SCOPE_LOCAL), "cannot flush"); }
+namespace {
+
+// Writes all of `bytes` to `path` (created or truncated), synced if `sync`; false with errno set.
+bool write_all(const std::string& path, const std::vector<unsigned char>& bytes, bool sync) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) return false;
+  size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      if (n == 0) errno = ENOSPC;
+      const int e = errno;
+      ::close(fd);
+      errno = e;
+      return false;
+    }
+    done += static_cast<size_t>(n);
+  }
+  if (sync && ::fdatasync(fd) != 0) {
+    const int e = errno;
+    ::close(fd);
+    errno = e;
+    return false;
+  }
+  return ::close(fd) == 0;
+}
+
+// The rename of a file into `dir` survives a power loss once the directory is synced.
+void sync_directory(const std::filesystem::path& dir) {
+  const int fd = ::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd >= 0) {
+    ::fsync(fd);
+    ::close(fd);
+  }
+}
+
+}  // namespace
+
+void File::commit(bool sync) {
+  const auto now = std::chrono::steady_clock::now();
+  sync = sync || std::chrono::duration<double>(now - synced_).count() >= kSyncInterval;
+  check(H5Fflush(file_.get(), H5F_SCOPE_LOCAL), "cannot flush");
+  const ssize_t size = H5Fget_file_image(file_.get(), nullptr, 0);
+  if (size <= 0) fail("cannot take the file's image");
+  std::vector<unsigned char> image(static_cast<size_t>(size));
+  if (H5Fget_file_image(file_.get(), image.data(), image.size()) != size)
+    fail("cannot take the file's image");
+  mark_closed(image);
+  const std::string part = path_ + ".part";
+  if (!write_all(part, image, sync)) {
+    const std::string reason = std::strerror(errno);
+    std::error_code ignored;
+    std::filesystem::remove(part, ignored);
+    fail(fmt::format("cannot be written ({}); the file as last written is kept", reason));
+  }
+  std::error_code ec;
+  std::filesystem::rename(part, path_, ec);
+  if (ec) fail(fmt::format("cannot be renamed into place ({})", ec.message()));
+  if (!sync) return;
+  sync_directory(std::filesystem::path(path_).parent_path());
+  synced_ = now;
+}
+
+void File::link_external(const std::string& link, const std::string& file) {
+  const Handle lcpl = with_parents();
+  check(H5Lcreate_external(file.c_str(), "/", file_.get(), link.c_str(), lcpl.get(), H5P_DEFAULT),
+        "cannot link '" + link + "' to '" + file + "'");
+}
+
+std::vector<std::string> File::members(const std::string& group) const {
+  std::vector<std::string> names;
+  if (!exists(group)) return names;
+  const auto add = [](hid_t, const char* name, const H5L_info_t*, void* out) -> herr_t {
+    static_cast<std::vector<std::string>*>(out)->emplace_back(name);
+    return 0;
+  };
+  check(H5Literate_by_name(file_.get(), group.c_str(), H5_INDEX_NAME, H5_ITER_INC, nullptr, add,
+                            &names, H5P_DEFAULT),
+        "cannot list group '" + group + "'");
+  return names;
+}
+
+bool File::is_group(const std::string& object) const {
+  const Handle o(check(H5Oopen(file_.get(), object.c_str(), H5P_DEFAULT),
+                       "cannot open '" + object + "'"), H5Oclose);
+  return H5Iget_type(o.get()) == H5I_GROUP;
+}
+
+size_t File::rows(const std::string& dataset) const {
+  const Handle d = open_dataset(dataset);
+  const Handle space(check(H5Dget_space(d.get()), "cannot read the shape of '" + dataset + "'"),
+                     H5Sclose);
+  hsize_t dims[2] = {0, 0};
+  if (H5Sget_simple_extent_ndims(space.get()) < 1 ||
+      H5Sget_simple_extent_dims(space.get(), dims, nullptr) < 0)
+    fail("cannot read the shape of '" + dataset + "'");
+  return dims[0];
+}
+
+void File::truncate(const std::string& dataset, size_t rows) {
+  const Handle d = open_dataset(dataset);
+  const Handle space(check(H5Dget_space(d.get()), "cannot read the shape of '" + dataset + "'"),
+                     H5Sclose);
+  hsize_t dims[2] = {0, 0};
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  if (rank < 1 || H5Sget_simple_extent_dims(space.get(), dims, nullptr) < 0)
+    fail("cannot read the shape of '" + dataset + "'");
+  dims[0] = std::min<hsize_t>(dims[0], rows);
+  check(H5Dset_extent(d.get(), dims), "cannot cut dataset '" + dataset + "'");
+}
 
 Handle File::open_dataset(const std::string& path) const {
   if (!exists(path)) fail("missing dataset '" + path + "'");

@@ -1,8 +1,12 @@
 // A small RAII wrapper over the HDF5 C API for the output and checkpoint files. Every call is
 // checked; a failure throws Error naming the file and what failed (the HDF5 error stack is not
 // printed). Arrays of Vec3 / Quat / pairs are stored as rows × 3 / 4 (w, x, y, z) / 2.
+// A file being written lives in memory (HDF5's core driver) and reaches the disk only whole:
+// commit() writes its image beside (<path>.part), syncs it and renames it over <path>, so the
+// file on disk is always a complete, closed HDF5 file, whatever happens to the process.
 #pragma once
 #include "fibredem/bonds.hpp"
+#include <chrono>
 #include <hdf5.h>
 #include <type_traits>
 #include <utility>
@@ -72,16 +76,29 @@ template <> hid_t native<int64_t>();
 
 class File {
  public:
-  static File create(const std::string& path);  // truncates
-  static File open(const std::string& path);    // read only
+  static File create(const std::string& path);  // empty, in memory; commit() writes it
+  static File open(const std::string& path);    // read only, from the disk
+  static File edit(const std::string& path);    // read into memory to change; commit() writes it
 
   const std::string& path() const { return path_; }
   [[noreturn]] void fail(const std::string& what) const;
   bool exists(const std::string& object) const;  // every component of the path exists
   void group(const std::string& path);           // creates it (and its parents) if absent
   void remove(const std::string& object);        // unlinks it if present
+  // A link to the root group of another HDF5 file, named relative to this file's folder.
+  void link_external(const std::string& link, const std::string& file);
+  std::vector<std::string> members(const std::string& group) const;  // its links, by name
+  bool is_group(const std::string& object) const;
+  size_t rows(const std::string& dataset) const;                     // its first dimension
+  void truncate(const std::string& dataset, size_t rows);            // an extendible one
   bool has_attribute(const std::string& object, const std::string& name) const;
-  void flush();
+  // Writes the file whole to <path>.part and renames it over <path>, so a stopped process leaves
+  // the old or the new file, never a part. With `sync` (else when kSyncInterval has passed
+  // since the last sync) the data is synced before the rename and the directory after it, so the
+  // commit also survives a power loss. A failure (a full disk) is an Error; the file committed
+  // before stays as it was.
+  void commit(bool sync = true);
+  static constexpr double kSyncInterval = 2;  // [s] of wall time: a sync costs milliseconds
 
   // Fixed-size dataset: a 1-D array of scalars, or rows × Row<T>::n.
   template <class T>
@@ -168,6 +185,7 @@ class File {
 
   std::string path_;
   Handle file_;
+  std::chrono::steady_clock::time_point synced_ = std::chrono::steady_clock::now();
 };
 
 // The broken-bond log as a table of columns under `group` (bond_gid, gid_i, gid_j, type, time,

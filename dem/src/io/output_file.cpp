@@ -1,11 +1,14 @@
 // The results file of a run (docs/output.md).
 #include "fibredem/output.hpp"
 #include "fibredem/network_report.hpp"
-#include <set>
 #include "io/hdf5_file.hpp"
 #include "io/xdmf.hpp"
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
+#include <functional>
+#include <set>
 
 namespace fibredem {
 
@@ -16,49 +19,106 @@ using IndexPair = std::pair<int32_t, int32_t>;
 
 struct OutputFile::Impl {
   h5::File file;
-  std::string xdmf_path, h5_name;
+  std::string xdmf_path, snapshot_dir;  // <stem>.xdmf, <stem>.snapshots/
   std::vector<xdmf::Snapshot> snapshots;
   size_t broken_written = 0;
 };
 
+namespace {
+
+std::string stem_with(const std::string& path, const std::string& extension) {
+  return std::filesystem::path(path).replace_extension(extension).string();
+}
+
+void remove_or_fail(const std::filesystem::path& p) {
+  std::error_code ec;
+  std::filesystem::remove_all(p, ec);
+  if (ec) throw Error(fmt::format("cannot remove the earlier result {}: {}", p.string(), ec.message()));
+}
+
+}  // namespace
+
 OutputFile::OutputFile(const std::string& path, const std::string& resolved_parameters)
     : path_(path) {
-  const std::filesystem::path p(path);
-  impl_.reset(new Impl{h5::File::create(path),
-                       std::filesystem::path(p).replace_extension(".xdmf").string(),
-                       p.filename().string(), {}, 0});
+  // The stage's earlier results go first, so no file left over can pass for this run's.
+  for (const std::string& old : {path, stem_with(path, ".xdmf"), stem_with(path, ".snapshots")})
+    remove_or_fail(old);
+  impl_.reset(new Impl{h5::File::create(path), stem_with(path, ".xdmf"),
+                       stem_with(path, ".snapshots"), {}, 0});
   h5::File& f = impl_->file;
   unsigned major = 0, minor = 0, release = 0;
   H5get_libversion(&major, &minor, &release);
   f.set_attribute("/", "fibrenet_output_format", kOutputFormat);
   f.set_attribute("/", "hdf5_version", fmt::format("{}.{}.{}", major, minor, release));
   f.write_text("/parameters", resolved_parameters);
-  f.flush();
+  f.commit(false);
+}
+
+OutputFile::OutputFile(const std::string& path, const System& s, Continue) : path_(path) {
+  impl_.reset(new Impl{h5::File::edit(path), stem_with(path, ".xdmf"),
+                       stem_with(path, ".snapshots"), {}, 0});
+  h5::File& f = impl_->file;
+  if (!f.has_attribute("/", "fibrenet_output_format"))
+    f.fail("not a FibreNet results file (no attribute 'fibrenet_output_format')");
+  // What was written after the state `s` goes: later time-series rows, snapshots, log entries.
+  size_t rows = 0;
+  if (f.exists("/timeseries/step")) {
+    const auto steps = f.read<int64_t>("/timeseries/step");
+    rows = static_cast<size_t>(std::upper_bound(steps.begin(), steps.end(), s.step) - steps.begin());
+  }
+  const std::function<void(const std::string&)> cut = [&](const std::string& group) {
+    for (const std::string& name : f.members(group)) {
+      const std::string item = group + "/" + name;
+      if (f.is_group(item)) cut(item);
+      else f.truncate(item, rows);
+    }
+  };
+  cut("/timeseries");
+  for (const std::string& name : f.members("/broken_bonds"))
+    f.truncate("/broken_bonds/" + name, s.broken_bonds.size());
+  impl_->broken_written = s.broken_bonds.size();
+  const std::string dir = std::filesystem::path(impl_->snapshot_dir).filename().string();
+  for (const std::string& name : f.members("/snapshots")) {
+    const std::string g = "/snapshots/" + name, file = dir + "/" + name + ".h5";
+    if (f.attribute<int64_t>(g, "step") > s.step) {
+      f.remove(g);
+      remove_or_fail(std::filesystem::path(impl_->snapshot_dir) / (name + ".h5"));
+      continue;
+    }
+    impl_->snapshots.push_back({name, file, f.attribute<double>(g, "time"),
+                                f.rows(g + "/position"), f.rows(g + "/bonds/gid")});
+  }
+  f.commit(false);
+  xdmf::write(impl_->xdmf_path, impl_->snapshots);
 }
 
 OutputFile::~OutputFile() = default;
 
 void OutputFile::write_snapshot(const System& s) {
   s.check_stability();  // between the run's checks a blow-up must not reach the file as NaN
-  h5::File& f = impl_->file;
-  const std::string g = fmt::format("/snapshots/{:06d}", impl_->snapshots.size());
+  const std::string name = fmt::format("{:06d}", impl_->snapshots.size());
+  const std::filesystem::path dir(impl_->snapshot_dir);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw Error(fmt::format("cannot create {}: {}", dir.string(), ec.message()));
+  // The snapshot's own file is complete on disk before the results file links it.
+  h5::File f = h5::File::create((dir / (name + ".h5")).string());
   const Beads& b = s.beads;
-  f.group(g);
-  f.set_attribute(g, "time", s.time);
-  f.set_attribute(g, "step", s.step);
-  f.write(g + "/position", b.x);
-  f.write(g + "/velocity", b.v);
-  f.write(g + "/angular_velocity", b.w);
-  if (b.has_orientation()) f.write(g + "/orientation", b.q);
-  f.write(g + "/radius", b.radius);
-  f.write(g + "/fibre", b.fibre);
-  f.write(g + "/global_id", b.gid);
+  f.set_attribute("/", "time", s.time);
+  f.set_attribute("/", "step", s.step);
+  f.write("/position", b.x);
+  f.write("/velocity", b.v);
+  f.write("/angular_velocity", b.w);
+  if (b.has_orientation()) f.write("/orientation", b.q);
+  f.write("/radius", b.radius);
+  f.write("/fibre", b.fibre);
+  f.write("/global_id", b.gid);
 
   std::vector<IndexPair> ends(s.bonds.size());
   for (size_t k = 0; k < ends.size(); ++k) ends[k] = {s.bonds.i[k], s.bonds.j[k]};
-  f.write(g + "/bonds/pairs", ends);
-  f.write(g + "/bonds/gid", s.bonds.gid);
-  f.write(g + "/bonds/type", s.bonds.type);
+  f.write("/bonds/pairs", ends);
+  f.write("/bonds/gid", s.bonds.gid);
+  f.write("/bonds/type", s.bonds.type);
 
   // Pairs of the neighbour list that overlap now: δ = a_i + a_j − |x_i − x_j| > 0.
   std::vector<IndexPair> touching;
@@ -66,18 +126,21 @@ void OutputFile::write_snapshot(const System& s) {
   const NeighborList& nl = s.neighbors;
   for (size_t k = 0; k < nl.size(); ++k) {
     const int i = nl.i[k], j = nl.j[k];
-    const double delta = b.radius[i] + b.radius[j] - s.domain.minimum_image(b.x[i] - b.x[j]).norm();
+    const double delta = s.overlap(i, j);
     if (delta > 0) {
       touching.emplace_back(i, j);
       overlap.push_back(delta);
     }
   }
-  f.write(g + "/contacts/pairs", touching);
-  f.write(g + "/contacts/overlap", overlap);
+  f.write("/contacts/pairs", touching);
+  f.write("/contacts/overlap", overlap);
+  f.commit();  // synced: the results file may be synced next, and must not link a lost file
 
-  impl_->snapshots.push_back({g, s.time, b.size(), s.bonds.size()});
-  xdmf::write(impl_->xdmf_path, impl_->h5_name, impl_->snapshots);
-  f.flush();
+  const std::string file = dir.filename().string() + "/" + name + ".h5";
+  impl_->file.link_external("/snapshots/" + name, file);
+  impl_->file.commit(false);
+  impl_->snapshots.push_back({name, file, s.time, b.size(), s.bonds.size()});
+  xdmf::write(impl_->xdmf_path, impl_->snapshots);
 }
 
 void OutputFile::append_timeseries(System& s) {
@@ -97,6 +160,12 @@ void OutputFile::append_timeseries(System& s) {
       {"wall", E.wall},
       {"potential", E.potential},
       {"total", E.total()}};
+  for (const auto& [name, v] : values)
+    if (!std::isfinite(v))
+      throw Error(fmt::format("{}: the time-series value '{}' at step {} is {}: the state is not "
+                              "physical (an unstable step?); the row is not written",
+                              path_, name, s.step, v));
+  append_broken_bonds(s);
   for (const auto& [name, v] : values) f.append(std::string("/timeseries/") + name, &v, 1);
   const std::pair<const char*, int64_t> counts[] = {
       {"step", s.step},
@@ -110,16 +179,21 @@ void OutputFile::append_timeseries(System& s) {
     f.append(g + "/force", &w.force, 1);
     f.append(g + "/position", &w.point, 1);
   }
-  f.flush();
+  f.commit(false);
 }
 
 void OutputFile::write_broken_bonds(const System& s) {
+  append_broken_bonds(s);
+  impl_->file.commit(false);
+}
+
+void OutputFile::append_broken_bonds(const System& s) {
   const size_t n = s.broken_bonds.size(), done = impl_->broken_written;
-  if (n < done)
-    impl_->file.fail(fmt::format("the broken-bond log shrank from {} to {} entries", done, n));
+  // A test that puts its specimen back shortens the log to the specimen's: the file keeps the
+  // bonds that broke in the test.
+  if (n <= done) return;
   h5::append_broken_bonds(impl_->file, "/broken_bonds", s.broken_bonds.data() + done, n - done);
   impl_->broken_written = n;
-  impl_->file.flush();
 }
 
 void OutputFile::write_curve(const Curve& c, const std::string& group) {
@@ -129,7 +203,7 @@ void OutputFile::write_curve(const Curve& c, const std::string& group) {
   f.group(g);
   for (const auto& [name, values] : c.columns) f.write(g + "/" + name, values);
   for (const auto& [name, value] : c.attributes) f.set_attribute(g, name, value);
-  f.flush();
+  f.commit(false);
 }
 
 void OutputFile::write_structure(const System& s) {
@@ -139,7 +213,7 @@ void OutputFile::write_structure(const System& s) {
   for (size_t n = 0; n < s.neighbors.size(); ++n) {
     const int i = s.neighbors.i[n], j = s.neighbors.j[n];
     if (s.beads.fibre[i] == s.beads.fibre[j]) continue;
-    if (s.beads.radius[i] + s.beads.radius[j] > s.domain.minimum_image(s.beads.x[j] - s.beads.x[i]).norm()) ++contacts;
+    if (s.overlap(i, j) > 0) ++contacts;
   }
   for (size_t k = 0; k < s.bonds.size(); ++k) bonds += !s.bond_types[s.bonds.type[k]].fibre_bond;
   Curve c;
@@ -154,6 +228,6 @@ void OutputFile::write_structure(const System& s) {
   write_curve(c, "structure");
 }
 
-void OutputFile::flush() { impl_->file.flush(); }
+void OutputFile::commit() { impl_->file.commit(); }
 
 }  // namespace fibredem

@@ -18,8 +18,7 @@ std::string data_item(const std::string& h5, const std::string& path, size_t row
 
 }  // namespace
 
-void write(const std::string& xdmf_path, const std::string& h5_name,
-           const std::vector<Snapshot>& snapshots) {
+void write(const std::string& xdmf_path, const std::vector<Snapshot>& snapshots) {
   std::string xml =
       "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
       "  <Grid Name=\"fibres\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
@@ -28,14 +27,13 @@ void write(const std::string& xdmf_path, const std::string& h5_name,
         s.bonds > 0
             ? fmt::format("<Topology TopologyType=\"Polyline\" NodesPerElement=\"2\" "
                           "NumberOfElements=\"{}\">\n     {}\n    </Topology>",
-                          s.bonds, data_item(h5_name, s.group + "/bonds/pairs", s.bonds, 2, true))
+                          s.bonds, data_item(s.file, "/bonds/pairs", s.bonds, 2, true))
             : fmt::format("<Topology TopologyType=\"Polyvertex\" NodesPerElement=\"1\" "
                           "NumberOfElements=\"{}\"/>", s.beads);
     xml += fmt::format(
         "   <Grid Name=\"{}\" GridType=\"Uniform\">\n    <Time Value=\"{:.17g}\"/>\n    {}\n"
         "    <Geometry GeometryType=\"XYZ\">\n     {}\n    </Geometry>\n",
-        s.group.substr(s.group.rfind('/') + 1), s.time, topology,
-        data_item(h5_name, s.group + "/position", s.beads, 3, false));
+        s.name, s.time, topology, data_item(s.file, "/position", s.beads, 3, false));
     const struct { const char* name; const char* type; int cols; bool integer; } attributes[] = {
         {"radius", "Scalar", 1, false},
         {"fibre", "Scalar", 1, true},
@@ -44,7 +42,7 @@ void write(const std::string& xdmf_path, const std::string& h5_name,
       xml += fmt::format(
           "    <Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"Node\">\n     {}\n"
           "    </Attribute>\n",
-          a.name, a.type, data_item(h5_name, s.group + "/" + a.name, s.beads, a.cols, a.integer));
+          a.name, a.type, data_item(s.file, std::string("/") + a.name, s.beads, a.cols, a.integer));
     xml += "   </Grid>\n";
   }
   xml += "  </Grid>\n </Domain>\n</Xdmf>\n";

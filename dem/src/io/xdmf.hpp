@@ -6,15 +6,15 @@
 namespace fibredem::xdmf {
 
 struct Snapshot {
-  std::string group;  // e.g. /snapshots/000003
+  std::string name;  // e.g. 000003
+  std::string file;  // its HDF5 file, relative to the XDMF file (datasets at the root)
   double time;
   size_t beads, bonds;
 };
 
-// (Re)writes `xdmf_path` as a temporal collection, one grid per snapshot of `h5_name` (the .h5
-// beside it): Polyline topology over the bonds, Geometry XYZ from position, node attributes
-// radius, fibre and velocity. A snapshot without bonds is shown as points (Polyvertex).
-void write(const std::string& xdmf_path, const std::string& h5_name,
-           const std::vector<Snapshot>& snapshots);
+// (Re)writes `xdmf_path` as a temporal collection, one grid per snapshot: Polyline topology over
+// the bonds, Geometry XYZ from position, node attributes radius, fibre and velocity. A snapshot
+// without bonds is shown as points (Polyvertex).
+void write(const std::string& xdmf_path, const std::vector<Snapshot>& snapshots);
 
 }  // namespace fibredem::xdmf

@@ -42,6 +42,7 @@ class Deposit final : public Stage {
   }
 
   bool needs_fluid() const override { return coupled_; }
+  bool resumable() const override { return !coupled_; }  // the fluid's state is not saved
 
   void run(StageRun& run) override {
     if (coupled_)
@@ -56,11 +57,9 @@ class Deposit final : public Stage {
     System& s = run.system();
     s.force_hooks.push_back(embedded_flow_hook(s, flow_));
     const int64_t total = run.planned_steps(), chunk = std::max<int64_t>(1, total / 400);
-    Settling settling(s, *this);
-    for (int64_t done = 0; done < total; done += chunk) {
-      run.advance(std::min(chunk, total - done));
-      if (settling.settled(s)) break;
-    }
+    Settling settling(run, *this);
+    for (int64_t done = 0; done < total; done += chunk)
+      if (run.advance(std::min(chunk, total - done)) && settling.settled(s)) break;
     s.force_hooks.pop_back();
   }
 
@@ -82,7 +81,7 @@ class Deposit final : public Stage {
                               s.dt(), substeps, dt_dem, tau));
     const int64_t fluid_steps = (run.planned_steps() + substeps - 1) / substeps;
     s.force_hooks.push_back([&coupling](System& sys) { coupling.apply(sys); });
-    Settling settling(s, *this);
+    Settling settling(run, *this);
     for (int64_t k = 0; k < fluid_steps; ++k) {
       coupling.set_fluid_velocity(fluid.velocity(), s);
       run.advance(substeps);
@@ -96,7 +95,8 @@ class Deposit final : public Stage {
   // The end criterion: kinetic energy below settled_fraction of its peak after min_duration.
   class Settling {
    public:
-    Settling(const System& s, const Deposit& d) : t0_(s.time), d_(d) {}
+    Settling(StageRun& run, const Deposit& d)
+        : t0_(run.stage_start()), peak_(run.saved_value("peak_kinetic")), d_(d) {}
     bool settled(System& s) {
       const double ke = s.energies().kinetic;
       peak_ = std::max(peak_, ke);
@@ -104,7 +104,8 @@ class Deposit final : public Stage {
     }
 
    private:
-    double t0_, peak_ = 0;
+    double t0_;
+    double& peak_;  // saved, so a resumed stage settles where the uninterrupted one does
     const Deposit& d_;
   };
 

@@ -9,6 +9,7 @@ namespace {
 class Dynamics final : public Stage {
  public:
   void run(StageRun& run) override { run.advance(run.planned_steps()); }
+  bool resumable() const override { return true; }
 };
 
 std::unique_ptr<Stage> make(Section&) { return std::make_unique<Dynamics>(); }

@@ -3,6 +3,7 @@
 // consistency. Reports what it made (counts, lengths, curl, orientation tensor) in /structure.
 #include "fibredem/furnish.hpp"
 #include "fibredem/network_report.hpp"
+#include "fibredem/sample_geometry.hpp"
 #include "fibredem/stage.hpp"
 #include <cstdio>
 #include <fmt/format.h>
@@ -55,6 +56,7 @@ class Generate final : public Stage {
       Furnish fu;
       fu.name = f.text("name");
       materials_.push_back(f.text("material"));
+      material_lines_.push_back(entry.as_table()->get("material")->source().begin.line);
       fu.fraction = f.quantity("fraction");
       fu.width = f.quantity("width");
       fu.length.kind = static_cast<LengthDistribution::Kind>(f.choice("length_distribution", {"fixed", "normal", "lognormal"}));
@@ -76,18 +78,24 @@ class Generate final : public Stage {
     k.resolved.insert_or_assign("furnish", furnish_resolved_);
   }
 
+  void check(const System& scene) const override {
+    check_sheet_box(scene.domain);
+    for (size_t k = 0; k < materials_.size(); ++k)
+      if (material_id(scene, k) < 0) {
+        std::vector<std::string> names;
+        for (const Material& m : scene.materials) names.push_back(fmt::format("\"{}\"", m.name));
+        throw Error(fmt::format("[[stages.furnish]] {} (line {}) names material \"{}\", which "
+                                "the case does not define; its materials: {}",
+                                k, material_lines_[k], excerpt(materials_[k]),
+                                fmt::join(names, ", ")));
+      }
+  }
+
   void build(System& s) override {
     if (built_) return;
     built_ = true;
-    if (!s.domain.periodic[0] || !s.domain.periodic[1])
-      throw Error("generate: the box must be periodic in x and y (domain.periodic = [\"x\", \"y\"])");
-    for (size_t k = 0; k < spec_.furnishes.size(); ++k) {
-      int id = -1;
-      for (size_t m = 0; m < s.materials.size(); ++m)
-        if (s.materials[m].name == materials_[k]) id = static_cast<int>(m);
-      if (id < 0) throw Error(fmt::format("generate: furnish {} names material \"{}\", which the case does not define", k, materials_[k]));
-      spec_.furnishes[k].material = id;
-    }
+    for (size_t k = 0; k < spec_.furnishes.size(); ++k)
+      spec_.furnishes[k].material = material_id(s, k);
     spec_.size_x = s.domain.length().x();
     spec_.size_y = s.domain.length().y();
     const Vec3 shift(s.domain.lo.x(), s.domain.lo.y(), 0);
@@ -116,9 +124,17 @@ class Generate final : public Stage {
   std::string figure(System&) const override { return summary_; }
 
  private:
+  // The id of furnish k's material in the scene, or −1.
+  int material_id(const System& s, size_t k) const {
+    for (size_t m = 0; m < s.materials.size(); ++m)
+      if (s.materials[m].name == materials_[k]) return static_cast<int>(m);
+    return -1;
+  }
+
   FormingSpec spec_;
   bool built_ = false;
   std::vector<std::string> materials_;
+  std::vector<toml::source_index> material_lines_;  // of each furnish's material key
   toml::array furnish_resolved_;
   std::string summary_;
 };

@@ -47,17 +47,27 @@ class Press final : public Stage {
     }
   }
 
+  void check(const System& scene) const override {
+    check_sheet_box(scene.domain);
+    check_floor(scene);
+    if (thickness_ == 0 && pressure_ == 0 && top_platen(scene) < 0)
+      throw Error("give target_thickness or target_pressure (only a press that releases a platen "
+                  "held by an earlier press, one with release = false, may have neither)");
+  }
+  // Released, the platen is gone; else it stays, held for the next press.
+  void leave(System& scene) const override {
+    const int top = top_platen(scene);
+    if (release_ && top >= 0) scene.walls.erase(scene.walls.begin() + top);
+    if (!release_ && top < 0) add_top_platen(scene, 0, 0, floor_wall(scene));
+  }
+
   void run(StageRun& run) override {
     System& s = run.system();
     const int floor = floor_wall(s);
-    if (floor < 0) throw Error("press needs a floor: a wall with normal [0, 0, 1]");
     const SampleGeometry g = sample_geometry(s);
     const double z0 = s.walls[floor].point.z();
     int top = top_platen(s);  // held by an earlier press (release = false): pressed on as it is
     if (top < 0) {
-      if (thickness_ == 0 && pressure_ == 0)
-        throw Error("press: give target_thickness or target_pressure (only a press that releases "
-                    "a platen held by an earlier press may have neither)");
       if (thickness_ > 0 && thickness_ >= g.top - z0)
         throw Error(fmt::format("press: target_thickness {:.4g} m is not below the network's "
                                 "thickness {:.4g} m", thickness_, g.top - z0));

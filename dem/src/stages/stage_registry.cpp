@@ -44,6 +44,10 @@ int64_t PlannedStage::steps_at(double dt) const {
   return std::max<int64_t>(1, static_cast<int64_t>(std::ceil(*duration / dt * (1 - 1e-12))));
 }
 
+double PlannedStage::dt_at(double dt, bool auto_dt) const {
+  return auto_dt ? dt * std::sqrt(stage->mass_scaling()) : dt;
+}
+
 std::vector<PlannedStage> plan_stages(const toml::array& entries,
                                       const std::vector<std::string>& scene_provides,
                                       toml::array& resolved) {
@@ -65,7 +69,8 @@ std::vector<PlannedStage> plan_stages(const toml::array& entries,
     if (p.name.empty() || p.name.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstu"
                                                    "vwxyz0123456789_-") != std::string::npos)
       s.fail("name",
-             fmt::format("\"{}\" must be letters, digits, '_' and '-' (it names files)", p.name));
+             fmt::format("\"{}\" must be letters, digits, '_' and '-' (it names files)",
+                         excerpt(p.name)));
     for (const PlannedStage& q : plan)
       if (q.name == p.name) s.fail("name", fmt::format("two stages are named \"{}\"", p.name));
     if (s.has("duration") == s.has("steps"))

@@ -30,6 +30,21 @@ class Tensile final : public Stage {
       : load_(k), grip_(k.quantity("grip_length")), drop_(k.quantity("stop_drop")),
         relax_(k.quantity("relax")) {}
 
+  void check(const System& scene) const override {
+    check_sheet_box(scene.domain);
+    const double L = scene.domain.length().x();
+    if (2 * grip_ >= L)
+      throw Error(fmt::format("grip_length {} leaves no gauge in a sample {} long",
+                              format_quantity(grip_, dim::length), format_quantity(L, dim::length)));
+  }
+  // Not restored, the sheet stays cut open in x and free of walls.
+  void leave(System& scene) const override {
+    if (load_.restore) return;
+    scene.domain.periodic[0] = false;
+    scene.walls.clear();
+  }
+  double mass_scaling() const override { return load_.mass_scaling; }
+
   void run(StageRun& run) override {
     System& s = run.system();
     Specimen specimen(s, load_.restore);
@@ -37,8 +52,6 @@ class Tensile final : public Stage {
     const Domain box = s.domain;  // the sheet's periodic box, before the cut and the room to stretch
     const double L = s.domain.length().x(), width = s.domain.length().y();
     const double grip = grip_ > 0 ? grip_ : 0.1 * L;
-    if (2 * grip >= L) throw Error(fmt::format("tensile: grip_length {:.4g} m leaves no gauge in a "
-                                               "sample {:.4g} m long", grip, L));
     cut_open_in_x(s);
     // Grips: beads within grip_length of either end. The gauge is the distance between the
     // innermost gripped beads (the grip faces).

@@ -21,11 +21,16 @@ class ZdCompression final : public Stage {
  public:
   explicit ZdCompression(Section& k) : load_(k), unload_(k.boolean("unload")) {}
 
+  void check(const System& scene) const override {
+    check_sheet_box(scene.domain);
+    check_floor(scene);
+  }
+  double mass_scaling() const override { return load_.mass_scaling; }
+
   void run(StageRun& run) override {
     System& s = run.system();
     Specimen specimen(s, load_.restore);
     const int floor = floor_wall(s);
-    if (floor < 0) throw Error("zd_compression needs a floor: a wall with normal [0, 0, 1]");
     const SampleGeometry g = sample_geometry(s);
     const double z0 = s.walls[floor].point.z();
     const double h0 = g.top - z0;
