@@ -8,7 +8,6 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-option(FIBRENET_WITH_MPI "Domain decomposition with MPI" OFF)
 option(FIBRENET_WITH_OPENFOAM "Build the fibreFoam solver against Debian's OpenFOAM" OFF)
 option(FIBRENET_NATIVE "Optimise for this machine's CPU (-march=native)" ON)
 option(FIBRENET_TESTS "Build the test suite" ON)

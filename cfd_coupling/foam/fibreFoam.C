@@ -194,7 +194,6 @@ public:
     double density() const override { return rho_.value(); }
     double viscosity() const override { return rho_.value()*nu_.value(); }
     double time_step() const override { return runTime_.deltaTValue(); }
-    double time() const override { return runTime_.value(); }
 
     std::vector<double> velocity() const override
     {

@@ -111,7 +111,8 @@ class RealOutputTest(unittest.TestCase):
         cls.case = cls.root / "case.toml"
         cls.case.write_text(CASE)
         cls.run_dir = cls.root / "run"
-        run([str(FIBRENET), "run", str(cls.case), "--output", str(cls.run_dir)], cls.root, "fibrenet run")
+        cls.chain = run([str(FIBRENET), "run", str(cls.case), "--output", str(cls.run_dir)], cls.root,
+                        "fibrenet run")
         # the report from another directory: the snapshot links resolve beside the stage file
         cls.report = run(["/usr/bin/python3", str(ROOT / "postprocess" / "report.py"), str(cls.run_dir)],
                          cls.root, "report.py")
@@ -123,6 +124,19 @@ class RealOutputTest(unittest.TestCase):
     @classmethod
     def tearDownClass(cls):
         cls.dir.cleanup()
+
+    def test_every_stage_ends_its_progress_at_100_percent(self):
+        # zd_compression and tensile end by their own criterion, before their duration
+        last = {}
+        for line in self.chain.stderr.splitlines():
+            words = line.split()
+            if len(words) > 2 and words[0] == "fibrenet:" and words[2] == "step":  # progress
+                last[words[1]] = line
+        self.assertEqual(sorted(last), sorted(["generate", "deposit", "bond", "zd_compression",
+                                               "tensile"]))
+        for stage, line in last.items():
+            self.assertIn("(100%)", line, stage)
+            self.assertIn("done in", line, stage)
 
     def test_snapshots_are_linked_files(self):
         # the layout the readers must follow: /snapshots/NNNNNN → <stage>.snapshots/NNNNNN.h5

@@ -42,7 +42,6 @@ class FluidSolver {
   virtual double density() const = 0;    // [kg/m³]
   virtual double viscosity() const = 0;  // dynamic [Pa s]
   virtual double time_step() const = 0;  // the fluid step [s]; the DEM sub-steps it
-  virtual double time() const = 0;       // [s]
   // The fluid velocity of every cell (3 per cell), the same on every rank.
   virtual std::vector<double> velocity() const = 0;
   // Advances the fluid by one step with what the DEM sent.

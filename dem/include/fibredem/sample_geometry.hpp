@@ -10,7 +10,6 @@ struct SampleGeometry {
   double basis_weight = 0;  // fibre mass / area [kg/m²]
   double bottom = 0;        // lowest bead surface z [m]
   double top = 0;           // highest bead surface z [m]
-  double thickness() const { return top - bottom; }
 };
 
 // Throws Error if the box is not periodic in x and y (check_sheet_box).

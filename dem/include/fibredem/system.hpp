@@ -94,8 +94,6 @@ class System {
   double mass_total() const;
   bool set_up_done() const { return kernels_ != nullptr; }
   std::string kernel_description() const;  // the physics the chosen force kernels contain
-  // Local index of a bead by global id (−1 if absent).
-  int index_of(int64_t gid) const;
 
   // δ = a_i + a_j − |x_j − x_i| (minimum image): how far beads i and j overlap (< 0: their gap).
   double overlap(int i, int j) const {

@@ -138,12 +138,6 @@ double System::mass_total() const {
   return m;
 }
 
-int System::index_of(int64_t gid) const {
-  for (size_t k = 0; k < beads.size(); ++k)
-    if (beads.gid[k] == gid) return static_cast<int>(k);
-  return -1;
-}
-
 void System::set_up() {
   if (beads.size() == 0) throw Error("the scene has no beads");
   for (int k = 0; k < 3; ++k)

@@ -27,7 +27,7 @@ BondingResult create_fibre_bonds(System& s, const BondingCriterion& c, const Fib
   for (size_t n = 0; n < s.neighbors.size(); ++n) {
     const int i = s.neighbors.i[n], j = s.neighbors.j[n];
     if (b.fibre[i] == b.fibre[j]) continue;
-    const double delta = b.radius[i] + b.radius[j] - s.domain.minimum_image(b.x[j] - b.x[i]).norm();
+    const double delta = s.overlap(i, j);
     const bool near = c.kind == BondingCriterion::Kind::WithinGap ? -delta <= c.gap : delta > 0;
     if (!near) continue;
     if (c.kind == BondingCriterion::Kind::MinimumForce && contact_elastic(s, i, j, delta).force < c.min_force)

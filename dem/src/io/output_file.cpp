@@ -191,7 +191,7 @@ void OutputFile::append_broken_bonds(const System& s) {
   const size_t n = s.broken_bonds.size(), done = impl_->broken_written;
   // A test that puts its specimen back shortens the log to the specimen's: the file keeps the
   // bonds that broke in the test.
-  if (n <= done) return;
+  if (n < done) return;
   h5::append_broken_bonds(impl_->file, "/broken_bonds", s.broken_bonds.data() + done, n - done);
   impl_->broken_written = n;
 }
@@ -223,6 +223,7 @@ void OutputFile::write_structure(const System& s) {
                   {"shape_factor", r.shape_factor_mean}, {"basis_weight", r.basis_weight},
                   {"thickness", r.thickness}, {"density", r.density},
                   {"relative_density", r.relative_density}, {"anisotropy", r.anisotropy},
+                  {"principal_angle", r.principal_angle},
                   {"contacts_per_fibre", per_fibre * contacts}, {"bonds_per_fibre", per_fibre * bonds}};
   c.columns = {{"orientation", {r.a_xx, r.a_xy, r.a_xy, r.a_yy}}};
   write_curve(c, "structure");
