@@ -576,3 +576,21 @@ record_strain = 0.01
   EXPECT_EQ(curve_attribute(dir / "zd_compression.h5", "stopped_by_error"), 1.0);
   EXPECT_GT(curve_column(dir / "zd_compression.h5", "stress").size(), 3u);
 }
+
+// The duration bounds a test stage even when one recorded interval is longer: a platen that
+// would need 0.5 ms per recorded strain step stops at the stage's 0.1 ms.
+TEST(Stages, ZdCompressionStopsAtItsDuration) {
+  const fs::path dir = run_dir("zd_duration");
+  run(stack_scene("1 GPa") + R"(
+[[stages]]
+type = "zd_compression"
+duration = "0.1 ms"
+strain_rate = "20 1/s"
+max_strain = 0.5
+record_strain = 0.01
+)", dir);
+  const auto time = curve_column(dir / "zd_compression.h5", "time");
+  ASSERT_GE(time.size(), 2u);
+  EXPECT_LE(time.back() - time.front(), 0.1e-3 * (1 + 1e-3));  // to the step
+  EXPECT_GT(time.back() - time.front(), 0.1e-3 * (1 - 1e-3));
+}

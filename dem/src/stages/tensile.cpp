@@ -103,8 +103,9 @@ class Tensile final : public Stage {
         record(s, strain, stress);
         if (strain > 0) peak = std::max(peak, stress);  // not a residual stress of the sheet at rest
         if (strain >= load_.max_strain || budget <= 0 || (peak > 0 && stress < drop_ * peak)) break;
-        run.advance(chunk);
-        budget -= chunk;
+        const int64_t n = std::min(chunk, budget);  // not beyond the duration
+        run.advance(n);
+        budget -= n;
       }
     });
     summarise();

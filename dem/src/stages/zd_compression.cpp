@@ -48,8 +48,9 @@ class ZdCompression final : public Stage {
     auto strain = [&] { return 1 - (s.walls[top].point.z() - z0) / h0; };
     int64_t budget = run.planned_steps();  // the duration bounds the stage
     auto step = [&] {
-      run.advance(chunk);
-      budget -= chunk;
+      const int64_t n = std::min(chunk, budget);  // not beyond the duration
+      run.advance(n);
+      budget -= n;
       record(s, g, z0, h0, top, floor);
       return budget > 0;
     };
