@@ -594,3 +594,40 @@ record_strain = 0.01
   EXPECT_LE(time.back() - time.front(), 0.1e-3 * (1 + 1e-3));  // to the step
   EXPECT_GT(time.back() - time.front(), 0.1e-3 * (1 - 1e-3));
 }
+
+// The relax stage brings the cantilever of cases/cantilever (clamped by its first two beads, free
+// length L = 0.98 mm) to its static self-weight deflection q L⁴ / (8 E I), q = ρ π a² g, in pseudo-
+// time: within 1 % (lumped masses, as Beam.CantileverSelfWeight; the shear term is 3e-4 of it).
+// A strong field, g = 1e4 m/s², keeps the deflection well above round-off.
+TEST(Stages, RelaxReachesTheStaticCantileverDeflection) {
+  const fs::path dir = run_dir("relax");
+  run(R"(gravity = [0, 0, "-1e4 m/s^2"]
+[domain]
+lo = ["-0.1 mm", "-0.1 mm", "-0.2 mm"]
+hi = ["1.1 mm", "0.1 mm", "0.1 mm"]
+[materials.pulp]
+density = "1500 kg/m^3"
+youngs_modulus = "30 GPa"
+poisson_ratio = 0.3
+[[fibres]]
+material = "pulp"
+radius = "10 um"
+points = [[0, 0, 0], ["1 mm", 0, 0]]
+fixed_beads = [0, 1]
+[contact]
+model = "none"
+[[stages]]
+type = "relax"
+steps = 400000
+tolerance = 1e-6
+)", dir);
+  const System s = checkpoint::load((dir / "relax.checkpoint.h5").string());
+  const double a = 10e-6, L = 0.98e-3, E = 30e9, q = 1500 * kPi * a * a * 1e4;
+  const double expected = q * std::pow(L, 4) / (8 * E * kPi * std::pow(a, 4) / 4);
+  const double got = -s.beads.x[s.beads.size() - 1].z();
+  std::printf("[ figure   ] relax stage: tip deflection %.6e m vs q L^4/8EI %.6e m (error %+.2e)\n",
+              got, expected, got / expected - 1);
+  EXPECT_NEAR(got / expected, 1.0, 1e-2);
+  EXPECT_EQ(s.time, 0.0);  // pseudo-time
+  EXPECT_EQ(curve_column(dir / "relax.h5", "stress").size(), 0u);  // a stage without a curve
+}

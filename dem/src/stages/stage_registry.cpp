@@ -9,6 +9,7 @@ namespace fibredem {
 // One line per stage type, each defined in its own file of dem/src/stages/.
 StageType generate_stage();
 StageType dynamics_stage();
+StageType relax_stage();
 StageType press_stage();
 StageType emboss_stage();
 StageType deposit_stage();
@@ -17,7 +18,7 @@ StageType zd_compression_stage();
 StageType tensile_stage();
 
 const std::vector<StageType>& stage_types() {
-  static const std::vector<StageType> all = {generate_stage(), dynamics_stage(), deposit_stage(), press_stage(), emboss_stage(), bond_stage(),
+  static const std::vector<StageType> all = {generate_stage(), dynamics_stage(), relax_stage(), deposit_stage(), press_stage(), emboss_stage(), bond_stage(),
                                              zd_compression_stage(), tensile_stage()};
   return all;
 }
