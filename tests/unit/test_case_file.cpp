@@ -188,7 +188,8 @@ TEST(CaseFile, EmptyDomain) {
 TEST(CaseFile, UnknownStageTypeAndContactModelListTheValidOnes) {
   EXPECT_TRUE(contains(error_of(edited("type = \"dynamics\"", "type = \"dynamic\"")),
                        "case.toml:19: key 'stages.type': unknown value \"dynamic\" (did you mean "
-                       "\"dynamics\"?); valid values: \"generate\", \"dynamics\", \"deposit\""));
+                       "\"dynamics\"?); valid values: \"generate\", \"dynamics\", \"relax\", "
+                       "\"deposit\""));
   EXPECT_TRUE(contains(error_of(edited("model = \"none\"", "model = \"hooke\"")),
                        "case.toml:16: key 'contact.model': unknown value \"hooke\"; valid values: "
                        "\"hertz\", \"linear\", \"none\""));
