@@ -1,4 +1,4 @@
-// Rotational beam bonds against beam theory (DESIGN.md §6). A 20-bond cantilever of a 10 µm
+// Rotational beam bonds against beam theory. A 20-bond cantilever of a 10 µm
 // fibre (L = 400 µm, E = 30 GPa, G = 11.5 GPa, κ = 0.9) is loaded quasi-statically with
 // mass-proportional damping set near critical for its first mode.
 #include "beam_fixture.hpp"

@@ -1,4 +1,4 @@
-// Finite-difference check that the bond forces and torques are −∇E (STYLE.md lesson 8): random
+// Finite-difference check that the bond forces and torques are −∇E: random
 // two-bead configurations with random orientations, central differences of System::energies().
 #include "fibredem/system.hpp"
 #include <gtest/gtest.h>

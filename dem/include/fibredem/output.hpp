@@ -30,7 +30,7 @@ class OutputFile {
   // a value that is not finite is an Error and writes nothing.
   void append_timeseries(System& s);
   // Appends the log entries not yet written (none when the log is shorter than what was written:
-  // a test that put its specimen back).
+  // a test that put its specimen back) and commits the file synced (a stage's end).
   void write_broken_bonds(const System& s);
   void write_curve(const Curve& c, const std::string& group = "curve");  // (re)writes /group
   // /structure: basis weight, thickness, density, contacts and bonds per fibre, orientation

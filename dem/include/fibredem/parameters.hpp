@@ -1,4 +1,4 @@
-// Declared case-file parameters (STYLE.md lessons 7 and 10): every key of every table states its
+// Declared case-file parameters: every key of every table states its
 // type, dimension, default and meaning. Unknown keys are errors; every value read is converted to
 // SI, checked and recorded with the defaults filled in (the resolved case); docs/parameters.md is
 // generated from these declarations (`fibrenet params --markdown`).

@@ -1,7 +1,7 @@
-// The stage chain (DESIGN.md §4, thesis §4.2). A stage type is one file in dem/src/stages/ that
+// The stage chain (thesis §4.2; docs/case_files.md). A stage type is one file in dem/src/stages/ that
 // declares its name, its keys, what it needs from the scene or the earlier stages, and how it
 // runs; stage_registry.cpp lists them (an explicit list, since self-registration is dropped by
-// the linker from a static library: STYLE.md lesson 1). The chain is checked before any work.
+// the linker from a static library). The chain is checked before any work.
 #pragma once
 #include "fibredem/fluid_solver.hpp"
 #include "fibredem/output.hpp"

@@ -1,5 +1,5 @@
 // The declarations of every case-file table (docs/parameters.md is generated from them). Defaults
-// come from the C++ structs they fill, so each has one source of truth (STYLE.md lesson 7).
+// come from the C++ structs they fill, so each has one source of truth.
 #include "fibredem/parameters.hpp"
 #include "fibredem/contact.hpp"
 #include "fibredem/integration.hpp"
@@ -98,7 +98,7 @@ std::vector<TableSchema> declare() {
         {"velocity", T::Vector, dim::velocity, "[0, 0, 0]", "initial velocity of every sphere"}}},
       {"contact",
        "[contact]",
-       "Bead–bead and bead–wall contact (DESIGN.md §2).",
+       "Bead–bead and bead–wall contact (docs/model.md §4).",
        {{"model",
          T::Text,
          dim::none,
@@ -137,7 +137,7 @@ std::vector<TableSchema> declare() {
         {"material", T::Text, dim::none, kRequired, "the NAME of a [materials.NAME]"}}},
       {"integration",
        "[integration]",
-       "Time stepping, damping and the stability monitor (DESIGN.md §3).",
+       "Time stepping, damping and the stability monitor (docs/model.md, docs/stability.md).",
        {{"scheme",
          T::Text,
          dim::none,

@@ -117,7 +117,6 @@ class Driver final : public StageRun {
     if (snapshot_step_ != s_.step) snapshot();
     if (row_step_ != s_.step) row();
     out_.write_broken_bonds(s_);
-    out_.commit();  // synced: the stage's results survive a power loss from here on
     checkpoint::save(final_, s_, {case_toml_, "", 0, 0, {}});
     std::error_code ignored;  // there is none unless checkpoint_every wrote one
     fs::remove(partial_, ignored);

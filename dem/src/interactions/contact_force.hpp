@@ -1,6 +1,6 @@
 // One contact (bead–bead or bead–wall), shared by both loops. Normal and tangential laws are
-// policies so the compiler removes what a scene does not use (LIGGGHTS contact_models.h; STYLE.md
-// lesson 2).
+// policies so the compiler removes what a scene does not use (as LIGGGHTS'
+// contact_models.h).
 //   Hertz (LIGGGHTS normal_model_hertz): k_n = 4/3 Y* sqrt(R* δ), k_t = 8 G* sqrt(R* δ),
 //     γ = −2 sqrt(5/6) β sqrt(S m*), S_n = 2 Y* sqrt(R* δ), S_t = k_t, β = ln e / sqrt(ln²e + π²).
 //   Linear (ESyS-Particle, thesis §4.1): k_n = π E_t a*/2 with a* = 2R*, k_t = k_n 2(1−ν)/(2−ν),

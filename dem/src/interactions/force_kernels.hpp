@@ -1,6 +1,6 @@
 // The force kernels of a scene, chosen once at set-up for the physics it contains: the bond loop
 // is compiled with or without failure checks and damping, the contact loops for the normal law
-// and with or without friction; absent physics has no loop at all (STYLE.md lesson 2).
+// and with or without friction; absent physics has no loop at all.
 // The loops run on `threads` threads (parallel/threads.hpp).
 #pragma once
 #include "fibredem/system.hpp"

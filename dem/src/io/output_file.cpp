@@ -184,7 +184,7 @@ void OutputFile::append_timeseries(System& s) {
 
 void OutputFile::write_broken_bonds(const System& s) {
   append_broken_bonds(s);
-  impl_->file.commit(false);
+  impl_->file.commit();  // synced: the stage's results survive a power loss from here on
 }
 
 void OutputFile::append_broken_bonds(const System& s) {
