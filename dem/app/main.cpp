@@ -17,7 +17,7 @@ void check(const std::string& path) {
   c.set_up();
   const System& s = c.system;
   int fibres = 0, singles = 0;
-  for (int32_t k : s.beads.position_in_fibre) {
+  for (int32_t k : s.scene().beads.position_in_fibre) {
     fibres += k == 1;
     singles += k == 0;
   }
@@ -25,17 +25,17 @@ void check(const std::string& path) {
   fmt::print("case        {}\n", c.file);
   fmt::print(
       "scene       {} beads, {} bonds, {} fibres, {} spheres, {} materials, {} walls; mass {}\n",
-      s.beads.size(), s.bonds.size(), fibres, singles - fibres, s.materials.size(), s.walls.size(),
-      format_quantity(s.mass_total(), dim::mass));
+      s.scene().beads.size(), s.scene().bonds.size(), fibres, singles - fibres, s.scene().materials.size(), s.scene().walls.size(),
+      format_quantity(s.scene().mass_total(), dim::mass));
   fmt::print("kernels     {}\n", s.kernel_description());
-  const bool stiff = std::isfinite(est.dt_critical), auto_dt = s.integration.auto_dt;
+  const bool stiff = std::isfinite(est.dt_critical), auto_dt = s.integration().auto_dt;
   if (stiff)
     fmt::print("critical dt {}, limited by {}\n", format_quantity(est.dt_critical, dim::time),
                est.limited_by);
   else
     fmt::print("critical dt none: no stiff interaction (no bond or contact on a free bead)\n");
   fmt::print("dt          {} ({})\n", format_quantity(s.dt(), dim::time),
-             auto_dt ? fmt::format("auto: {} × critical", s.integration.safety)
+             auto_dt ? fmt::format("auto: {} × critical", s.integration().safety)
              : stiff ? fmt::format("given: {:.3g} × critical", s.dt() / est.dt_critical)
                      : std::string("given"));
   for (const PlannedStage& st : c.stages) {

@@ -50,16 +50,16 @@ System make_scene() {
   m.shear_modulus = 5e6 / (2 * 1.45);
   m.restitution = 0.3;
   m.friction = 0.5;
-  const int mat = s.add_material(m);
-  s.contact.normal = NormalLaw::Hertz;
-  s.contact.friction = true;
-  s.contact.skin = 0.3e-3;  // as LIGGGHTS `neighbor 0.0003 bin` in in.b1
-  s.integration.scheme = Scheme::VelocityVerlet;
-  s.integration.dt = 2e-5;
-  s.gravity = Vec3(0, 0, -9.81);
-  s.domain.lo = Vec3(0, 0, 0);
-  s.domain.hi = Vec3(kBox, kBox, kTop);
-  s.domain.periodic[0] = s.domain.periodic[1] = true;
+  const int mat = s.edit().add_material(m);
+  s.edit_contact().normal = NormalLaw::Hertz;
+  s.edit_contact().friction = true;
+  s.edit_contact().skin = 0.3e-3;  // as LIGGGHTS `neighbor 0.0003 bin` in in.b1
+  s.edit_integration().scheme = Scheme::VelocityVerlet;
+  s.edit_integration().dt = 2e-5;
+  s.edit().gravity = Vec3(0, 0, -9.81);
+  s.edit().domain.lo = Vec3(0, 0, 0);
+  s.edit().domain.hi = Vec3(kBox, kBox, kTop);
+  s.edit().domain.periodic[0] = s.edit().domain.periodic[1] = true;
   std::mt19937_64 rng(10007);
   std::uniform_real_distribution<double> jitter(-0.1e-3, 0.1e-3);
   for (int k = 0; k < kNz; ++k)
@@ -67,12 +67,12 @@ System make_scene() {
       for (int i = 0; i < kNx; ++i) {
         const double x = (i + 0.5) * kPitch + jitter(rng);
         const double y = (j + 0.5) * kPitch + jitter(rng);
-        s.add_fibre({Vec3(x, y, 1.25e-3 + k * kPitch)}, kRadius, mat);
+        s.edit().add_fibre({Vec3(x, y, 1.25e-3 + k * kPitch)}, kRadius, mat);
       }
   PlaneWall floor;
   floor.name = "floor";
   floor.material = mat;
-  s.walls.push_back(floor);
+  s.edit().walls.push_back(floor);
   return s;
 }
 
@@ -83,14 +83,14 @@ void write_data(const System& s, const char* path) {
     std::exit(2);
   }
   std::fprintf(f, "LIGGGHTS data file: FibreNet benchmark B1 (tests/benchmarks/b1_settling.cpp)\n\n");
-  std::fprintf(f, "%zu atoms\n1 atom types\n\n", s.beads.size());
+  std::fprintf(f, "%zu atoms\n1 atom types\n\n", s.scene().beads.size());
   std::fprintf(f, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\nAtoms\n\n",
-               s.domain.lo.x(), s.domain.hi.x(), s.domain.lo.y(), s.domain.hi.y(),
-               s.domain.lo.z(), s.domain.hi.z());
-  for (size_t k = 0; k < s.beads.size(); ++k) {
-    const Vec3& x = s.beads.x[k];
+               s.scene().domain.lo.x(), s.scene().domain.hi.x(), s.scene().domain.lo.y(), s.scene().domain.hi.y(),
+               s.scene().domain.lo.z(), s.scene().domain.hi.z());
+  for (size_t k = 0; k < s.scene().beads.size(); ++k) {
+    const Vec3& x = s.scene().beads.x[k];
     std::fprintf(f, "%lld 1 %.17g %.17g %.17g %.17g %.17g\n",
-                 static_cast<long long>(s.beads.gid[k] + 1), 2 * s.beads.radius[k], kRho, x.x(),
+                 static_cast<long long>(s.scene().beads.gid[k] + 1), 2 * s.scene().beads.radius[k], kRho, x.x(),
                  x.y(), x.z());
   }
   std::fclose(f);
@@ -118,9 +118,9 @@ int main(int argc, char** argv) {
 
   System s = make_scene();
   if (data) write_data(s, data);
-  const size_t N = s.beads.size();
+  const size_t N = s.scene().beads.size();
   const auto t_setup = Clock::now();
-  s.integration.threads = threads;
+  s.edit_integration().threads = threads;
   s.set_up();
   std::printf("B1 FibreNet: %zu spheres, %lld steps, dt = %.3g s, %s, kernels: %s, %d thread%s\n",
               N, static_cast<long long>(steps), s.dt(), "velocity Verlet",
@@ -141,25 +141,25 @@ int main(int argc, char** argv) {
   // The bed: mean centre height, top layer (mean of the 400 highest centres, plus a), energies.
   std::vector<double> z(N);
   double ke = 0;
-  const double mass = s.beads.mass[0], inertia = s.beads.inertia[0];
+  const double mass = s.scene().beads.mass[0], inertia = s.scene().beads.inertia[0];
   for (size_t k = 0; k < N; ++k) {
-    z[k] = s.beads.x[k].z();
-    ke += 0.5 * mass * s.beads.v[k].squaredNorm() + 0.5 * inertia * s.beads.w[k].squaredNorm();
+    z[k] = s.scene().beads.x[k].z();
+    ke += 0.5 * mass * s.scene().beads.v[k].squaredNorm() + 0.5 * inertia * s.scene().beads.w[k].squaredNorm();
   }
   std::sort(z.begin(), z.end());
   const double mean_z = std::accumulate(z.begin(), z.end(), 0.0) / static_cast<double>(N);
   const size_t layer = static_cast<size_t>(kNx * kNy);
   const double top = std::accumulate(z.end() - layer, z.end(), 0.0) / static_cast<double>(layer) + kRadius;
   size_t contacts = 0;
-  for (size_t n = 0; n < s.neighbors.size(); ++n) {
-    const int i = s.neighbors.i[n], j = s.neighbors.j[n];
-    if (s.domain.minimum_image(s.beads.x[i] - s.beads.x[j]).norm() < s.beads.radius[i] + s.beads.radius[j])
+  for (size_t n = 0; n < s.neighbors().size(); ++n) {
+    const int i = s.neighbors().i[n], j = s.neighbors().j[n];
+    if (s.scene().domain.minimum_image(s.scene().beads.x[i] - s.scene().beads.x[j]).norm() < s.scene().beads.radius[i] + s.scene().beads.radius[j])
       ++contacts;
   }
 
   std::printf("run: %.3f s wall, %.3f s CPU for %lld steps, %lld neighbour builds, %zu pairs in "
               "the list, %zu contacts at the end\n", timed.wall(), timed.cpu(), static_cast<long long>(steps),
-              static_cast<long long>(s.neighbors.builds), s.neighbors.size(), contacts);
+              static_cast<long long>(s.neighbors().builds), s.neighbors().size(), contacts);
   std::printf("memory per bead: %.0f bytes (bead arrays, neighbour list with history, wall history)\n",
               bench::memory_per_bead(s));
   timed.print(stdout);
@@ -175,8 +175,8 @@ int main(int argc, char** argv) {
     }
     for (size_t k = 0; k < N; ++k)
       std::fprintf(f, "%lld %.10e %.10e %.10e %.6e %.6e %.6e\n",
-                   static_cast<long long>(s.beads.gid[k] + 1), s.beads.x[k].x(), s.beads.x[k].y(),
-                   s.beads.x[k].z(), s.beads.v[k].x(), s.beads.v[k].y(), s.beads.v[k].z());
+                   static_cast<long long>(s.scene().beads.gid[k] + 1), s.scene().beads.x[k].x(), s.scene().beads.x[k].y(),
+                   s.scene().beads.x[k].z(), s.scene().beads.v[k].x(), s.scene().beads.v[k].y(), s.scene().beads.v[k].z());
     std::fclose(f);
   }
   return 0;

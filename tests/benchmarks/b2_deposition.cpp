@@ -24,10 +24,10 @@ int main(int argc, char** argv) {
   m.transverse_modulus = 1.1e9;
   m.restitution = 0.5;
   m.friction = 0.3;
-  s.add_material(m);
-  s.domain.lo = Vec3(0, 0, 0);
-  s.domain.hi = Vec3(side, side, height + 0.2e-3);
-  s.domain.periodic[0] = s.domain.periodic[1] = true;
+  s.edit().add_material(m);
+  s.edit().domain.lo = Vec3(0, 0, 0);
+  s.edit().domain.hi = Vec3(side, side, height + 0.2e-3);
+  s.edit().domain.periodic[0] = s.edit().domain.periodic[1] = true;
   // Fibres on a jittered lattice of layers, in-plane orientation random, no initial overlap.
   std::mt19937 rng(20261212);
   std::uniform_real_distribution<double> u(0, 1);
@@ -42,14 +42,14 @@ int main(int argc, char** argv) {
         std::vector<Vec3> centres;
         for (int k = 0; k < beads; ++k)
           centres.push_back(c + (k - 0.5 * (beads - 1)) * l * Vec3(std::cos(phi), std::sin(phi), 0));
-        s.add_fibre(centres, a, 0);
+        s.edit().add_fibre(centres, a, 0);
       }
-  s.gravity = Vec3(0, 0, -9.81);
-  s.contact.normal = NormalLaw::Linear;
+  s.edit().gravity = Vec3(0, 0, -9.81);
+  s.edit_contact().normal = NormalLaw::Linear;
   PlaneWall floor;
   floor.name = "wire";
-  s.walls.push_back(floor);
-  s.integration.threads = threads;
+  s.edit().walls.push_back(floor);
+  s.edit_integration().threads = threads;
   s.set_up();
   const TimeStepEstimate est = s.estimate_time_step();
   std::printf("critical step %.3g s (%s)\n", est.dt_critical, est.limited_by.c_str());
@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
   for (int c = 0; c < 10; ++c) timed.run(s, (c + 1) * steps / 10 - c * steps / 10);
   timed.finish(s);
   std::printf("B2 deposition: %zu beads, %zu bonds, %zu pairs in list, dt %.3g s, kernels: %s\n",
-              s.beads.size(), s.bonds.size(), s.neighbors.size(), s.dt(), s.kernel_description().c_str());
+              s.scene().beads.size(), s.scene().bonds.size(), s.neighbors().size(), s.dt(), s.kernel_description().c_str());
   std::printf("B2 %d steps on %d thread%s in %.3f s (%.3f s CPU): %.3g bead-steps/s (wall "
               "clock), %.3g (CPU time), %lld list builds\n", steps, threads, threads == 1 ? "" : "s",
               timed.wall(), timed.cpu(), timed.bead_steps() / timed.wall(),

@@ -34,17 +34,17 @@ size_t bytes(const std::vector<T>& v) {
 // Bytes held per bead by the state a run uses: the bead arrays, the bonds, the neighbour list
 // (pairs, their history, the reference positions) and the walls' per-bead history.
 inline double memory_per_bead(const System& s) {
-  const fibredem::Beads& b = s.beads;
+  const fibredem::Beads& b = s.scene().beads;
   size_t n = bytes(b.x) + bytes(b.v) + bytes(b.f) + bytes(b.w) + bytes(b.t) + bytes(b.q) +
              bytes(b.radius) + bytes(b.mass) + bytes(b.inertia) + bytes(b.inv_mass) +
              bytes(b.inv_inertia) + bytes(b.gid) + bytes(b.fibre) + bytes(b.position_in_fibre) +
              bytes(b.chain) + bytes(b.material);
-  const fibredem::Bonds& bd = s.bonds;
+  const fibredem::Bonds& bd = s.scene().bonds;
   n += bytes(bd.i) + bytes(bd.j) + bytes(bd.gid) + bytes(bd.type) + bytes(bd.length0) +
        bytes(bd.d_i) + bytes(bd.q0);
-  const fibredem::NeighborList& nl = s.neighbors;
+  const fibredem::NeighborList& nl = s.neighbors();
   n += bytes(nl.i) + bytes(nl.j) + bytes(nl.shear) + bytes(nl.x_ref);
-  for (const fibredem::PlaneWall& w : s.walls) n += bytes(w.shear);
+  for (const fibredem::PlaneWall& w : s.scene().walls) n += bytes(w.shear);
   return static_cast<double>(n) / static_cast<double>(b.size());
 }
 
@@ -54,8 +54,9 @@ struct Split {
 };
 
 // Times the phases on a copy of the scene: one neighbour-list build; each force loop as the
-// force evaluation less the same with that interaction removed (contacts, then walls, hooks and
-// bonds in turn; what remains is the force reset and damping). Absent ones cost 0.
+// force evaluation less the same with that interaction removed (hooks, then walls, contacts and
+// bonds in turn, the copy set up again after each; what remains is the force reset and
+// damping). Absent ones cost 0.
 inline Split time_phases(const System& s, int threads) {
   System c = s;
   const int reps = 5;
@@ -66,30 +67,35 @@ inline Split time_phases(const System& s, int threads) {
     return (cpu_seconds() - t0) / reps;
   };
   Split out;
-  if (c.contact.normal != fibredem::NormalLaw::None) {
-    const fibredem::ContactExclusion exclusion{c.contact.exclusion_bonds, &c.book.bonded_pairs};
+  if (c.contact().normal != fibredem::NormalLaw::None) {
+    const fibredem::ContactExclusion exclusion{c.contact().exclusion_bonds,
+                                               &c.scene().book.bonded_pairs};
+    fibredem::NeighborList list = c.neighbors();
     out.neighbour = per_call([&] {
-      c.neighbors.build(c.beads, c.domain, exclusion, c.contact.friction, nullptr, threads);
+      list.build(c.scene().beads, c.scene().domain, exclusion, c.contact().friction, nullptr,
+                 threads);
     });
   }
+  // Removing physics must not leave the copy without a time step.
+  c.edit_integration().auto_dt = false;
   // The cost of what `clear` removes from the scene (0 when it is not there).
   double cost = per_call([&] { c.compute_forces(); });
   auto removed = [&](bool present, auto&& clear) {
     if (!present) return 0.0;
     clear();
+    if (!c.set_up_done()) c.set_up();
     const double less = per_call([&] { c.compute_forces(); });
     const double d = std::max(0.0, cost - less);
     cost = less;
     return d;
   };
-  out.contacts = removed(c.contact.normal != fibredem::NormalLaw::None && c.neighbors.size() > 0, [&] {
-    c.neighbors.i.clear();
-    c.neighbors.j.clear();
-    c.neighbors.shear.clear();
+  out.hooks = removed(c.force_hook_count() > 0, [&] {
+    while (c.force_hook_count() > 0) c.pop_force_hook();
   });
-  out.walls = removed(!c.walls.empty(), [&] { c.walls.clear(); });
-  out.hooks = removed(!c.force_hooks.empty(), [&] { c.force_hooks.clear(); });
-  out.bonds = removed(c.bonds.size() > 0, [&] { c.bonds = fibredem::Bonds{}; });
+  out.walls = removed(!c.scene().walls.empty(), [&] { c.edit().walls.clear(); });
+  out.contacts = removed(c.contact().normal != fibredem::NormalLaw::None,
+                         [&] { c.edit_contact().normal = fibredem::NormalLaw::None; });
+  out.bonds = removed(c.scene().bonds.size() > 0, [&] { c.edit().bonds = fibredem::Bonds{}; });
   return out;
 }
 
@@ -108,7 +114,7 @@ class TimedRun {
       last_ = time_phases(s, threads_);
       sampled_ = true;
     }
-    const int64_t builds0 = s.neighbors.builds;
+    const int64_t builds0 = s.neighbors().builds;
     const auto t0 = Clock::now();
     const double c0 = cpu_seconds();
     s.run(steps);
@@ -117,9 +123,9 @@ class TimedRun {
     pending_cpu_ += cpu;
     wall_ += seconds(t0, Clock::now());
     steps_ += steps;
-    bead_steps_ += static_cast<double>(s.beads.size()) * static_cast<double>(steps);
+    bead_steps_ += static_cast<double>(s.scene().beads.size()) * static_cast<double>(steps);
     pending_steps_ += steps;
-    pending_builds_ += s.neighbors.builds - builds0;
+    pending_builds_ += s.neighbors().builds - builds0;
     if (pending_steps_ >= every_ || pending_cpu_ >= every_cpu_) finish(s);
   }
 

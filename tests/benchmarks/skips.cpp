@@ -33,16 +33,13 @@ int main(int argc, char** argv) try {
       split = false;
       continue;
     }
-    if (m == "no-friction") s.contact.friction = false;
-    else if (m == "hertz") s.contact.normal = NormalLaw::Hertz;
-    else if (m == "linear") s.contact.normal = NormalLaw::Linear;
-    else if (m == "no-walls") s.walls.clear();
-    else if (m == "no-contacts") {
-      s.contact.normal = NormalLaw::None;
-      s.neighbors = NeighborList{};  // the checkpoint's list: a bonds-only scene never builds one
-    }
+    if (m == "no-friction") s.edit_contact().friction = false;
+    else if (m == "hertz") s.edit_contact().normal = NormalLaw::Hertz;
+    else if (m == "linear") s.edit_contact().normal = NormalLaw::Linear;
+    else if (m == "no-walls") s.edit().walls.clear();
+    else if (m == "no-contacts") s.edit_contact().normal = NormalLaw::None;
     else if (m == "unbreakable")
-      for (BondType& t : s.bond_types) t.Fr0 = t.Fs0 = t.Gb0 = t.Gt0 = kInfinity;
+      for (BondType& t : s.edit().bond_types) t.Fr0 = t.Fs0 = t.Gb0 = t.Gt0 = kInfinity;
     else if (m == "drag") drag = true;
     else throw Error("unknown modifier " + m);
     scene += (scene == "as saved" ? ", " : " + ") + m;
@@ -50,12 +47,12 @@ int main(int argc, char** argv) try {
   if (drag) {
     EmbeddedFlow flow;
     flow.velocity = Vec3(0, 0, -20);
-    s.force_hooks.push_back(embedded_flow_hook(s, flow));
+    s.push_force_hook(embedded_flow_hook(s.scene(), flow));
   }
-  s.integration.threads = 1;
+  s.edit_integration().threads = 1;
   s.set_up();
   std::printf("skips: %s: %zu beads, %zu bonds, %zu pairs in the list, dt %.4g s, kernels: %s%s\n",
-              scene.c_str(), s.beads.size(), s.bonds.size(), s.neighbors.size(), s.dt(),
+              scene.c_str(), s.scene().beads.size(), s.scene().bonds.size(), s.neighbors().size(), s.dt(),
               s.kernel_description().c_str(), drag ? " + drag" : "");
   // Without the split: one call, sampled only when it is over (the samples are never counted).
   bench::TimedRun timed(1, split ? std::max<int64_t>(1, steps / 10) : INT64_MAX);
@@ -64,7 +61,7 @@ int main(int argc, char** argv) try {
   if (split) timed.finish(s);
   std::printf("%lld steps in %.3f s wall, %.3f s CPU, %lld neighbour builds, %zu broken bonds, "
               "memory per bead %.0f bytes\n", static_cast<long long>(steps), timed.wall(),
-              timed.cpu(), static_cast<long long>(timed.builds()), s.broken_bonds.size(),
+              timed.cpu(), static_cast<long long>(timed.builds()), s.scene().broken_bonds.size(),
               bench::memory_per_bead(s));
   timed.print_rates(stdout);
   if (split) timed.print_split(stdout);

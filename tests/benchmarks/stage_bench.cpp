@@ -27,8 +27,8 @@ class BenchRun final : public StageRun {
   double& saved_value(const std::string& name) override { return values_[name]; }
   bool advance(int64_t steps) override {
     if (!timed_) {  // the stage has set its scene up: report what the steps run
-      std::printf("stepping: %zu beads, %zu bonds, dt %.4g s, kernels: %s\n", s_.beads.size(),
-                  s_.bonds.size(), s_.dt(), s_.kernel_description().c_str());
+      std::printf("stepping: %zu beads, %zu bonds, dt %.4g s, kernels: %s\n", s_.scene().beads.size(),
+                  s_.scene().bonds.size(), s_.dt(), s_.kernel_description().c_str());
       timed_.emplace(threads_, INT64_MAX, 0.25);  // a phase sample every 0.25 s of CPU time
     }
     timed_->run(s_, steps);
@@ -38,7 +38,7 @@ class BenchRun final : public StageRun {
 
  private:
   System& s_;
-  const double start_ = s_.time;
+  const double start_ = s_.scene().time;
   std::map<std::string, double> values_;
   OutputFile& out_;
   const PlannedStage& stage_;
@@ -60,13 +60,13 @@ int main(int argc, char** argv) try {
   if (k == c.stages.size()) throw Error(name + ": no such stage in " + c.file);
   System s;
   if (k == 0) {
-    c.system.integration.threads = threads;
+    c.system.edit_integration().threads = threads;
     c.set_up();
     s = std::move(c.system);
   } else {
     s = checkpoint::load(dir + "/" + c.stages[k - 1].name + ".checkpoint.h5");
-    s.integration.threads = threads;
-    s.resume();
+    s.edit_integration().threads = threads;
+    s.resume(s.neighbors());
   }
   const PlannedStage& stage = c.stages[k];
   OutputFile out(dir + "/bench_" + name + ".h5", c.resolved_toml());
@@ -82,7 +82,7 @@ int main(int argc, char** argv) try {
               "its recording: %.3f s wall, %.3f s CPU), %lld neighbour builds, %zu pairs in the "
               "list at the end, %zu broken bonds\n", name.c_str(), c.file.c_str(),
               static_cast<long long>(t.steps()), t.wall(), t.cpu(), wall, cpu,
-              static_cast<long long>(t.builds()), s.neighbors.size(), s.broken_bonds.size());
+              static_cast<long long>(t.builds()), s.neighbors().size(), s.scene().broken_bonds.size());
   std::printf("memory per bead: %.0f bytes\n", bench::memory_per_bead(s));
   t.print(stdout);
   return 0;

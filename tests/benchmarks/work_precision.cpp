@@ -41,13 +41,13 @@ struct Setting {
 };
 
 void configure(Beam& b, const Setting& c) {
-  b.s.integration.scheme = c.scheme;
-  b.s.integration.safety = c.safety;
-  b.s.integration.check_every = 0;
-  b.s.scale_mass(c.mass_scale);
+  b.s.edit_integration().scheme = c.scheme;
+  b.s.edit_integration().safety = c.safety;
+  b.s.set_check_every(0);
+  b.s.edit().scale_mass(c.mass_scale);
   const double omega1 = fibredem::testing::first_bending_frequency(b) / std::sqrt(c.mass_scale);
-  b.s.integration.global_damping = c.damping == "viscous" ? c.level * omega1 : 0;
-  b.s.integration.local_damping = c.damping == "local" ? c.level : 0;
+  b.s.edit_integration().global_damping = c.damping == "viscous" ? c.level * omega1 : 0;
+  b.s.edit_integration().local_damping = c.damping == "local" ? c.level : 0;
   b.s.set_up();
 }
 
@@ -65,20 +65,20 @@ void static_deflection(const Setting& c, int id) {
   Beam b = make_cantilever(c.bonds);
   const double P = 1e-6;
   const int tip = b.tip;
-  b.s.force_hooks.push_back([tip, P](System& s) { s.beads.f[tip].z() -= P; });
+  b.s.push_force_hook([tip, P](Scene& s, double) { s.beads.f[tip].z() -= P; });
   configure(b, c);
   const double exact = P * std::pow(b.L, 3) / (3 * b.E * b.I()) + P * b.L / (b.kappa * b.G * b.A());
   double t_above[2] = {0, 0}, err = 1, cpu = 0;  // last CPU time with error above 1 %, 0.1 %
   const double start = cpu_seconds(), t_end = 1e-3 * std::sqrt(c.mass_scale);
-  while (b.s.time < t_end) {
+  while (b.s.scene().time < t_end) {
     b.s.run(200);
     cpu = cpu_seconds() - start;
-    err = std::fabs(-b.s.beads.x[tip].z() / exact - 1);
+    err = std::fabs(-b.s.scene().beads.x[tip].z() / exact - 1);
     if (err > 1e-2) t_above[0] = cpu;
     if (err > 1e-3) t_above[1] = cpu;
     std::printf("trace,%d,%.6g,%.6g\n", id, cpu, err);
     double vmax = 0;
-    for (const Vec3& v : b.s.beads.v) vmax = std::max(vmax, v.norm());
+    for (const Vec3& v : b.s.scene().beads.v) vmax = std::max(vmax, v.norm());
     if (vmax < 1e-10) break;
   }
   const double inf = std::numeric_limits<double>::infinity();
@@ -90,19 +90,19 @@ void static_deflection(const Setting& c, int id) {
 // crossings of the tip (linearly interpolated); the error is |T/T₁ − 1|.
 void bending_frequency(const Setting& c, const std::vector<Vec3>& x0, const std::vector<Quat>& q0) {
   Beam b = make_cantilever(c.bonds);
-  b.s.beads.x = x0;
-  b.s.beads.q = q0;
+  b.s.edit().beads.x = x0;
+  b.s.edit().beads.q = q0;
   configure(b, c);
   const double period = 2 * kPi / fibredem::testing::first_bending_frequency(b);  // unscaled
   const double start = cpu_seconds();
   std::vector<double> up;
-  double prev = b.s.beads.x[b.tip].z(), prev_t = 0;
-  while (b.s.time < 6.2 * period * std::sqrt(c.mass_scale)) {
+  double prev = b.s.scene().beads.x[b.tip].z(), prev_t = 0;
+  while (b.s.scene().time < 6.2 * period * std::sqrt(c.mass_scale)) {
     b.s.step_once();
-    const double z = b.s.beads.x[b.tip].z();
-    if (prev < 0 && z >= 0) up.push_back(prev_t + (b.s.time - prev_t) * (-prev) / (z - prev));
+    const double z = b.s.scene().beads.x[b.tip].z();
+    if (prev < 0 && z >= 0) up.push_back(prev_t + (b.s.scene().time - prev_t) * (-prev) / (z - prev));
     prev = z;
-    prev_t = b.s.time;
+    prev_t = b.s.scene().time;
   }
   const double cpu = cpu_seconds() - start;
   const double measured = up.size() > 1 ? (up.back() - up.front()) / (up.size() - 1) : 0;
@@ -129,24 +129,24 @@ void hertz_impact(Scheme scheme, double steps_per_contact) {
     mat.poisson_ratio = nu;
     mat.shear_modulus = E / (2 * (1 + nu));
     mat.restitution = 1;
-    s.add_material(mat);
-    s.contact.normal = NormalLaw::Hertz;
-    s.contact.friction = false;
-    s.domain.lo = Vec3::Constant(-4 * a);
-    s.domain.hi = Vec3::Constant(4 * a);
-    s.add_fibre({Vec3(0, 0, a + v0 * dt)}, a, 0);  // touches after one step
-    s.beads.v[0] = Vec3(0, 0, -v0);
-    s.walls.emplace_back();
-    s.integration.scheme = scheme;
-    s.integration.check_every = 0;
+    s.edit().add_material(mat);
+    s.edit_contact().normal = NormalLaw::Hertz;
+    s.edit_contact().friction = false;
+    s.edit().domain.lo = Vec3::Constant(-4 * a);
+    s.edit().domain.hi = Vec3::Constant(4 * a);
+    s.edit().add_fibre({Vec3(0, 0, a + v0 * dt)}, a, 0);  // touches after one step
+    s.edit().beads.v[0] = Vec3(0, 0, -v0);
+    s.edit().walls.emplace_back();
+    s.edit_integration().scheme = scheme;
+    s.set_check_every(0);
     s.set_up();
     dt_auto = s.dt();
-    s.integration.dt = dt;
+    s.edit_integration().dt = dt;
     const double start = cpu_seconds();
     peak = 0;
-    while (s.beads.v[0].z() < 0 || s.beads.x[0].z() < a) {
+    while (s.scene().beads.v[0].z() < 0 || s.scene().beads.x[0].z() < a) {
       s.step_once();
-      peak = std::max(peak, a - s.beads.x[0].z());
+      peak = std::max(peak, a - s.scene().beads.x[0].z());
     }
     cpu += cpu_seconds() - start;
   }
@@ -176,17 +176,17 @@ int main() {
     // The static shape under the tip load, as the release state of the frequency runs.
     Beam pre = make_cantilever(bonds);
     const int tip = pre.tip;
-    pre.s.force_hooks.push_back([tip](System& s) { s.beads.f[tip].z() -= 1e-6; });
+    pre.s.push_force_hook([tip](Scene& s, double) { s.beads.f[tip].z() -= 1e-6; });
     configure(pre, Setting{Scheme::SymplecticEuler, 0.25, "viscous", 1.5, 1, bonds});
     fibredem::testing::relax(pre.s, 1e-10, 2000000);
     for (Scheme scheme : {Scheme::SymplecticEuler, Scheme::VelocityVerlet})
       for (double safety : {0.1, 0.25, 0.5, 0.9})
         for (const auto& [kind, level] : std::vector<std::pair<std::string, double>>{
                  {"none", 0}, {"viscous", 0.1}, {"local", 0.01}})
-          bending_frequency(Setting{scheme, safety, kind, level, 1, bonds}, pre.s.beads.x,
-                            pre.s.beads.q);
-    bending_frequency(Setting{Scheme::SymplecticEuler, 0.25, "none", 0, 4, bonds}, pre.s.beads.x,
-                      pre.s.beads.q);
+          bending_frequency(Setting{scheme, safety, kind, level, 1, bonds}, pre.s.scene().beads.x,
+                            pre.s.scene().beads.q);
+    bending_frequency(Setting{Scheme::SymplecticEuler, 0.25, "none", 0, 4, bonds}, pre.s.scene().beads.x,
+                      pre.s.scene().beads.q);
   }
   for (Scheme scheme : {Scheme::SymplecticEuler, Scheme::VelocityVerlet})
     for (double n : {5, 10, 20, 50, 100, 200, 500, 1000, 2000}) hertz_impact(scheme, n);

@@ -45,11 +45,11 @@ struct Specimen {
 Specimen prepare(const std::string& checkpoint) {
   Specimen p;
   p.s = checkpoint::load(checkpoint);
-  p.s.gravity = Vec3::Zero();
+  p.s.edit().gravity = Vec3::Zero();
   p.floor = floor_wall(p.s);
   if (p.floor < 0) throw Error("the checkpoint has no floor (a wall with normal +z)");
   const SampleGeometry g = sample_geometry(p.s);
-  p.z0 = p.s.walls[p.floor].point.z();
+  p.z0 = p.s.scene().walls[p.floor].point.z();
   p.h0 = g.top - p.z0;
   p.area = g.area;
   p.top = add_top_platen(p.s, g.top, 0, p.floor);
@@ -84,20 +84,20 @@ Run dynamic(const Specimen& start, const std::string& scheme, double level, doub
             double mass_scale) {
   Specimen p = start;
   System& s = p.s;
-  s.walls[p.top].velocity = Vec3(0, 0, -rate * p.h0);
-  s.integration.global_damping = scheme == "viscous" ? level : 0;
-  s.integration.local_damping = scheme == "local" ? level : 0;
-  s.scale_mass(mass_scale);
+  s.edit().walls[p.top].velocity = Vec3(0, 0, -rate * p.h0);
+  s.edit_integration().global_damping = scheme == "viscous" ? level : 0;
+  s.edit_integration().local_damping = scheme == "local" ? level : 0;
+  s.edit().scale_mass(mass_scale);
   s.set_up();
   Run r{scheme, level, rate, mass_scale};
   const double t0 = cpu_seconds();
   for (int k = 0; k < kPoints; ++k) {
-    const double target = p.s.time + kRecordStrain / rate;  // the next recorded strain
-    while (s.time < target) {
+    const double target = p.s.scene().time + kRecordStrain / rate;  // the next recorded strain
+    while (s.scene().time < target) {
       s.step_once();
       ++r.evaluations;
     }
-    r.stress[k] = s.walls[p.top].force.z() / p.area;
+    r.stress[k] = s.scene().walls[p.top].force.z() / p.area;
   }
   r.cpu = cpu_seconds() - t0;
   return r;
@@ -117,10 +117,10 @@ Run quasi_static(const Specimen& start, double increment, double tol) {
   const double t0 = cpu_seconds();
   for (int k = 0; k < kPoints; ++k) {
     for (int n = 0; n < per_record; ++n) {
-      s.walls[p.top].point.z() -= increment * p.h0;
+      s.edit().walls[p.top].point.z() -= increment * p.h0;
       r.evaluations += relax(s, c).force_evaluations;
     }
-    r.stress[k] = s.walls[p.top].force.z() / p.area;
+    r.stress[k] = s.scene().walls[p.top].force.z() / p.area;
   }
   r.cpu = cpu_seconds() - t0;
   return r;
@@ -136,8 +136,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   const Specimen start = prepare(path);
-  std::fprintf(stderr, "%zu beads, %zu bonds, h0 = %.4g m, dt = %.3g s\n", start.s.beads.size(),
-               start.s.bonds.size(), start.h0, start.s.dt());
+  std::fprintf(stderr, "%zu beads, %zu bonds, h0 = %.4g m, dt = %.3g s\n", start.s.scene().beads.size(),
+               start.s.scene().bonds.size(), start.h0, start.s.dt());
   std::printf("kind,scheme,level,rate,mass_scale,cpu_s,evaluations");
   for (int k = 1; k <= kPoints; ++k) std::printf(",s%.2f", k * kRecordStrain);
   std::printf("\n");

@@ -195,35 +195,35 @@ TEST(Liggghts, ObliqueCollisionWithFrictionAndRotation) {
 
   // FibreNet.
   System s;
-  for (int k = 0; k < 2; ++k) s.add_material(fibrenet_material(mat, rho[k]));
-  s.contact.normal = NormalLaw::Hertz;
-  s.contact.friction = true;
-  s.contact.tangential = TangentialLaw::Liggghts;  // LIGGGHTS 3.8 tangential_model_history
-  s.integration.scheme = Scheme::VelocityVerlet;
-  s.integration.dt = dt;
-  s.domain.lo = Vec3(-5e-3, -5e-3, -5e-3);
-  s.domain.hi = Vec3(5e-3, 5e-3, 5e-3);
+  for (int k = 0; k < 2; ++k) s.edit().add_material(fibrenet_material(mat, rho[k]));
+  s.edit_contact().normal = NormalLaw::Hertz;
+  s.edit_contact().friction = true;
+  s.edit_contact().tangential = TangentialLaw::Liggghts;  // LIGGGHTS 3.8 tangential_model_history
+  s.edit_integration().scheme = Scheme::VelocityVerlet;
+  s.edit_integration().dt = dt;
+  s.edit().domain.lo = Vec3(-5e-3, -5e-3, -5e-3);
+  s.edit().domain.hi = Vec3(5e-3, 5e-3, 5e-3);
   for (int k = 0; k < 2; ++k) {
-    s.add_fibre({x0[k]}, r[k], k);
-    s.beads.v[k] = v0[k];
-    s.beads.w[k] = w0[k];
+    s.edit().add_fibre({x0[k]}, r[k], k);
+    s.edit().beads.v[k] = v0[k];
+    s.edit().beads.w[k] = w0[k];
   }
   s.set_up();
   std::vector<std::array<Vec3, 4>> ours(steps + 1), theirs(steps + 1);
   int sliding = 0, sticking = 0;
   for (int n = 1; n <= steps; ++n) {
     s.step_once();
-    ours[n] = {s.beads.f[0], s.beads.f[1], s.beads.t[0], s.beads.t[1]};
-    const Vec3 d = s.beads.x[0] - s.beads.x[1];
+    ours[n] = {s.scene().beads.f[0], s.scene().beads.f[1], s.scene().beads.t[0], s.scene().beads.t[1]};
+    const Vec3 d = s.scene().beads.x[0] - s.scene().beads.x[1];
     if (d.norm() >= r[0] + r[1]) continue;
     const Vec3 en = d.normalized();
-    const double fn = s.beads.f[0].dot(en), ft = (s.beads.f[0] - fn * en).norm();
+    const double fn = s.scene().beads.f[0].dot(en), ft = (s.scene().beads.f[0] - fn * en).norm();
     ++(ft >= mat.mu * std::fabs(fn) * (1 - 1e-9) ? sliding : sticking);
   }
 
   // LIGGGHTS.
   Liggghts L("collision");
-  L.granular("f f f", s.domain.lo, s.domain.hi, mat, 0.3e-3, dt);
+  L.granular("f f f", s.scene().domain.lo, s.scene().domain.hi, mat, 0.3e-3, dt);
   for (int k = 0; k < 2; ++k) L.add_sphere(x0[k], r[k], rho[k]);
   L.cmd("fix integrate all nve/sphere");
   for (int k = 0; k < 2; ++k) {
@@ -254,8 +254,8 @@ TEST(Liggghts, ObliqueCollisionWithFrictionAndRotation) {
   for (int k = 0; k < 2; ++k) {
     vmax = std::max(vmax, L.v(k + 1).norm());
     wmax = std::max(wmax, L.omega(k + 1).norm());
-    verr = std::max(verr, (s.beads.v[k] - L.v(k + 1)).norm());
-    werr = std::max(werr, (s.beads.w[k] - L.omega(k + 1)).norm());
+    verr = std::max(verr, (s.scene().beads.v[k] - L.v(k + 1)).norm());
+    werr = std::max(werr, (s.scene().beads.w[k] - L.omega(k + 1)).norm());
   }
   figure(fmt_g("Liggghts collision: %.0f contact steps (%.0f sliding, %.0f sticking), ",
                static_cast<double>(contact_steps), sliding, sticking) +
@@ -263,9 +263,9 @@ TEST(Liggghts, ObliqueCollisionWithFrictionAndRotation) {
                "%.2e (relative)", fpeak, ferr / fpeak, terr / tpeak));
   figure(fmt_g("Liggghts collision: final velocity difference %.2e, spin difference %.2e "
                "(relative); FibreNet v1 = %.9f m/s, LIGGGHTS %.9f m/s",
-               verr / vmax, werr / wmax, s.beads.v[0].x(), L.v(1).x()));
+               verr / vmax, werr / wmax, s.scene().beads.v[0].x(), L.v(1).x()));
   figure(fmt_g("Liggghts collision: final spin of sphere 1 FibreNet (%.6f, %.6f, %.6f) rad/s",
-               s.beads.w[0].x(), s.beads.w[0].y(), s.beads.w[0].z()) +
+               s.scene().beads.w[0].x(), s.scene().beads.w[0].y(), s.scene().beads.w[0].z()) +
          fmt_g(", LIGGGHTS (%.6f, %.6f, %.6f)", L.omega(1).x(), L.omega(1).y(), L.omega(1).z()));
   EXPECT_LT(ferr / fpeak, 1e-6);
   EXPECT_LT(terr / tpeak, 1e-6);
@@ -315,20 +315,20 @@ TEST(Liggghts, SettlingBedOfSpheres) {
   };
 
   System s;
-  s.add_material(fibrenet_material(mat, rho));
-  s.contact.normal = NormalLaw::Hertz;
-  s.contact.friction = true;
-  s.contact.tangential = TangentialLaw::Liggghts;  // LIGGGHTS 3.8 tangential_model_history
-  s.integration.scheme = Scheme::VelocityVerlet;
-  s.integration.dt = dt;
-  s.gravity = Vec3(0, 0, -9.81);
-  s.domain.lo = Vec3(0, 0, 0);
-  s.domain.hi = Vec3(L, L, H);
-  s.domain.periodic[0] = s.domain.periodic[1] = true;
-  for (const Vec3& x : x0) s.add_fibre({x}, a, 0);
+  s.edit().add_material(fibrenet_material(mat, rho));
+  s.edit_contact().normal = NormalLaw::Hertz;
+  s.edit_contact().friction = true;
+  s.edit_contact().tangential = TangentialLaw::Liggghts;  // LIGGGHTS 3.8 tangential_model_history
+  s.edit_integration().scheme = Scheme::VelocityVerlet;
+  s.edit_integration().dt = dt;
+  s.edit().gravity = Vec3(0, 0, -9.81);
+  s.edit().domain.lo = Vec3(0, 0, 0);
+  s.edit().domain.hi = Vec3(L, L, H);
+  s.edit().domain.periodic[0] = s.edit().domain.periodic[1] = true;
+  for (const Vec3& x : x0) s.edit().add_fibre({x}, a, 0);
   PlaneWall floor;
   floor.name = "floor";
-  s.walls.push_back(floor);
+  s.edit().walls.push_back(floor);
   s.set_up();
   std::map<int64_t, State> ours, theirs;
   for (int64_t n = 1; n <= steps; ++n) {
@@ -337,13 +337,13 @@ TEST(Liggghts, SettlingBedOfSpheres) {
     State& st = ours[n];
     st.x.resize(N);
     for (int k = 0; k < N; ++k) {
-      st.x[s.beads.gid[k]] = s.beads.x[k];
-      st.kinetic += 0.5 * mass * s.beads.v[k].squaredNorm() + 0.5 * inertia * s.beads.w[k].squaredNorm();
+      st.x[s.scene().beads.gid[k]] = s.scene().beads.x[k];
+      st.kinetic += 0.5 * mass * s.scene().beads.v[k].squaredNorm() + 0.5 * inertia * s.scene().beads.w[k].squaredNorm();
     }
   }
 
   Liggghts lig("bed");
-  lig.granular("p p f", s.domain.lo, s.domain.hi, mat, s.contact.skin, dt);
+  lig.granular("p p f", s.scene().domain.lo, s.scene().domain.hi, mat, s.contact().skin, dt);
   for (const Vec3& x : x0) lig.add_sphere(x, a, rho);
   lig.cmd("fix gravity all gravity 9.81 vector 0 0 -1");
   lig.cmd("fix floor all wall/gran model hertz tangential history primitive type 1 zplane 0.0");
@@ -367,7 +367,7 @@ TEST(Liggghts, SettlingBedOfSpheres) {
   for (int64_t n : checkpoints) {
     double err = 0;
     for (int k = 0; k < N; ++k)
-      err = std::max(err, s.domain.minimum_image(ours[n].x[k] - theirs[n].x[k]).norm());
+      err = std::max(err, s.scene().domain.minimum_image(ours[n].x[k] - theirs[n].x[k]).norm());
     figure(fmt_g("Liggghts bed step %.0f (t = %.3f s): max position difference %.2e radii, ",
                  static_cast<double>(n), n * dt, err / a) +
            fmt_g("kinetic energy FibreNet %.4e J, LIGGGHTS %.4e J (ratio %.4f)", ours[n].kinetic,

@@ -69,21 +69,21 @@ std::string error_of_file(const std::string& path) {
 TEST(CaseFile, MinimalCaseBuildsTheSystem) {
   Case c = parse_case(kMinimal, "case.toml");
   const System& s = c.system;
-  ASSERT_EQ(s.beads.size(), 11u);
-  EXPECT_EQ(s.bonds.size(), 10u);
-  ASSERT_EQ(s.materials.size(), 1u);
-  EXPECT_DOUBLE_EQ(s.materials[0].youngs_modulus, 30e9);
-  EXPECT_DOUBLE_EQ(s.materials[0].shear_modulus, 30e9 / 2.6);  // E / 2(1 + ν), ν = 0.3
-  EXPECT_DOUBLE_EQ(s.materials[0].transverse_modulus, 30e9);
+  ASSERT_EQ(s.scene().beads.size(), 11u);
+  EXPECT_EQ(s.scene().bonds.size(), 10u);
+  ASSERT_EQ(s.scene().materials.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.scene().materials[0].youngs_modulus, 30e9);
+  EXPECT_DOUBLE_EQ(s.scene().materials[0].shear_modulus, 30e9 / 2.6);  // E / 2(1 + ν), ν = 0.3
+  EXPECT_DOUBLE_EQ(s.scene().materials[0].transverse_modulus, 30e9);
   const double a = 10e-6, l = 20e-6, A = kPi * a * a;
-  for (size_t k = 0; k < s.bonds.size(); ++k) EXPECT_NEAR(s.bonds.length0[k], l, 1e-15);
-  EXPECT_NEAR(s.bond_types[s.bonds.type[0]].kn, 30e9 * A / l, 1e-9 * 30e9 * A / l);  // EA/ℓ
-  EXPECT_NEAR(s.beads.mass[5], 1500 * A * l, 1e-25);                                 // ρπa²ℓ
-  EXPECT_NEAR(s.beads.mass[0], 1500 * A * l / 2, 1e-25);
-  EXPECT_NEAR(s.mass_total(), 1500 * A * 200e-6, 1e-24);
-  EXPECT_DOUBLE_EQ(s.gravity[2], -9.81);
-  EXPECT_DOUBLE_EQ(s.domain.hi[0], 1e-3);
-  EXPECT_EQ(s.contact.normal, NormalLaw::None);
+  for (size_t k = 0; k < s.scene().bonds.size(); ++k) EXPECT_NEAR(s.scene().bonds.length0[k], l, 1e-15);
+  EXPECT_NEAR(s.scene().bond_types[s.scene().bonds.type[0]].kn, 30e9 * A / l, 1e-9 * 30e9 * A / l);  // EA/ℓ
+  EXPECT_NEAR(s.scene().beads.mass[5], 1500 * A * l, 1e-25);                                 // ρπa²ℓ
+  EXPECT_NEAR(s.scene().beads.mass[0], 1500 * A * l / 2, 1e-25);
+  EXPECT_NEAR(s.scene().mass_total(), 1500 * A * 200e-6, 1e-24);
+  EXPECT_DOUBLE_EQ(s.scene().gravity[2], -9.81);
+  EXPECT_DOUBLE_EQ(s.scene().domain.hi[0], 1e-3);
+  EXPECT_EQ(s.contact().normal, NormalLaw::None);
   ASSERT_EQ(c.stages.size(), 1u);
   EXPECT_EQ(c.stages[0].name, "dynamics");
   EXPECT_EQ(c.stages[0].steps_at(1e-7), 10);
@@ -100,7 +100,7 @@ TEST(CaseFile, ResolvedCaseHasEveryDefaultAndReadsBack) {
   EXPECT_DOUBLE_EQ(*r["fibres"][0]["bead_spacing"].value<double>(), 20e-6);
   EXPECT_EQ(*r["stages"][0]["name"].value<std::string>(), "dynamics");
   const Case again = parse_case(c.resolved_toml(), "resolved.toml");
-  EXPECT_EQ(again.system.beads.size(), c.system.beads.size());
+  EXPECT_EQ(again.system.scene().beads.size(), c.system.scene().beads.size());
   EXPECT_EQ(again.resolved_toml(), c.resolved_toml());
 }
 
@@ -126,13 +126,13 @@ TEST(CaseFile, FixedBeadsVelocitiesAndSpheres) {
                                   "[[spheres]]\nmaterial = \"pulp\"\nradius = \"50 um\"\n"
                                   "positions = [[0, 0, \"0.5 mm\"], [0, 0, \"0.7 mm\"]]");
   const System s = parse_case(text, "case.toml").system;
-  ASSERT_EQ(s.beads.size(), 13u);
-  EXPECT_EQ(s.beads.inv_mass[0], 0);
-  EXPECT_EQ(s.beads.inv_mass[10], 0);
-  EXPECT_GT(s.beads.inv_mass[5], 0);
-  EXPECT_DOUBLE_EQ(s.beads.v[3][0], 1e-3);
-  EXPECT_DOUBLE_EQ(s.beads.radius[12], 50e-6);
-  EXPECT_NEAR(s.beads.mass[12], 1500 * 4.0 / 3 * kPi * std::pow(50e-6, 3), 1e-20);
+  ASSERT_EQ(s.scene().beads.size(), 13u);
+  EXPECT_EQ(s.scene().beads.inv_mass[0], 0);
+  EXPECT_EQ(s.scene().beads.inv_mass[10], 0);
+  EXPECT_GT(s.scene().beads.inv_mass[5], 0);
+  EXPECT_DOUBLE_EQ(s.scene().beads.v[3][0], 1e-3);
+  EXPECT_DOUBLE_EQ(s.scene().beads.radius[12], 50e-6);
+  EXPECT_NEAR(s.scene().beads.mass[12], 1500 * 4.0 / 3 * kPi * std::pow(50e-6, 3), 1e-20);
 }
 
 TEST(CaseFile, WrongUnitsNameFileLineKeyAndDimensions) {
@@ -206,7 +206,7 @@ TEST(CaseFile, ReadsARealFileAndNamesIt) {
   const std::string good = (dir / "good.toml").string(), bad = (dir / "bad.toml").string();
   std::ofstream(good) << kMinimal;
   std::ofstream(bad) << edited("radius = \"10 um\"", "radius = \"10 s\"");
-  EXPECT_EQ(read_case(good).system.beads.size(), 11u);
+  EXPECT_EQ(read_case(good).system.scene().beads.size(), 11u);
   EXPECT_TRUE(
       contains(error_of_file(bad), bad + ":12: key 'fibres.radius': expected a length (m)"));
   EXPECT_TRUE(contains(error_of_file((dir / "missing.toml").string()), "cannot read"));
@@ -238,11 +238,11 @@ TEST(CaseFile, RunWritesEveryStageAndRestartsFromTheCheckpoint) {
                         "dynamics_2.checkpoint.h5"})
     EXPECT_TRUE(fs::exists(dir / f)) << f;
   const System end = checkpoint::load((dir / "dynamics_2.checkpoint.h5").string());
-  EXPECT_EQ(end.step, 15);
+  EXPECT_EQ(end.scene().step, 15);
   run_case(parse_case(text, "case.toml"), {dir.string(), "dynamics_2"}, progress);
   const System again = checkpoint::load((dir / "dynamics_2.checkpoint.h5").string());
-  EXPECT_EQ(again.step, 15);
-  EXPECT_EQ(again.beads.x, end.beads.x);  // the restart continues bit for bit
+  EXPECT_EQ(again.scene().step, 15);
+  EXPECT_EQ(again.scene().beads.x, end.scene().beads.x);  // the restart continues bit for bit
   std::rewind(progress);
   char line[512] = {};
   ASSERT_NE(std::fgets(line, sizeof line, progress), nullptr);
@@ -271,7 +271,7 @@ TEST(CaseFile, ShippedCasesAreValid) {
     ++cases;
     Case c = read_case(file.string());
     c.set_up();
-    EXPECT_GT(c.system.beads.size(), 0u) << file;
+    EXPECT_GT(c.system.scene().beads.size(), 0u) << file;
     EXPECT_FALSE(c.stages.empty()) << file;
   }
   EXPECT_GE(cases, 4);

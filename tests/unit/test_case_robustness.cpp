@@ -345,7 +345,7 @@ TEST(CaseRobustness, StageNeedsOfTheSceneAreCheckedAtTheStagesLine) {
   // From a later stage on, against another scene (a loaded checkpoint's): here one without walls.
   const Case c = parse_case(chain, "good.toml");
   System bare = c.system;
-  bare.walls.clear();
+  bare.edit().walls.clear();
   EXPECT_NO_THROW(check_stages(c, bare, 4));
   try {
     check_stages(c, bare, 3);

@@ -28,32 +28,32 @@ System scene(Scheme scheme, bool flyer) {
   m.shear_modulus = 11.5e9;
   m.density = 1500;
   m.friction = 0.5;
-  s.add_material(m);
-  s.domain.lo = Vec3(0, 0, 0);
-  s.domain.hi = Vec3(200e-6, 200e-6, 200e-6);
-  s.domain.periodic[0] = s.domain.periodic[1] = true;
+  s.edit().add_material(m);
+  s.edit().domain.lo = Vec3(0, 0, 0);
+  s.edit().domain.hi = Vec3(200e-6, 200e-6, 200e-6);
+  s.edit().domain.periodic[0] = s.edit().domain.periodic[1] = true;
   std::vector<Vec3> along_x, along_y, high;
   for (int k = 0; k < 5; ++k) {
     along_x.push_back(Vec3(60e-6 + 2 * a * k, 100e-6, a - 0.01e-6));
     along_y.push_back(Vec3(100e-6, 60e-6 + 2 * a * k, 3 * a - 0.02e-6));
     high.push_back(Vec3(150e-6 + 2 * a * k, 30e-6, 120e-6));
   }
-  s.add_fibre(along_x, a, 0);
-  s.add_fibre(along_y, a, 0);
+  s.edit().add_fibre(along_x, a, 0);
+  s.edit().add_fibre(along_y, a, 0);
   for (int k = 0; k < 10; ++k) {
-    s.beads.v[k] = k < 5 ? Vec3(-0.5, 0.2, -0.2) : Vec3(0.3, 2.0, -0.5);
-    if (k >= 5) s.beads.w[k] = Vec3(0, 0, 2e4);
+    s.edit().beads.v[k] = k < 5 ? Vec3(-0.5, 0.2, -0.2) : Vec3(0.3, 2.0, -0.5);
+    if (k >= 5) s.edit().beads.w[k] = Vec3(0, 0, 2e4);
   }
   if (flyer) {
-    s.add_fibre(high, a, 0);
-    for (int k = 10; k < 15; ++k) s.beads.v[k] = Vec3(150, 60, -5);
+    s.edit().add_fibre(high, a, 0);
+    for (int k = 10; k < 15; ++k) s.edit().beads.v[k] = Vec3(150, 60, -5);
   }
   PlaneWall floor;
   floor.name = "floor";
-  s.walls.push_back(floor);
-  s.gravity = Vec3(0, 0, -9.81);
-  s.integration.scheme = scheme;
-  s.integration.sort_every = 50;
+  s.edit().walls.push_back(floor);
+  s.edit().gravity = Vec3(0, 0, -9.81);
+  s.edit_integration().scheme = scheme;
+  s.edit_integration().sort_every = 50;
   s.set_up();
   return s;
 }
@@ -64,13 +64,13 @@ bool same_bits(const std::vector<T>& x, const std::vector<T>& y) {
 }
 
 void expect_same_state(const System& x, const System& y) {
-  EXPECT_TRUE(same_bits(x.beads.x, y.beads.x)) << "positions";
-  EXPECT_TRUE(same_bits(x.beads.v, y.beads.v)) << "velocities";
-  EXPECT_TRUE(same_bits(x.beads.q, y.beads.q)) << "orientations";
-  EXPECT_TRUE(same_bits(x.beads.w, y.beads.w)) << "angular velocities";
-  EXPECT_EQ(x.beads.gid, y.beads.gid);
-  EXPECT_EQ(x.step, y.step);
-  EXPECT_EQ(x.time, y.time);
+  EXPECT_TRUE(same_bits(x.scene().beads.x, y.scene().beads.x)) << "positions";
+  EXPECT_TRUE(same_bits(x.scene().beads.v, y.scene().beads.v)) << "velocities";
+  EXPECT_TRUE(same_bits(x.scene().beads.q, y.scene().beads.q)) << "orientations";
+  EXPECT_TRUE(same_bits(x.scene().beads.w, y.scene().beads.w)) << "angular velocities";
+  EXPECT_EQ(x.scene().beads.gid, y.scene().beads.gid);
+  EXPECT_EQ(x.scene().step, y.scene().step);
+  EXPECT_EQ(x.scene().time, y.scene().time);
 }
 
 std::string path_in_temp(const std::string& name) {
@@ -115,15 +115,17 @@ TEST(Checkpoint, RestartWithContactHistoryIsBitExact) {
   for (Scheme scheme : {Scheme::SymplecticEuler, Scheme::VelocityVerlet}) {
     SCOPED_TRACE(scheme == Scheme::SymplecticEuler ? "symplectic Euler" : "velocity Verlet");
     const Restart r = restart(scheme, false, path);
-    ASSERT_TRUE(any_nonzero(r.before.neighbors.shear)) << "no fibre–fibre friction history";
-    ASSERT_TRUE(any_nonzero(r.before.walls[0].shear)) << "no floor friction history";
+    ASSERT_TRUE(any_nonzero(r.before.neighbors().shear)) << "no fibre–fibre friction history";
+    ASSERT_TRUE(any_nonzero(r.before.scene().walls[0].shear)) << "no floor friction history";
     expect_same_state(r.whole, r.after);
 
     // The comparison sees the history: a restart that loses it goes elsewhere.
     System forgetful = checkpoint::load(path);
-    for (Vec3& h : forgetful.neighbors.shear) h.setZero();
+    NeighborList forgotten = forgetful.neighbors();
+    for (Vec3& h : forgotten.shear) h.setZero();
+    forgetful.resume(std::move(forgotten));
     forgetful.run(200);
-    EXPECT_FALSE(same_bits(r.whole.beads.x, forgetful.beads.x));
+    EXPECT_FALSE(same_bits(r.whole.scene().beads.x, forgetful.scene().beads.x));
   }
 }
 
@@ -132,9 +134,9 @@ TEST(Checkpoint, RestartAcrossRebuildsAndSortsIsBitExact) {
   for (Scheme scheme : {Scheme::SymplecticEuler, Scheme::VelocityVerlet}) {
     SCOPED_TRACE(scheme == Scheme::SymplecticEuler ? "symplectic Euler" : "velocity Verlet");
     const Restart r = restart(scheme, true, path);
-    ASSERT_GT(r.after.neighbors.builds, r.before.neighbors.builds) << "no rebuild after restart";
-    ASSERT_GT(r.after.book.last_sort_step, 200) << "no spatial sort after restart";
-    ASSERT_FALSE(std::is_sorted(r.after.beads.gid.begin(), r.after.beads.gid.end()))
+    ASSERT_GT(r.after.neighbors().builds, r.before.neighbors().builds) << "no rebuild after restart";
+    ASSERT_GT(r.after.scene().book.last_sort_step, 200) << "no spatial sort after restart";
+    ASSERT_FALSE(std::is_sorted(r.after.scene().beads.gid.begin(), r.after.scene().beads.gid.end()))
         << "the sort left the beads in order";
     expect_same_state(r.whole, r.after);
   }
@@ -147,53 +149,53 @@ TEST(Checkpoint, RestoresEveryField) {
   glue.kn = 1e3;
   glue.fibre_bond = false;
   glue.Fr0 = 1e-3;
-  s.add_bond(2, 7, s.add_bond_type(glue));  // a fibre–fibre bond at the crossing
+  s.edit().add_bond(2, 7, s.edit().add_bond_type(glue));  // a fibre–fibre bond at the crossing
   s.set_up();
   s.run(30);
-  s.broken_bonds.push_back({99, 3, 4, 0, 1e-9, Vec3(1, 2, 3), {0.1, 0.2, 0.3, 0.4}});
+  s.drive().broken_bonds.push_back({99, 3, 4, 0, 1e-9, Vec3(1, 2, 3), {0.1, 0.2, 0.3, 0.4}});
   const std::string path = path_in_temp("fibrenet_test_fields.h5");
   checkpoint::save(path, s);
   const System r = checkpoint::load(path);
 
   EXPECT_EQ(r.kernel_description(), s.kernel_description());
-  EXPECT_TRUE(same_bits(r.beads.f, s.beads.f));
-  EXPECT_TRUE(same_bits(r.beads.t, s.beads.t));
-  EXPECT_EQ(r.beads.inv_mass, s.beads.inv_mass);
-  EXPECT_EQ(r.beads.chain, s.beads.chain);
-  EXPECT_TRUE(same_bits(r.bonds.d_i, s.bonds.d_i));
-  EXPECT_TRUE(same_bits(r.bonds.q0, s.bonds.q0));
-  ASSERT_EQ(r.bond_types.size(), 2u);
-  EXPECT_EQ(r.bond_types[1].name, "glue");
-  EXPECT_FALSE(r.bond_types[1].fibre_bond);
-  EXPECT_EQ(r.bond_types[1].Fs0, kInfinity);
-  EXPECT_EQ(r.bond_types[1].strength_scale, 1);
-  ASSERT_EQ(r.materials.size(), 1u);
-  EXPECT_EQ(r.materials[0].name, "pulp");
-  EXPECT_EQ(r.materials[0].friction, 0.5);
-  ASSERT_EQ(r.walls.size(), 1u);
-  EXPECT_EQ(r.walls[0].name, "floor");
-  EXPECT_TRUE(same_bits(r.walls[0].shear, s.walls[0].shear));
-  EXPECT_EQ(r.walls[0].force, s.walls[0].force);
-  EXPECT_EQ(r.domain.hi, s.domain.hi);
-  EXPECT_TRUE(r.domain.periodic[1] && !r.domain.periodic[2]);
-  EXPECT_EQ(r.contact.normal, NormalLaw::Hertz);
-  EXPECT_EQ(r.contact.skin, s.contact.skin);
-  EXPECT_EQ(r.integration.scheme, Scheme::VelocityVerlet);
-  EXPECT_EQ(r.integration.dt, s.integration.dt);
-  EXPECT_EQ(r.integration.sort_every, 50);
-  EXPECT_EQ(r.gravity, s.gravity);
-  EXPECT_EQ(r.neighbors.i, s.neighbors.i);
-  EXPECT_TRUE(same_bits(r.neighbors.shear, s.neighbors.shear));
-  EXPECT_TRUE(same_bits(r.neighbors.x_ref, s.neighbors.x_ref));
-  EXPECT_EQ(r.neighbors.builds, s.neighbors.builds);
-  EXPECT_EQ(r.book.bonded_pairs, s.book.bonded_pairs);
-  EXPECT_EQ(r.book.max_drift2, s.book.max_drift2);
-  EXPECT_EQ(r.book.next_bond_gid, s.book.next_bond_gid);
-  EXPECT_EQ(r.book.next_chain, s.book.next_chain);
-  ASSERT_EQ(r.broken_bonds.size(), 1u);
-  EXPECT_EQ(r.broken_bonds[0].bond_gid, 99);
-  EXPECT_EQ(r.broken_bonds[0].midpoint, Vec3(1, 2, 3));
-  EXPECT_EQ(r.broken_bonds[0].ratio[3], 0.4);
+  EXPECT_TRUE(same_bits(r.scene().beads.f, s.scene().beads.f));
+  EXPECT_TRUE(same_bits(r.scene().beads.t, s.scene().beads.t));
+  EXPECT_EQ(r.scene().beads.inv_mass, s.scene().beads.inv_mass);
+  EXPECT_EQ(r.scene().beads.chain, s.scene().beads.chain);
+  EXPECT_TRUE(same_bits(r.scene().bonds.d_i, s.scene().bonds.d_i));
+  EXPECT_TRUE(same_bits(r.scene().bonds.q0, s.scene().bonds.q0));
+  ASSERT_EQ(r.scene().bond_types.size(), 2u);
+  EXPECT_EQ(r.scene().bond_types[1].name, "glue");
+  EXPECT_FALSE(r.scene().bond_types[1].fibre_bond);
+  EXPECT_EQ(r.scene().bond_types[1].Fs0, kInfinity);
+  EXPECT_EQ(r.scene().bond_types[1].strength_scale, 1);
+  ASSERT_EQ(r.scene().materials.size(), 1u);
+  EXPECT_EQ(r.scene().materials[0].name, "pulp");
+  EXPECT_EQ(r.scene().materials[0].friction, 0.5);
+  ASSERT_EQ(r.scene().walls.size(), 1u);
+  EXPECT_EQ(r.scene().walls[0].name, "floor");
+  EXPECT_TRUE(same_bits(r.scene().walls[0].shear, s.scene().walls[0].shear));
+  EXPECT_EQ(r.scene().walls[0].force, s.scene().walls[0].force);
+  EXPECT_EQ(r.scene().domain.hi, s.scene().domain.hi);
+  EXPECT_TRUE(r.scene().domain.periodic[1] && !r.scene().domain.periodic[2]);
+  EXPECT_EQ(r.contact().normal, NormalLaw::Hertz);
+  EXPECT_EQ(r.contact().skin, s.contact().skin);
+  EXPECT_EQ(r.integration().scheme, Scheme::VelocityVerlet);
+  EXPECT_EQ(r.integration().dt, s.integration().dt);
+  EXPECT_EQ(r.integration().sort_every, 50);
+  EXPECT_EQ(r.scene().gravity, s.scene().gravity);
+  EXPECT_EQ(r.neighbors().i, s.neighbors().i);
+  EXPECT_TRUE(same_bits(r.neighbors().shear, s.neighbors().shear));
+  EXPECT_TRUE(same_bits(r.neighbors().x_ref, s.neighbors().x_ref));
+  EXPECT_EQ(r.neighbors().builds, s.neighbors().builds);
+  EXPECT_EQ(r.scene().book.bonded_pairs, s.scene().book.bonded_pairs);
+  EXPECT_EQ(r.scene().book.max_drift2, s.scene().book.max_drift2);
+  EXPECT_EQ(r.scene().book.next_bond_gid, s.scene().book.next_bond_gid);
+  EXPECT_EQ(r.scene().book.next_chain, s.scene().book.next_chain);
+  ASSERT_EQ(r.scene().broken_bonds.size(), 1u);
+  EXPECT_EQ(r.scene().broken_bonds[0].bond_gid, 99);
+  EXPECT_EQ(r.scene().broken_bonds[0].midpoint, Vec3(1, 2, 3));
+  EXPECT_EQ(r.scene().broken_bonds[0].ratio[3], 0.4);
 }
 
 // A field added to a checkpointed struct must be added to visit() in dem/src/io/checkpoint.cpp;
@@ -210,7 +212,7 @@ TEST(Checkpoint, SavesEveryFieldOfTheStructs) {
       {"ContactSettings", {sizeof(ContactSettings), 24}},
       {"IntegrationSettings", {sizeof(IntegrationSettings), 72}},
       {"NeighborList", {sizeof(NeighborList), 112}},
-      {"System::Bookkeeping", {sizeof(System::Bookkeeping), 64}},
+      {"Scene::Bookkeeping", {sizeof(Scene::Bookkeeping), 64}},
       {"BrokenBond", {sizeof(BrokenBond), 96}}};
   for (const auto& [name, size] : sizes)
     EXPECT_EQ(size.first, size.second)

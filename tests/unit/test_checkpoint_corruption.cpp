@@ -37,8 +37,8 @@ struct Outcome {
 void load_or_refuse(const std::string& path, Outcome& o) {
   try {
     const System s = checkpoint::load(path);
-    EXPECT_EQ(s.beads.x.size(), s.beads.mass.size());
-    EXPECT_EQ(s.bonds.i.size(), s.bonds.length0.size());
+    EXPECT_EQ(s.scene().beads.x.size(), s.scene().beads.mass.size());
+    EXPECT_EQ(s.scene().bonds.i.size(), s.scene().bonds.length0.size());
     ++o.loaded;
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();

@@ -15,17 +15,17 @@ System hand_made() {
   System s;
   Material m;
   m.transverse_modulus = 1e9;
-  s.add_material(m);
+  s.edit().add_material(m);
   const double separations[] = {1.95, 1.98, 1.99, 2.01, 2.5};
   for (int p = 0; p < 5; ++p) {
     const Vec3 base(p * 10 * a, 0, 0);
-    s.add_fibre({base}, a, 0);
-    s.add_fibre({base + Vec3(separations[p] * a, 0, 0)}, a, 0);
+    s.edit().add_fibre({base}, a, 0);
+    s.edit().add_fibre({base + Vec3(separations[p] * a, 0, 0)}, a, 0);
   }
-  s.contact.normal = NormalLaw::Linear;
-  s.contact.skin = 0.6 * a;
-  s.domain.lo = Vec3::Constant(-1e-3);
-  s.domain.hi = Vec3::Constant(1e-3);
+  s.edit_contact().normal = NormalLaw::Linear;
+  s.edit_contact().skin = 0.6 * a;
+  s.edit().domain.lo = Vec3::Constant(-1e-3);
+  s.edit().domain.hi = Vec3::Constant(1e-3);
   return s;
 }
 
@@ -44,10 +44,10 @@ TEST(FibreBonding, AllContactsBondsTheTouchingPairs) {
   System s = hand_made();
   const BondingResult r = create_fibre_bonds(s, {}, spec());
   EXPECT_EQ(r.created, 3u);
-  ASSERT_EQ(s.bonds.size(), 3u);
-  EXPECT_EQ(s.bonds.i[0], 0);
-  EXPECT_EQ(s.bonds.j[0], 1);
-  const BondType& t = s.bond_types.at(s.bonds.type[0]);
+  ASSERT_EQ(s.scene().bonds.size(), 3u);
+  EXPECT_EQ(s.scene().bonds.i[0], 0);
+  EXPECT_EQ(s.scene().bonds.j[0], 1);
+  const BondType& t = s.scene().bond_types.at(s.scene().bonds.type[0]);
   EXPECT_FALSE(t.fibre_bond);
   EXPECT_DOUBLE_EQ(t.Fr0, 2e-3);  // strength × scale factor
 }
@@ -77,18 +77,18 @@ TEST(FibreBonding, RandomFractionIsReproducibleAndIndependentOfBeadOrder) {
   System s1 = hand_made(), s2 = hand_made();
   create_fibre_bonds(s1, c, spec());
   // Reverse the bead order of the second scene: the same pairs (by global id) must be bonded.
-  std::vector<int> order(s2.beads.size());
+  std::vector<int> order(s2.scene().beads.size());
   for (size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(order.size() - 1 - k);
-  s2.beads.permute(order);
+  s2.edit().beads.permute(order);
   create_fibre_bonds(s2, c, spec());
   auto bonded = [](const System& s) {
     std::set<std::pair<int64_t, int64_t>> p;
-    for (size_t k = 0; k < s.bonds.size(); ++k)
-      p.insert(std::minmax(s.beads.gid[s.bonds.i[k]], s.beads.gid[s.bonds.j[k]]));
+    for (size_t k = 0; k < s.scene().bonds.size(); ++k)
+      p.insert(std::minmax(s.scene().beads.gid[s.scene().bonds.i[k]], s.scene().beads.gid[s.scene().bonds.j[k]]));
     return p;
   };
   EXPECT_EQ(bonded(s1), bonded(s2));
   // Bonded pairs no longer interact by contact.
-  for (size_t n = 0; n < s1.neighbors.size(); ++n)
-    EXPECT_FALSE(bonded(s1).count(std::minmax(s1.beads.gid[s1.neighbors.i[n]], s1.beads.gid[s1.neighbors.j[n]])));
+  for (size_t n = 0; n < s1.neighbors().size(); ++n)
+    EXPECT_FALSE(bonded(s1).count(std::minmax(s1.scene().beads.gid[s1.neighbors().i[n]], s1.scene().beads.gid[s1.neighbors().j[n]])));
 }

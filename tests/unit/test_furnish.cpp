@@ -392,26 +392,26 @@ TEST(Placement, LoadsIntoSystem) {
   spec.furnishes[0].twist = 500;
   const std::vector<GeneratedFibre> fibres = generate_network(spec, pulp());
   System s;
-  s.domain = spec.domain();
-  s.add_material(pulp()[0]);
+  s.edit().domain = spec.domain();
+  s.edit().add_material(pulp()[0]);
   const std::vector<int> ids = add_to_system(s, fibres);
   ASSERT_EQ(ids.size(), fibres.size());
   size_t beads = 0;
   for (const GeneratedFibre& g : fibres) {
     for (size_t k = 0; k < g.centres.size(); ++k)
-      ASSERT_EQ(s.beads.q[beads + k].coeffs(), g.orientations[k].coeffs());
+      ASSERT_EQ(s.scene().beads.q[beads + k].coeffs(), g.orientations[k].coeffs());
     beads += g.centres.size();
   }
-  EXPECT_EQ(s.beads.size(), beads);
-  EXPECT_EQ(s.bonds.size(), beads - fibres.size());
-  EXPECT_EQ(s.bond_types.size(), 1u);
+  EXPECT_EQ(s.scene().beads.size(), beads);
+  EXPECT_EQ(s.scene().bonds.size(), beads - fibres.size());
+  EXPECT_EQ(s.scene().bond_types.size(), 1u);
   s.set_up();
   double fmax = 0, tmax = 0;
-  for (size_t k = 0; k < s.beads.size(); ++k) {
-    fmax = std::max(fmax, s.beads.f[k].norm());
-    tmax = std::max(tmax, s.beads.t[k].norm());
+  for (size_t k = 0; k < s.scene().beads.size(); ++k) {
+    fmax = std::max(fmax, s.scene().beads.f[k].norm());
+    tmax = std::max(tmax, s.scene().beads.t[k].norm());
   }
-  const BondType& bt = s.bond_types[0];
+  const BondType& bt = s.scene().bond_types[0];
   EXPECT_LT(fmax, 1e-9 * bt.kn * 30e-6);
   EXPECT_LT(tmax, 1e-9 * bt.kb);
 }
@@ -437,19 +437,19 @@ TEST(Placement, SoftwoodSheetTiming) {
 // Two straight fibres by hand: counts, lengths, tensor, basis weight, thickness, density.
 TEST(NetworkReport, HandMadeFibres) {
   System s;
-  s.domain.lo = Vec3(0, 0, 0);
-  s.domain.hi = Vec3(1e-3, 1e-3, 1e-3);
-  s.domain.periodic[0] = s.domain.periodic[1] = true;
-  s.add_material(pulp()[0]);
+  s.edit().domain.lo = Vec3(0, 0, 0);
+  s.edit().domain.hi = Vec3(1e-3, 1e-3, 1e-3);
+  s.edit().domain.periodic[0] = s.edit().domain.periodic[1] = true;
+  s.edit().add_material(pulp()[0]);
   const double a = 10e-6;
   std::vector<Vec3> along_x, along_y;
   for (int k = 0; k < 11; ++k) {
     along_x.push_back(Vec3(0.95e-3 + 2 * a * k, 0.5e-3, 0.2e-3));  // crosses x = 1 mm
     along_y.push_back(Vec3(0.3e-3, 0.1e-3 + 2 * a * k, 0.3e-3));
   }
-  s.add_fibre(along_x, a, 0);
-  s.add_fibre(along_y, a, 0);
-  for (Vec3& x : s.beads.x) s.domain.wrap(x);
+  s.edit().add_fibre(along_x, a, 0);
+  s.edit().add_fibre(along_y, a, 0);
+  for (Vec3& x : s.edit().beads.x) s.edit().domain.wrap(x);
   const NetworkReport r = report_network(s, 1);
   EXPECT_EQ(r.fibres, 2);
   EXPECT_EQ(r.beads, 22);
@@ -471,12 +471,12 @@ TEST(NetworkReport, HandMadeFibres) {
 // empty column at the bottom 0 → thickness 3a.
 TEST(NetworkReport, ThicknessFromHeightProfile) {
   System s;
-  s.domain.hi = Vec3(1e-3, 1e-3, 1e-3);
-  s.add_material(pulp()[0]);
+  s.edit().domain.hi = Vec3(1e-3, 1e-3, 1e-3);
+  s.edit().add_material(pulp()[0]);
   const double a = 10e-6;
-  s.add_fibre({Vec3(0.2e-3, 0.2e-3, a)}, a, 0);
-  s.add_fibre({Vec3(0.7e-3, 0.2e-3, 3 * a)}, a, 0);
-  s.add_fibre({Vec3(0.2e-3, 0.7e-3, 5 * a)}, a, 0);
+  s.edit().add_fibre({Vec3(0.2e-3, 0.2e-3, a)}, a, 0);
+  s.edit().add_fibre({Vec3(0.7e-3, 0.2e-3, 3 * a)}, a, 0);
+  s.edit().add_fibre({Vec3(0.2e-3, 0.7e-3, 5 * a)}, a, 0);
   EXPECT_NEAR(thickness_from_height_profile(s, 2), 3 * a, 1e-15);
   EXPECT_NEAR(thickness_from_height_profile(s, 1), 6 * a, 1e-15);
 }
@@ -487,8 +487,8 @@ TEST(NetworkReport, SystemMatchesGenerated) {
   const FormingSpec spec = softwood(20, 2e-3);
   const std::vector<GeneratedFibre> fibres = generate_network(spec, pulp());
   System s;
-  s.domain = spec.domain();
-  s.add_material(pulp()[0]);
+  s.edit().domain = spec.domain();
+  s.edit().add_material(pulp()[0]);
   add_to_system(s, fibres);
   const NetworkReport g = report_network(fibres, pulp(), spec.domain()), r = report_network(s);
   EXPECT_EQ(r.fibres, g.fibres);

@@ -22,21 +22,21 @@ System two_fibres() {
   m.youngs_modulus = 30e9;
   m.shear_modulus = 11.5e9;
   m.density = 1500;
-  s.add_material(m);
-  s.domain.lo = Vec3(0, 0, 0);
-  s.domain.hi = Vec3(200e-6, 200e-6, 200e-6);
-  s.domain.periodic[0] = s.domain.periodic[1] = true;
+  s.edit().add_material(m);
+  s.edit().domain.lo = Vec3(0, 0, 0);
+  s.edit().domain.hi = Vec3(200e-6, 200e-6, 200e-6);
+  s.edit().domain.periodic[0] = s.edit().domain.periodic[1] = true;
   std::vector<Vec3> along_x, along_y;
   for (int k = 0; k < 5; ++k) {
     along_x.push_back(Vec3(60e-6 + 2 * a * k, 100e-6, a - 0.2e-6));
     along_y.push_back(Vec3(100e-6, 60e-6 + 2 * a * k, 3 * a - 0.4e-6));
   }
-  s.add_fibre(along_x, a, 0);
-  s.add_fibre(along_y, a, 0);
+  s.edit().add_fibre(along_x, a, 0);
+  s.edit().add_fibre(along_y, a, 0);
   PlaneWall floor;
   floor.name = "floor";
-  s.walls.push_back(floor);
-  s.gravity = Vec3(0, 0, -9.81);
+  s.edit().walls.push_back(floor);
+  s.edit().gravity = Vec3(0, 0, -9.81);
   s.set_up();
   return s;
 }
@@ -127,31 +127,31 @@ TEST(OutputFile, SnapshotsTimeseriesAndBrokenBondsReadBack) {
 
   // The last snapshot equals the state it was written from.
   const std::string g = "/snapshots/000001";
-  const size_t N = s.beads.size(), M = s.bonds.size();
-  EXPECT_EQ(r.attribute<double>(g, "time", H5T_NATIVE_DOUBLE), s.time);
-  EXPECT_EQ(r.attribute<int64_t>(g, "step", H5T_NATIVE_INT64), s.step);
+  const size_t N = s.scene().beads.size(), M = s.scene().bonds.size();
+  EXPECT_EQ(r.attribute<double>(g, "time", H5T_NATIVE_DOUBLE), s.scene().time);
+  EXPECT_EQ(r.attribute<int64_t>(g, "step", H5T_NATIVE_INT64), s.scene().step);
   EXPECT_EQ(r.dims(g + "/position"), (std::vector<hsize_t>{N, 3}));
-  EXPECT_EQ(r.read<double>(g + "/position", H5T_NATIVE_DOUBLE), flat(s.beads.x));
-  EXPECT_EQ(r.read<double>(g + "/velocity", H5T_NATIVE_DOUBLE), flat(s.beads.v));
-  EXPECT_EQ(r.read<double>(g + "/angular_velocity", H5T_NATIVE_DOUBLE), flat(s.beads.w));
+  EXPECT_EQ(r.read<double>(g + "/position", H5T_NATIVE_DOUBLE), flat(s.scene().beads.x));
+  EXPECT_EQ(r.read<double>(g + "/velocity", H5T_NATIVE_DOUBLE), flat(s.scene().beads.v));
+  EXPECT_EQ(r.read<double>(g + "/angular_velocity", H5T_NATIVE_DOUBLE), flat(s.scene().beads.w));
   EXPECT_EQ(r.dims(g + "/orientation"), (std::vector<hsize_t>{N, 4}));
   const auto q = r.read<double>(g + "/orientation", H5T_NATIVE_DOUBLE);
   for (size_t k = 0; k < N; ++k) {
-    const Quat& e = s.beads.q[k];
+    const Quat& e = s.scene().beads.q[k];
     EXPECT_EQ(std::vector<double>(q.begin() + 4 * k, q.begin() + 4 * k + 4),
               (std::vector<double>{e.w(), e.x(), e.y(), e.z()}));
   }
-  EXPECT_EQ(r.read<double>(g + "/radius", H5T_NATIVE_DOUBLE), s.beads.radius);
-  EXPECT_EQ(r.read<int32_t>(g + "/fibre", H5T_NATIVE_INT32), s.beads.fibre);
-  EXPECT_EQ(r.read<int64_t>(g + "/global_id", H5T_NATIVE_INT64), s.beads.gid);
+  EXPECT_EQ(r.read<double>(g + "/radius", H5T_NATIVE_DOUBLE), s.scene().beads.radius);
+  EXPECT_EQ(r.read<int32_t>(g + "/fibre", H5T_NATIVE_INT32), s.scene().beads.fibre);
+  EXPECT_EQ(r.read<int64_t>(g + "/global_id", H5T_NATIVE_INT64), s.scene().beads.gid);
   EXPECT_EQ(r.dims(g + "/bonds/pairs"), (std::vector<hsize_t>{M, 2}));
   const auto ends = r.read<int32_t>(g + "/bonds/pairs", H5T_NATIVE_INT32);
   for (size_t k = 0; k < M; ++k) {
-    EXPECT_EQ(ends[2 * k], s.bonds.i[k]);
-    EXPECT_EQ(ends[2 * k + 1], s.bonds.j[k]);
+    EXPECT_EQ(ends[2 * k], s.scene().bonds.i[k]);
+    EXPECT_EQ(ends[2 * k + 1], s.scene().bonds.j[k]);
   }
-  EXPECT_EQ(r.read<int64_t>(g + "/bonds/gid", H5T_NATIVE_INT64), s.bonds.gid);
-  EXPECT_EQ(r.read<int32_t>(g + "/bonds/type", H5T_NATIVE_INT32), s.bonds.type);
+  EXPECT_EQ(r.read<int64_t>(g + "/bonds/gid", H5T_NATIVE_INT64), s.scene().bonds.gid);
+  EXPECT_EQ(r.read<int32_t>(g + "/bonds/type", H5T_NATIVE_INT32), s.scene().bonds.type);
 
   // The crossing fibres touch: each listed pair overlaps by the listed amount.
   const auto pairs = r.read<int32_t>(g + "/contacts/pairs", H5T_NATIVE_INT32);
@@ -161,7 +161,7 @@ TEST(OutputFile, SnapshotsTimeseriesAndBrokenBondsReadBack) {
   for (size_t k = 0; k < overlap.size(); ++k) {
     const int i = pairs[2 * k], j = pairs[2 * k + 1];
     EXPECT_GT(overlap[k], 0);
-    EXPECT_DOUBLE_EQ(overlap[k], 2 * a - (s.beads.x[i] - s.beads.x[j]).norm());
+    EXPECT_DOUBLE_EQ(overlap[k], 2 * a - (s.scene().beads.x[i] - s.scene().beads.x[j]).norm());
   }
 
   // Two rows of time series; the last equals the state now.
@@ -169,7 +169,7 @@ TEST(OutputFile, SnapshotsTimeseriesAndBrokenBondsReadBack) {
   EXPECT_EQ(r.dims("/timeseries/kinetic"), (std::vector<hsize_t>{2}));
   EXPECT_EQ(r.read<double>("/timeseries/kinetic", H5T_NATIVE_DOUBLE)[1], E.kinetic);
   EXPECT_EQ(r.read<double>("/timeseries/total", H5T_NATIVE_DOUBLE)[1], E.total());
-  EXPECT_EQ(r.read<double>("/timeseries/time", H5T_NATIVE_DOUBLE)[1], s.time);
+  EXPECT_EQ(r.read<double>("/timeseries/time", H5T_NATIVE_DOUBLE)[1], s.scene().time);
   EXPECT_EQ(r.read<int64_t>("/timeseries/step", H5T_NATIVE_INT64), (std::vector<int64_t>{20, 40}));
   EXPECT_EQ(r.read<int64_t>("/timeseries/bonds", H5T_NATIVE_INT64)[1], static_cast<int64_t>(M));
   for (const char* name : {"rotational", "bond_normal", "bond_shear", "bond_bending", "bond_twist",
@@ -177,7 +177,7 @@ TEST(OutputFile, SnapshotsTimeseriesAndBrokenBondsReadBack) {
     EXPECT_EQ(r.dims(std::string("/timeseries/") + name), (std::vector<hsize_t>{2})) << name;
   EXPECT_EQ(r.dims("/timeseries/walls/floor/force"), (std::vector<hsize_t>{2, 3}));
   const auto force = r.read<double>("/timeseries/walls/floor/force", H5T_NATIVE_DOUBLE);
-  EXPECT_EQ(std::vector<double>(force.begin() + 3, force.end()), flat({s.walls[0].force}));
+  EXPECT_EQ(std::vector<double>(force.begin() + 3, force.end()), flat({s.scene().walls[0].force}));
   EXPECT_EQ(r.dims("/timeseries/walls/floor/position"), (std::vector<hsize_t>{2, 3}));
 
   // No bond broke: the log is an empty table.
@@ -199,9 +199,9 @@ TEST(OutputFile, WritingDoesNotPerturbTheRun) {
     out.append_timeseries(written);
     out.write_snapshot(written);
   }
-  EXPECT_EQ(flat(quiet.beads.x), flat(written.beads.x));
-  EXPECT_EQ(flat(quiet.beads.v), flat(written.beads.v));
-  EXPECT_EQ(flat(quiet.beads.w), flat(written.beads.w));
+  EXPECT_EQ(flat(quiet.scene().beads.x), flat(written.scene().beads.x));
+  EXPECT_EQ(flat(quiet.scene().beads.v), flat(written.scene().beads.v));
+  EXPECT_EQ(flat(quiet.scene().beads.w), flat(written.scene().beads.w));
 }
 
 TEST(OutputFile, XdmfNamesTheSnapshotDatasets) {
@@ -249,7 +249,7 @@ TEST(OutputFile, NonFiniteRowIsRefusedAndNotWritten) {
   System s = two_fibres();
   OutputFile out(path, "");
   out.append_timeseries(s);
-  s.beads.x[1].x() = 1e300;  // finite, but the bond energy k δ²/2 overflows
+  s.drive().beads.x[1].x() = 1e300;  // finite, but the bond energy k δ²/2 overflows
   try {
     out.append_timeseries(s);
     FAIL() << "a non-finite row was written";

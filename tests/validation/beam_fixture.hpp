@@ -24,18 +24,18 @@ inline Beam make_cantilever(int bonds, double damping_per_s = 0) {
   m.shear_modulus = b.G;
   m.shear_coefficient = b.kappa;
   m.density = b.rho;
-  const int mat = b.s.add_material(m);
+  const int mat = b.s.edit().add_material(m);
   std::vector<Vec3> centres;
   const double l = 2 * b.a;
   for (int k = 0; k <= bonds; ++k) centres.emplace_back(k * l, 0, 0);
-  b.s.add_fibre(centres, b.a, mat);
-  b.s.beads.make_kinematic(0);
+  b.s.edit().add_fibre(centres, b.a, mat);
+  b.s.edit().beads.make_kinematic(0);
   b.tip = bonds;
   b.L = bonds * l;
-  b.s.contact.normal = NormalLaw::None;
-  b.s.domain.lo = Vec3(-b.L, -b.L, -b.L);
-  b.s.domain.hi = Vec3(2 * b.L, b.L, b.L);
-  b.s.integration.global_damping = damping_per_s;
+  b.s.edit_contact().normal = NormalLaw::None;
+  b.s.edit().domain.lo = Vec3(-b.L, -b.L, -b.L);
+  b.s.edit().domain.hi = Vec3(2 * b.L, b.L, b.L);
+  b.s.edit_integration().global_damping = damping_per_s;
   return b;
 }
 
@@ -50,8 +50,8 @@ inline void relax(System& s, double speed, int64_t max_steps) {
   for (int64_t n = 0; n < max_steps; n += 200) {
     s.run(200);
     double vmax = 0;  // largest bead speed, rotation included (ω a)
-    for (size_t i = 0; i < s.beads.size(); ++i)
-      vmax = std::max({vmax, s.beads.v[i].norm(), s.beads.w[i].norm() * s.beads.radius[i]});
+    for (size_t i = 0; i < s.scene().beads.size(); ++i)
+      vmax = std::max({vmax, s.scene().beads.v[i].norm(), s.scene().beads.w[i].norm() * s.scene().beads.radius[i]});
     if (vmax < speed) return;
   }
 }

@@ -18,7 +18,7 @@ Beam damped_cantilever(int bonds = 20) {
 
 void add_tip_load(Beam& b, const Vec3& force, const Vec3& torque) {
   const int tip = b.tip;
-  b.s.force_hooks.push_back([tip, force, torque](System& s) {
+  b.s.push_force_hook([tip, force, torque](Scene& s, double) {
     s.beads.f[tip] += force;
     s.beads.t[tip] += torque;
   });
@@ -36,7 +36,7 @@ TEST(Beam, CantileverTipLoadMatchesTimoshenko) {
   b.s.set_up();
   relax(b.s, tip_speed_tolerance(b), 400000);
   const double expected = P * std::pow(b.L, 3) / (3 * b.E * b.I()) + P * b.L / (b.kappa * b.G * b.A());
-  const double got = -b.s.beads.x[b.tip].z();
+  const double got = -b.s.scene().beads.x[b.tip].z();
   RecordProperty("relative_error", std::to_string(got / expected - 1));
   EXPECT_NEAR(got / expected, 1.0, 5e-3) << "tip deflection " << got << " m vs " << expected;
 }
@@ -44,12 +44,12 @@ TEST(Beam, CantileverTipLoadMatchesTimoshenko) {
 // Self-weight: δ = q L⁴ / (8 E I) + q L² / (2 κ G A), q = ρ A g. Tolerance 1 % (lumped masses).
 TEST(Beam, CantileverSelfWeight) {
   Beam b = damped_cantilever();
-  b.s.gravity = Vec3(0, 0, -1e4);  // a strong field so the deflection is well above round-off
+  b.s.edit().gravity = Vec3(0, 0, -1e4);  // a strong field so the deflection is well above round-off
   b.s.set_up();
   relax(b.s, 1e-9, 400000);
   const double q = b.rho * b.A() * 1e4;
   const double expected = q * std::pow(b.L, 4) / (8 * b.E * b.I()) + q * b.L * b.L / (2 * b.kappa * b.G * b.A());
-  const double got = -b.s.beads.x[b.tip].z();
+  const double got = -b.s.scene().beads.x[b.tip].z();
   RecordProperty("relative_error", std::to_string(got / expected - 1));
   EXPECT_NEAR(got / expected, 1.0, 1e-2) << "tip deflection " << got << " m vs " << expected;
 }
@@ -61,7 +61,7 @@ TEST(Beam, TorsionMatchesGJ) {
   add_tip_load(b, Vec3::Zero(), Vec3(T, 0, 0));
   b.s.set_up();
   relax(b.s, 1e-12, 400000);
-  const Quat q = b.s.beads.q[b.tip];
+  const Quat q = b.s.scene().beads.q[b.tip];
   const double angle = 2 * std::atan2(q.vec().x(), q.w());
   const double expected = T * b.L / (b.G * b.J());
   RecordProperty("relative_error", std::to_string(angle / expected - 1));
@@ -75,7 +75,7 @@ TEST(Beam, AxialStretchMatchesEA) {
   add_tip_load(b, Vec3(F, 0, 0), Vec3::Zero());
   b.s.set_up();
   relax(b.s, 1e-10, 400000);
-  const double got = b.s.beads.x[b.tip].x() - b.L;
+  const double got = b.s.scene().beads.x[b.tip].x() - b.L;
   const double expected = F * b.L / (b.E * b.A());
   RecordProperty("relative_error", std::to_string(got / expected - 1));
   EXPECT_NEAR(got / expected, 1.0, 1e-3) << "elongation " << got << " m vs " << expected;
@@ -92,20 +92,20 @@ TEST(Beam, FirstBendingFrequency) {
     add_tip_load(pre, Vec3(0, 0, -P), Vec3::Zero());
     pre.s.set_up();
     relax(pre.s, 1e-9, 400000);
-    b.s.beads.x = pre.s.beads.x;
-    b.s.beads.q = pre.s.beads.q;
+    b.s.edit().beads.x = pre.s.edit().beads.x;
+    b.s.edit().beads.q = pre.s.edit().beads.q;
   }
   b.s.set_up();
   const double omega = fibredem::testing::first_bending_frequency(b);
   const double period = 2 * kPi / omega;
   std::vector<double> crossings;
-  double prev = b.s.beads.x[b.tip].z(), prev_t = 0;
-  while (b.s.time < 6.2 * period) {
+  double prev = b.s.scene().beads.x[b.tip].z(), prev_t = 0;
+  while (b.s.scene().time < 6.2 * period) {
     b.s.step_once();
-    const double z = b.s.beads.x[b.tip].z();
-    if (prev < 0 && z >= 0) crossings.push_back(prev_t + (b.s.time - prev_t) * (-prev) / (z - prev));
+    const double z = b.s.scene().beads.x[b.tip].z();
+    if (prev < 0 && z >= 0) crossings.push_back(prev_t + (b.s.scene().time - prev_t) * (-prev) / (z - prev));
     prev = z;
-    prev_t = b.s.time;
+    prev_t = b.s.scene().time;
   }
   ASSERT_GE(crossings.size(), 5u);
   const double measured = (crossings.back() - crossings.front()) / (crossings.size() - 1);
@@ -122,7 +122,7 @@ TEST(Beam, EulerBucklingLoad) {
     add_tip_load(b, Vec3(-P, 0, -Q), Vec3::Zero());
     b.s.set_up();
     relax(b.s, 1e-11, 2000000);
-    return -b.s.beads.x[b.tip].z();
+    return -b.s.scene().beads.x[b.tip].z();
   };
   Beam ref = make_cantilever(20);
   const double Pcr = kPi * kPi * ref.E * ref.I() / (4 * ref.L * ref.L);
@@ -154,13 +154,13 @@ TEST(Beam, LargeRotationPureBending) {
   add_tip_load(b, Vec3::Zero(), Vec3(0, -M, 0));
   b.s.set_up();
   relax(b.s, 1e-9, 1000000);
-  const Quat q = b.s.beads.q[b.tip];
+  const Quat q = b.s.scene().beads.q[b.tip];
   const double angle = 2 * std::atan2(q.vec().norm(), q.w());
   // Each bond carries moment k_b sin θ_b with θ_b = θ/20 = 4.5°: error ~ θ_b²/6 = 0.1 %.
   RecordProperty("relative_error", std::to_string(angle / theta - 1));
   EXPECT_NEAR(angle / theta, 1.0, 3e-3) << "tip rotation " << angle << " rad";
   // The arc radius L/θ: the tip sits at (R sin θ, 0, R(1 − cos θ)) = (R, 0, R).
   const double R = b.L / theta;
-  EXPECT_NEAR(b.s.beads.x[b.tip].x() / R, 1.0, 1e-2);
-  EXPECT_NEAR(b.s.beads.x[b.tip].z() / R, 1.0, 1e-2);
+  EXPECT_NEAR(b.s.scene().beads.x[b.tip].x() / R, 1.0, 1e-2);
+  EXPECT_NEAR(b.s.scene().beads.x[b.tip].z() / R, 1.0, 1e-2);
 }

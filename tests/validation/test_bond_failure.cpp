@@ -27,27 +27,27 @@ System single_bond(double scale = 1.0) {
   m.shear_strength = scale * strength[1];
   m.bending_strength = scale * strength[2];
   m.twist_strength = scale * strength[3];
-  s.add_material(m);
-  s.add_fibre({Vec3::Zero(), Vec3(l, 0, 0)}, a, 0);
-  s.beads.make_kinematic(0);
-  s.beads.make_kinematic(1);
-  s.contact.normal = NormalLaw::None;
-  s.domain.lo = Vec3::Constant(-1e-3);
-  s.domain.hi = Vec3::Constant(1e-3);
+  s.edit().add_material(m);
+  s.edit().add_fibre({Vec3::Zero(), Vec3(l, 0, 0)}, a, 0);
+  s.edit().beads.make_kinematic(0);
+  s.edit().beads.make_kinematic(1);
+  s.edit_contact().normal = NormalLaw::None;
+  s.edit().domain.lo = Vec3::Constant(-1e-3);
+  s.edit().domain.hi = Vec3::Constant(1e-3);
   return s;
 }
 
 // Steps until the bond breaks; returns the prescribed load just before the break (linear theory
 // of the mode), or −1 if it never broke.
 double load_at_failure(System& s, const Mode& mode, const BondType& T) {
-  s.beads.v[1] = mode.v1;
-  s.beads.w[0] = mode.w0;
-  s.beads.w[1] = mode.w1;
-  s.integration.dt = 1e-9;  // both beads kinematic: no critical step to derive one from
+  s.edit().beads.v[1] = mode.v1;
+  s.edit().beads.w[0] = mode.w0;
+  s.edit().beads.w[1] = mode.w1;
+  s.edit_integration().dt = 1e-9;  // both beads kinematic: no critical step to derive one from
   s.set_up();
-  for (int n = 0; n < 200000 && s.bonds.size() == 1; ++n) s.step_once();
-  if (s.bonds.size() == 1) return -1;
-  const double t = s.broken_bonds.at(0).time;  // forces evaluated at this time broke it
+  for (int n = 0; n < 200000 && s.scene().bonds.size() == 1; ++n) s.step_once();
+  if (s.scene().bonds.size() == 1) return -1;
+  const double t = s.scene().broken_bonds.at(0).time;  // forces evaluated at this time broke it
   switch (mode.ratio_index) {
     case 0: return T.kn * mode.v1.norm() * t;
     case 1: return T.ks * mode.v1.norm() * t;
@@ -74,7 +74,7 @@ TEST(BondFailure, EachModeBreaksAtItsStrength) {
     const double load = load_at_failure(s, mode, T);
     ASSERT_GT(load, 0) << mode.name << " never broke";
     EXPECT_NEAR(load / strength[mode.ratio_index], 1.0, 1e-3) << mode.name;
-    const BrokenBond& log = s.broken_bonds.at(0);
+    const BrokenBond& log = s.scene().broken_bonds.at(0);
     EXPECT_GE(log.ratio[0] + log.ratio[1] + log.ratio[2] + log.ratio[3], 1.0) << mode.name;
     EXPECT_GT(log.ratio[mode.ratio_index], 0.999) << mode.name;  // the loaded mode dominates
     EXPECT_EQ(log.gid_i, 0);
@@ -88,12 +88,12 @@ TEST(BondFailure, CombinedCriterionSumsTheRatios) {
   const BondType T = BondType::beam("fibre", 30e9, 11.5e9, 0.9, a, l);
   System s = single_bond();
   const double rate = 1e5;  // ratio per second in each mode
-  s.beads.v[1] = Vec3(rate * strength[0] / T.kn, 0, rate * strength[1] / T.ks);
-  s.integration.dt = 1e-9;  // both beads kinematic: no critical step to derive one from
+  s.edit().beads.v[1] = Vec3(rate * strength[0] / T.kn, 0, rate * strength[1] / T.ks);
+  s.edit_integration().dt = 1e-9;  // both beads kinematic: no critical step to derive one from
   s.set_up();
-  for (int n = 0; n < 200000 && s.bonds.size() == 1; ++n) s.step_once();
-  ASSERT_EQ(s.bonds.size(), 0u);
-  const BrokenBond& log = s.broken_bonds.at(0);
+  for (int n = 0; n < 200000 && s.scene().bonds.size() == 1; ++n) s.step_once();
+  ASSERT_EQ(s.scene().bonds.size(), 0u);
+  const BrokenBond& log = s.scene().broken_bonds.at(0);
   EXPECT_NEAR(log.ratio[0] + log.ratio[1], 1.0, 1e-3);
   EXPECT_NEAR(log.ratio[0] / log.ratio[1], 1.0, 1e-2);
 }
@@ -101,11 +101,11 @@ TEST(BondFailure, CombinedCriterionSumsTheRatios) {
 // No failure checks where nothing can break: unbreakable bonds never appear in the log.
 TEST(BondFailure, UnbreakableBondsNeverBreak) {
   System s = single_bond(kInfinity);
-  s.beads.v[1] = Vec3(1.0, 0, 0);
-  s.integration.dt = 1e-9;
+  s.edit().beads.v[1] = Vec3(1.0, 0, 0);
+  s.edit_integration().dt = 1e-9;
   s.set_up();
-  s.integration.check_every = 0;
+  s.set_check_every(0);
   s.run(1000);
-  EXPECT_EQ(s.bonds.size(), 1u);
+  EXPECT_EQ(s.scene().bonds.size(), 1u);
   EXPECT_NE(s.kernel_description().find("no failure"), std::string::npos) << s.kernel_description();
 }

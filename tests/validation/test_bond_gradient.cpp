@@ -14,19 +14,19 @@ System random_bond(std::mt19937& rng, double relative_angle) {
   Material m;
   m.youngs_modulus = 30e9;
   m.shear_modulus = 11.5e9;
-  const int mat = s.add_material(m);
+  const int mat = s.edit().add_material(m);
   const double a = 10e-6;
   const Vec3 axis = Vec3(u(rng), u(rng), u(rng)).normalized();
-  s.add_fibre({Vec3::Zero(), 1.8 * a * axis}, a, mat);
-  s.contact.normal = NormalLaw::None;
-  s.domain.lo = Vec3::Constant(-1e-3);
-  s.domain.hi = Vec3::Constant(1e-3);
+  s.edit().add_fibre({Vec3::Zero(), 1.8 * a * axis}, a, mat);
+  s.edit_contact().normal = NormalLaw::None;
+  s.edit().domain.lo = Vec3::Constant(-1e-3);
+  s.edit().domain.hi = Vec3::Constant(1e-3);
   s.set_up();
   // Deform: move bead 1 a little, rotate both beads (a common rotation plus a relative one).
-  s.beads.x[1] += 0.05 * a * Vec3(u(rng), u(rng), u(rng));
+  s.drive().beads.x[1] += 0.05 * a * Vec3(u(rng), u(rng), u(rng));
   const Quat common(Eigen::AngleAxisd(kPi * u(rng), Vec3(u(rng), u(rng), u(rng)).normalized()));
   for (int b = 0; b < 2; ++b)
-    s.beads.q[b] = Quat(Eigen::AngleAxisd(relative_angle * u(rng),
+    s.drive().beads.q[b] = Quat(Eigen::AngleAxisd(relative_angle * u(rng),
                                           Vec3(u(rng), u(rng), u(rng)).normalized())) * common;
   return s;
 }
@@ -46,7 +46,7 @@ TEST_P(BondGradient, ForcesAndTorquesAreMinusEnergyGradient) {
   for (int trial = 0; trial < 20; ++trial) {
     System s = random_bond(rng, angle);
     s.compute_forces();
-    const std::vector<Vec3> f = s.beads.f, t = s.beads.t;
+    const std::vector<Vec3> f = s.scene().beads.f, t = s.scene().beads.t;
     const double hx = 1e-10, hphi = 1e-7;
     double fscale = 0, tscale = 0;
     for (int b = 0; b < 2; ++b) {
@@ -55,20 +55,20 @@ TEST_P(BondGradient, ForcesAndTorquesAreMinusEnergyGradient) {
     }
     for (int b = 0; b < 2; ++b)
       for (int k = 0; k < 3; ++k) {
-        const Vec3 x0 = s.beads.x[b];
-        s.beads.x[b][k] = x0[k] + hx;
+        const Vec3 x0 = s.scene().beads.x[b];
+        s.edit().beads.x[b][k] = x0[k] + hx;
         const double ep = strain_energy(s);
-        s.beads.x[b][k] = x0[k] - hx;
+        s.edit().beads.x[b][k] = x0[k] - hx;
         const double em = strain_energy(s);
-        s.beads.x[b] = x0;
+        s.edit().beads.x[b] = x0;
         EXPECT_NEAR(-(ep - em) / (2 * hx), f[b][k], 1e-6 * fscale) << "force, bead " << b << " axis " << k;
 
-        const Quat q0 = s.beads.q[b];
-        s.beads.q[b] = Quat(Eigen::AngleAxisd(hphi, Vec3::Unit(k))) * q0;
+        const Quat q0 = s.scene().beads.q[b];
+        s.edit().beads.q[b] = Quat(Eigen::AngleAxisd(hphi, Vec3::Unit(k))) * q0;
         const double rp = strain_energy(s);
-        s.beads.q[b] = Quat(Eigen::AngleAxisd(-hphi, Vec3::Unit(k))) * q0;
+        s.edit().beads.q[b] = Quat(Eigen::AngleAxisd(-hphi, Vec3::Unit(k))) * q0;
         const double rm = strain_energy(s);
-        s.beads.q[b] = q0;
+        s.edit().beads.q[b] = q0;
         EXPECT_NEAR(-(rp - rm) / (2 * hphi), t[b][k], 0.6 * angle * tscale)
             << "torque, bead " << b << " axis " << k;
       }
@@ -83,19 +83,19 @@ TEST(BondGradientExact, BendingAndTwistForLargeRotations) {
   std::mt19937 rng(777);
   for (int trial = 0; trial < 20; ++trial) {
     System s = random_bond(rng, 1.0);
-    Quat dq = s.beads.q[0].conjugate() * s.beads.q[1] * s.bonds.q0[0].conjugate();
+    Quat dq = s.scene().beads.q[0].conjugate() * s.scene().beads.q[1] * s.scene().bonds.q0[0].conjugate();
     const Quat half = Quat::Identity().slerp(0.5, dq);
-    s.beads.x[1] = s.beads.x[0] + (s.beads.q[0] * half) * s.bonds.d_i[0];  // no stretch or shear
+    s.edit().beads.x[1] = s.edit().beads.x[0] + (s.edit().beads.q[0] * half) * s.edit().bonds.d_i[0];  // no stretch or shear
     s.compute_forces();
-    const Vec3 t1 = s.beads.t[1];
+    const Vec3 t1 = s.scene().beads.t[1];
     const double h = 1e-7;
     for (int k = 0; k < 3; ++k) {
-      const Quat q0 = s.beads.q[1];
-      s.beads.q[1] = Quat(Eigen::AngleAxisd(h, Vec3::Unit(k))) * q0;
+      const Quat q0 = s.scene().beads.q[1];
+      s.edit().beads.q[1] = Quat(Eigen::AngleAxisd(h, Vec3::Unit(k))) * q0;
       const double rp = strain_energy(s);
-      s.beads.q[1] = Quat(Eigen::AngleAxisd(-h, Vec3::Unit(k))) * q0;
+      s.edit().beads.q[1] = Quat(Eigen::AngleAxisd(-h, Vec3::Unit(k))) * q0;
       const double rm = strain_energy(s);
-      s.beads.q[1] = q0;
+      s.edit().beads.q[1] = q0;
       EXPECT_NEAR(-(rp - rm) / (2 * h), t1[k], 1e-6 * t1.norm()) << "axis " << k;
     }
   }
@@ -112,8 +112,8 @@ TEST(BondSet, SetShapeMakesTheDeformedPairStressFree) {
     EXPECT_DOUBLE_EQ(s.set_bond_shapes(), before);
     EXPECT_LT(s.energies().bond(), 1e-12 * before);
     for (int b = 0; b < 2; ++b) {
-      EXPECT_LT(s.beads.f[b].norm(), 1e-12) << "force, bead " << b;
-      EXPECT_LT(s.beads.t[b].norm(), 1e-18) << "torque, bead " << b;
+      EXPECT_LT(s.scene().beads.f[b].norm(), 1e-12) << "force, bead " << b;
+      EXPECT_LT(s.scene().beads.t[b].norm(), 1e-18) << "torque, bead " << b;
     }
   }
 }

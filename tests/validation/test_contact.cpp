@@ -67,44 +67,44 @@ struct Impact {
 // plane wall when a1 <= 0; no gravity, no friction, centre-of-mass frame.
 Impact head_on(NormalLaw law, double a0, double a1, const Material& m, double v0, double dt) {
   System s;
-  const int mat = s.add_material(m);
-  s.contact.normal = law;
-  s.contact.friction = false;
-  s.integration.scheme = Scheme::VelocityVerlet;
-  s.integration.dt = dt;
-  s.integration.check_every = 0;
-  s.domain.lo = Vec3(-8, -8, -8) * kRadius;
-  s.domain.hi = Vec3(8, 8, 8) * kRadius;
+  const int mat = s.edit().add_material(m);
+  s.edit_contact().normal = law;
+  s.edit_contact().friction = false;
+  s.edit_integration().scheme = Scheme::VelocityVerlet;
+  s.edit_integration().dt = dt;
+  s.set_check_every(0);
+  s.edit().domain.lo = Vec3(-8, -8, -8) * kRadius;
+  s.edit().domain.hi = Vec3(8, 8, 8) * kRadius;
   const bool wall = a1 <= 0;
   const double gap = 2 * v0 * dt + 1e-3 * a0;
   if (wall) {
-    s.add_fibre({Vec3(0, 0, a0 + gap)}, a0, mat);
-    s.beads.v[0] = Vec3(0, 0, -v0);
+    s.edit().add_fibre({Vec3(0, 0, a0 + gap)}, a0, mat);
+    s.edit().beads.v[0] = Vec3(0, 0, -v0);
     PlaneWall w;
     w.name = "floor";
     w.material = mat;
-    s.walls.push_back(w);
+    s.edit().walls.push_back(w);
   } else {
-    s.add_fibre({Vec3(-a0 - gap / 2, 0, 0)}, a0, mat);
-    s.add_fibre({Vec3(a1 + gap / 2, 0, 0)}, a1, mat);
-    const double m0 = s.beads.mass[0], m1 = s.beads.mass[1];
-    s.beads.v[0] = Vec3(v0 * m1 / (m0 + m1), 0, 0);
-    s.beads.v[1] = Vec3(-v0 * m0 / (m0 + m1), 0, 0);
+    s.edit().add_fibre({Vec3(-a0 - gap / 2, 0, 0)}, a0, mat);
+    s.edit().add_fibre({Vec3(a1 + gap / 2, 0, 0)}, a1, mat);
+    const double m0 = s.scene().beads.mass[0], m1 = s.scene().beads.mass[1];
+    s.edit().beads.v[0] = Vec3(v0 * m1 / (m0 + m1), 0, 0);
+    s.edit().beads.v[1] = Vec3(-v0 * m0 / (m0 + m1), 0, 0);
   }
   s.set_up();
   auto overlap = [&] {
-    return wall ? a0 - s.beads.x[0].z() : a0 + a1 - (s.beads.x[1] - s.beads.x[0]).norm();
+    return wall ? a0 - s.scene().beads.x[0].z() : a0 + a1 - (s.scene().beads.x[1] - s.scene().beads.x[0]).norm();
   };
-  auto approach = [&] { return wall ? -s.beads.v[0].z() : (s.beads.v[0] - s.beads.v[1]).x(); };
+  auto approach = [&] { return wall ? -s.scene().beads.v[0].z() : (s.scene().beads.v[0] - s.scene().beads.v[1]).x(); };
   Impact out;
   double t_in = -1, prev = overlap();
   for (int64_t n = 0; n < 50'000'000; ++n) {
     s.step_once();
     const double d = overlap();
     out.delta_max = std::max(out.delta_max, d);
-    if (prev <= 0 && d > 0) t_in = s.time - dt * d / (d - prev);
+    if (prev <= 0 && d > 0) t_in = s.scene().time - dt * d / (d - prev);
     if (prev > 0 && d <= 0) {
-      out.t_contact = (s.time - dt * d / (d - prev)) - t_in;
+      out.t_contact = (s.scene().time - dt * d / (d - prev)) - t_in;
       s.step_once();  // free flight from here on
       out.e = -approach() / v0;
       return out;
@@ -153,34 +153,34 @@ struct Floor {
   System s;
   int mat = 0;
   Floor(const Material& m, const Vec3& g, double dt) {
-    mat = s.add_material(m);
-    s.contact.normal = NormalLaw::Hertz;
-    s.contact.friction = true;
-    s.integration.scheme = Scheme::VelocityVerlet;
-    s.integration.dt = dt;
-    s.gravity = g;
-    s.domain.lo = Vec3(-1, -1, -0.1);
-    s.domain.hi = Vec3(1, 1, 0.1);
+    mat = s.edit().add_material(m);
+    s.edit_contact().normal = NormalLaw::Hertz;
+    s.edit_contact().friction = true;
+    s.edit_integration().scheme = Scheme::VelocityVerlet;
+    s.edit_integration().dt = dt;
+    s.edit().gravity = g;
+    s.edit().domain.lo = Vec3(-1, -1, -0.1);
+    s.edit().domain.hi = Vec3(1, 1, 0.1);
     PlaneWall w;
     w.name = "floor";
     w.material = mat;
-    s.walls.push_back(w);
+    s.edit().walls.push_back(w);
   }
   // Height of a sphere resting on the floor under the normal load W (Hertz, R* = a).
   double resting_height(double a, double W) const {
-    const double Y = yeff(s.materials[mat]);
+    const double Y = yeff(s.scene().materials[mat]);
     const double delta = std::pow(W / (4.0 / 3.0 * Y * std::sqrt(a)), 2.0 / 3.0);
     return a - delta;
   }
   Vec3 centre_of_mass_velocity() const {
     Vec3 p = Vec3::Zero();
-    for (size_t i = 0; i < s.beads.size(); ++i) p += s.beads.mass[i] * s.beads.v[i];
-    return p / s.mass_total();
+    for (size_t i = 0; i < s.scene().beads.size(); ++i) p += s.scene().beads.mass[i] * s.scene().beads.v[i];
+    return p / s.scene().mass_total();
   }
   Vec3 centre_of_mass() const {
     Vec3 p = Vec3::Zero();
-    for (size_t i = 0; i < s.beads.size(); ++i) p += s.beads.mass[i] * s.beads.x[i];
-    return p / s.mass_total();
+    for (size_t i = 0; i < s.scene().beads.size(); ++i) p += s.scene().beads.mass[i] * s.scene().beads.x[i];
+    return p / s.scene().mass_total();
   }
 };
 
@@ -300,29 +300,29 @@ TEST(Coulomb, SphereSlidingOnWallDeceleratesAtMuG) {
   const double mu = 0.3, v0 = 0.5;
   Floor f(sphere_material(1e7, 0.3, 0.5, mu), Vec3(0, 0, -kG), 5e-6);
   const double mass = sphere_mass(kRadius);
-  f.s.add_fibre({Vec3(0, 0, f.resting_height(kRadius, mass * kG))}, kRadius, f.mat);
-  f.s.beads.v[0] = Vec3(v0, 0, 0);
+  f.s.edit().add_fibre({Vec3(0, 0, f.resting_height(kRadius, mass * kG))}, kRadius, f.mat);
+  f.s.edit().beads.v[0] = Vec3(v0, 0, 0);
   f.s.set_up();
   const double t_slide = 2.0 / 7.0 * v0 / (mu * kG);
   std::vector<double> t, v;
-  while (f.s.time < 2 * t_slide) {
+  while (f.s.scene().time < 2 * t_slide) {
     f.s.step_once();
-    if (f.s.time > 0.1 * t_slide && f.s.time < 0.9 * t_slide) {
-      t.push_back(f.s.time);
-      v.push_back(f.s.beads.v[0].x());
+    if (f.s.scene().time > 0.1 * t_slide && f.s.scene().time < 0.9 * t_slide) {
+      t.push_back(f.s.scene().time);
+      v.push_back(f.s.scene().beads.v[0].x());
     }
   }
   const double decel = -slope(t, v);
-  const double c = kRadius - (kRadius - f.s.beads.x[0].z()) / 2;
+  const double c = kRadius - (kRadius - f.s.scene().beads.x[0].z()) / 2;
   const double inertia = 0.4 * mass * kRadius * kRadius;
   const double v_roll = v0 / (1 + inertia / (mass * c * c));
-  const double slip = f.s.beads.v[0].x() - c * f.s.beads.w[0].y();
+  const double slip = f.s.scene().beads.v[0].x() - c * f.s.scene().beads.w[0].y();
   figure("Coulomb sphere sliding: deceleration %.6f m/s^2 vs mu g = %.6f (error %+.2e); rolling "
          "speed %.6f m/s vs %.6f (error %+.2e), slip speed %.2e m/s",
-         decel, mu * kG, decel / (mu * kG) - 1, f.s.beads.v[0].x(), v_roll,
-         f.s.beads.v[0].x() / v_roll - 1, slip);
+         decel, mu * kG, decel / (mu * kG) - 1, f.s.scene().beads.v[0].x(), v_roll,
+         f.s.scene().beads.v[0].x() / v_roll - 1, slip);
   EXPECT_NEAR(decel / (mu * kG), 1.0, 0.01);
-  EXPECT_NEAR(f.s.beads.v[0].x() / v_roll, 1.0, 0.01);
+  EXPECT_NEAR(f.s.scene().beads.v[0].x() / v_roll, 1.0, 0.01);
   EXPECT_LT(std::fabs(slip), 1e-3 * v0);
 }
 
@@ -331,7 +331,7 @@ namespace {
 // carries the same load); bending bonds keep it from rolling.
 void add_lying_fibre(Floor& f, double normal_g) {
   const double h = f.resting_height(kRadius, sphere_mass(kRadius) * normal_g);
-  f.s.add_fibre({Vec3(-2 * kRadius, 0, h), Vec3(0, 0, h), Vec3(2 * kRadius, 0, h)}, kRadius, f.mat,
+  f.s.edit().add_fibre({Vec3(-2 * kRadius, 0, h), Vec3(0, 0, h), Vec3(2 * kRadius, 0, h)}, kRadius, f.mat,
                 false);
 }
 Material fibre_material(double mu) {
@@ -349,14 +349,14 @@ TEST(Coulomb, FibreSlidingOnWallDeceleratesAtMuG) {
   const double mu = 0.3, v0 = 0.3;
   Floor f(fibre_material(mu), Vec3(0, 0, -kG), 0);
   add_lying_fibre(f, kG);
-  for (auto& v : f.s.beads.v) v = Vec3(v0, 0, 0);
+  for (auto& v : f.s.edit().beads.v) v = Vec3(v0, 0, 0);
   f.s.set_up();
   const double t_stop = v0 / (mu * kG);
   std::vector<double> t, v;
-  while (f.s.time < 1.5 * t_stop) {
+  while (f.s.scene().time < 1.5 * t_stop) {
     f.s.step_once();
-    if (f.s.time > 0.1 * t_stop && f.s.time < 0.9 * t_stop) {
-      t.push_back(f.s.time);
+    if (f.s.scene().time > 0.1 * t_stop && f.s.scene().time < 0.9 * t_stop) {
+      t.push_back(f.s.scene().time);
       v.push_back(f.centre_of_mass_velocity().x());
     }
   }
@@ -381,13 +381,13 @@ TEST(Coulomb, FibreOnInclineSticksBelowAndSlidesAboveFrictionAngle) {
     const double T = 0.1;
     std::vector<double> t, v;
     double x_settled = 0;
-    while (f.s.time < T) {
+    while (f.s.scene().time < T) {
       f.s.step_once();
-      if (f.s.time > 0.3 * T) {
-        t.push_back(f.s.time);
+      if (f.s.scene().time > 0.3 * T) {
+        t.push_back(f.s.scene().time);
         v.push_back(f.centre_of_mass_velocity().x());
       }
-      if (x_settled == 0 && f.s.time > 0.3 * T) x_settled = f.centre_of_mass().x();
+      if (x_settled == 0 && f.s.scene().time > 0.3 * T) x_settled = f.centre_of_mass().x();
     }
     const double creep = f.centre_of_mass().x() - x_settled;
     const double acc = slope(t, v);
@@ -413,19 +413,19 @@ TEST(Coulomb, SphereOnInclineRollsBelowAndSlidesAbove) {
     const double th = std::atan(tan_th);
     Floor f(sphere_material(1e7, 0.3, 0.5, mu), kG * Vec3(std::sin(th), 0, -std::cos(th)), 5e-6);
     const double mass = sphere_mass(kRadius);
-    f.s.add_fibre({Vec3(0, 0, f.resting_height(kRadius, mass * kG * std::cos(th)))}, kRadius, f.mat);
+    f.s.edit().add_fibre({Vec3(0, 0, f.resting_height(kRadius, mass * kG * std::cos(th)))}, kRadius, f.mat);
     f.s.set_up();
     const double T = 0.05;
     std::vector<double> t, v;
-    while (f.s.time < T) {
+    while (f.s.scene().time < T) {
       f.s.step_once();
-      if (f.s.time > 0.2 * T) {
-        t.push_back(f.s.time);
-        v.push_back(f.s.beads.v[0].x());
+      if (f.s.scene().time > 0.2 * T) {
+        t.push_back(f.s.scene().time);
+        v.push_back(f.s.scene().beads.v[0].x());
       }
     }
     const double acc = slope(t, v);
-    const double c = kRadius - (kRadius - f.s.beads.x[0].z()) / 2;
+    const double c = kRadius - (kRadius - f.s.scene().beads.x[0].z()) / 2;
     const double inertia = 0.4 * mass * kRadius * kRadius;
     const bool rolls = tan_th < (1 + mass * c * c / inertia) * mu;
     const double a = rolls ? kG * std::sin(th) / (1 + inertia / (mass * c * c))
@@ -455,25 +455,25 @@ struct Oblique {
 Oblique oblique_impact(TangentialLaw law, double mu, double e, double vn, double vt) {
   // E = 1 GPa at v_n = 0.5 m/s: δ_max/a = 0.7 %, so the lever arm a − δ/2 is a within 0.4 %.
   Floor f(sphere_material(1e9, 0.3, e, mu), Vec3::Zero(), 0);
-  f.s.contact.tangential = law;
-  const Material& m = f.s.materials[f.mat];
+  f.s.edit_contact().tangential = law;
+  const Material& m = f.s.scene().materials[f.mat];
   const double meff = sphere_mass(kRadius);
   const double tc = hertz_tc_constant() * hertz_delta_max(meff, kRadius, yeff(m), vn) / vn;
   const double dt = tc / 2000;
-  f.s.integration.dt = dt;
-  f.s.add_fibre({Vec3(0, 0, kRadius + 2 * vn * dt + 1e-4 * kRadius)}, kRadius, f.mat);
-  f.s.beads.v[0] = Vec3(vt, 0, -vn);
+  f.s.edit_integration().dt = dt;
+  f.s.edit().add_fibre({Vec3(0, 0, kRadius + 2 * vn * dt + 1e-4 * kRadius)}, kRadius, f.mat);
+  f.s.edit().beads.v[0] = Vec3(vt, 0, -vn);
   f.s.set_up();
   Oblique out;
   bool touched = false;
   for (int64_t n = 0; n < 10'000'000; ++n) {
     f.s.step_once();
-    const bool touching = f.s.beads.x[0].z() < kRadius;
+    const bool touching = f.s.scene().beads.x[0].z() < kRadius;
     if (touching) {
       touched = true;
       ++out.contact_steps;
       // No gravity: the force on the sphere is the wall's (normal +z).
-      const Vec3 F = f.s.beads.f[0];
+      const Vec3 F = f.s.scene().beads.f[0];
       const double Ft = std::hypot(F.x(), F.y());
       if (F.z() <= 0) {
         ++out.tensile_steps;
@@ -485,9 +485,9 @@ Oblique oblique_impact(TangentialLaw law, double mu, double e, double vn, double
       }
     } else if (touched) {
       f.s.step_once();  // free flight from here on
-      out.vn = f.s.beads.v[0].z();
-      out.vt = f.s.beads.v[0].x();
-      out.w = f.s.beads.w[0].y();
+      out.vn = f.s.scene().beads.v[0].z();
+      out.vt = f.s.scene().beads.v[0].x();
+      out.w = f.s.scene().beads.w[0].y();
       return out;
     }
   }
@@ -586,23 +586,23 @@ TEST(LinearContact, StaticOverlapEqualsLoadOverStiffness) {
   for (const Case c : {Case{kRadius, kRadius}, Case{kRadius, 0.5 * kRadius}}) {
     System s;
     Material m = sphere_material(1e7, 0.3, 0.3, 0.0);
-    const int mat = s.add_material(m);
-    s.contact.normal = NormalLaw::Linear;
-    s.contact.friction = false;
-    s.integration.scheme = Scheme::VelocityVerlet;
-    s.integration.global_damping = 2000;
-    s.domain.lo = Vec3(-5, -5, -5) * kRadius;
-    s.domain.hi = Vec3(5, 5, 5) * kRadius;
-    s.add_fibre({Vec3(0, 0, 0)}, c.a0, mat);
-    s.add_fibre({Vec3(c.a0 + c.a1, 0, 0)}, c.a1, mat);
-    s.beads.make_kinematic(0);
+    const int mat = s.edit().add_material(m);
+    s.edit_contact().normal = NormalLaw::Linear;
+    s.edit_contact().friction = false;
+    s.edit_integration().scheme = Scheme::VelocityVerlet;
+    s.edit_integration().global_damping = 2000;
+    s.edit().domain.lo = Vec3(-5, -5, -5) * kRadius;
+    s.edit().domain.hi = Vec3(5, 5, 5) * kRadius;
+    s.edit().add_fibre({Vec3(0, 0, 0)}, c.a0, mat);
+    s.edit().add_fibre({Vec3(c.a0 + c.a1, 0, 0)}, c.a1, mat);
+    s.edit().beads.make_kinematic(0);
     const double F = 1e-2;  // [N], pushing bead 1 towards bead 0
-    s.force_hooks.push_back([F](System& sys) { sys.beads.f[1].x() -= F; });
+    s.push_force_hook([F](Scene& sys, double) { sys.beads.f[1].x() -= F; });
     s.set_up();
     s.run(200000);
     const double a_star = 2 * c.a0 * c.a1 / (c.a0 + c.a1);
     const double kn = kPi * m.transverse_modulus * a_star / 2;
-    const double overlap = c.a0 + c.a1 - (s.beads.x[1] - s.beads.x[0]).norm();
+    const double overlap = c.a0 + c.a1 - (s.scene().beads.x[1] - s.scene().beads.x[0]).norm();
     figure("Linear contact a0 = %.2g m, a1 = %.2g m: static overlap %.6e m vs F/k_n = %.6e "
            "(k_n = %.6e N/m, error %+.2e)", c.a0, c.a1, overlap, F / kn, kn, overlap * kn / F - 1);
     EXPECT_NEAR(overlap * kn / F, 1.0, 0.005);
@@ -616,31 +616,31 @@ TEST(LinearContact, StaticOverlapEqualsLoadOverStiffness) {
 TEST(ContactGradient, ForceIsMinusGradientOfEnergy) {
   for (NormalLaw law : {NormalLaw::Hertz, NormalLaw::Linear}) {
     System s;
-    const int mat = s.add_material(sphere_material(1e7, 0.3, 1.0, 0.0));
-    s.contact.normal = law;
-    s.contact.friction = false;
-    s.integration.dt = 1e-8;
-    s.domain.lo = Vec3(-1, -1, -1) * 1e-2;
-    s.domain.hi = Vec3(1, 1, 1) * 1e-2;
+    const int mat = s.edit().add_material(sphere_material(1e7, 0.3, 1.0, 0.0));
+    s.edit_contact().normal = law;
+    s.edit_contact().friction = false;
+    s.edit_integration().dt = 1e-8;
+    s.edit().domain.lo = Vec3(-1, -1, -1) * 1e-2;
+    s.edit().domain.hi = Vec3(1, 1, 1) * 1e-2;
     std::mt19937 rng(20240611);
     std::uniform_real_distribution<double> u(0, 1);
     for (int k = 0; k < 40; ++k) {
       const double a = kRadius * (0.7 + 0.6 * u(rng));
-      s.add_fibre({Vec3(6e-3 * u(rng), 6e-3 * u(rng), 0.8 * kRadius + 4e-3 * u(rng))}, a, mat);
+      s.edit().add_fibre({Vec3(6e-3 * u(rng), 6e-3 * u(rng), 0.8 * kRadius + 4e-3 * u(rng))}, a, mat);
     }
     PlaneWall w;
     w.material = mat;
     w.normal = Vec3(0.05, -0.05, 1).normalized();
-    s.walls.push_back(w);
+    s.edit().walls.push_back(w);
     s.set_up();
     s.compute_forces();
-    const std::vector<Vec3> force = s.beads.f;
+    const std::vector<Vec3> force = s.scene().beads.f;
     double fmax = 0;
     for (const Vec3& f : force) fmax = std::max(fmax, f.norm());
     int contacts = 0;
-    for (size_t n = 0; n < s.neighbors.size(); ++n)
-      if ((s.beads.x[s.neighbors.i[n]] - s.beads.x[s.neighbors.j[n]]).norm() <
-          s.beads.radius[s.neighbors.i[n]] + s.beads.radius[s.neighbors.j[n]])
+    for (size_t n = 0; n < s.neighbors().size(); ++n)
+      if ((s.scene().beads.x[s.neighbors().i[n]] - s.scene().beads.x[s.neighbors().j[n]]).norm() <
+          s.scene().beads.radius[s.neighbors().i[n]] + s.scene().beads.radius[s.neighbors().j[n]])
         ++contacts;
     ASSERT_GT(contacts, 10);
     ASSERT_GT(fmax, 0);
@@ -650,14 +650,14 @@ TEST(ContactGradient, ForceIsMinusGradientOfEnergy) {
       return E.contact_normal + E.wall;
     };
     double worst = 0;
-    for (size_t i = 0; i < s.beads.size(); ++i)
+    for (size_t i = 0; i < s.scene().beads.size(); ++i)
       for (int k = 0; k < 3; ++k) {
-        const double x0 = s.beads.x[i][k];
-        s.beads.x[i][k] = x0 + h;
+        const double x0 = s.scene().beads.x[i][k];
+        s.drive().beads.x[i][k] = x0 + h;
         const double up = energy();
-        s.beads.x[i][k] = x0 - h;
+        s.drive().beads.x[i][k] = x0 - h;
         const double down = energy();
-        s.beads.x[i][k] = x0;
+        s.drive().beads.x[i][k] = x0;
         const double fd = -(up - down) / (2 * h);
         worst = std::max(worst, std::fabs(fd - force[i][k]) / fmax);
       }
@@ -677,31 +677,31 @@ TEST(ContactGradient, ForceIsMinusGradientOfEnergy) {
 TEST(ContactHistory, SurvivesSpatialSorting) {
   auto bed = [](int sort_every) {
     System s;
-    const int mat = s.add_material(sphere_material(5e6, 0.45, 0.3, 0.5));
-    s.contact.normal = NormalLaw::Hertz;
-    s.contact.friction = true;
-    s.integration.scheme = Scheme::VelocityVerlet;
-    s.integration.dt = 2e-5;
-    s.integration.sort_every = sort_every;
-    s.gravity = Vec3(0, 0, -kG);
-    s.domain.lo = Vec3(0, 0, 0);
-    s.domain.hi = Vec3(12.5e-3, 12.5e-3, 30e-3);
-    s.domain.periodic[0] = s.domain.periodic[1] = true;
+    const int mat = s.edit().add_material(sphere_material(5e6, 0.45, 0.3, 0.5));
+    s.edit_contact().normal = NormalLaw::Hertz;
+    s.edit_contact().friction = true;
+    s.edit_integration().scheme = Scheme::VelocityVerlet;
+    s.edit_integration().dt = 2e-5;
+    s.edit_integration().sort_every = sort_every;
+    s.edit().gravity = Vec3(0, 0, -kG);
+    s.edit().domain.lo = Vec3(0, 0, 0);
+    s.edit().domain.hi = Vec3(12.5e-3, 12.5e-3, 30e-3);
+    s.edit().domain.periodic[0] = s.edit().domain.periodic[1] = true;
     std::mt19937_64 rng(10007);
     std::uniform_real_distribution<double> jitter(-0.1e-3, 0.1e-3);
     for (int k = 0; k < 6; ++k)
       for (int j = 0; j < 5; ++j)
         for (int i = 0; i < 5; ++i)
-          s.add_fibre({Vec3((i + 0.5) * 2.5e-3 + jitter(rng), (j + 0.5) * 2.5e-3 + jitter(rng),
+          s.edit().add_fibre({Vec3((i + 0.5) * 2.5e-3 + jitter(rng), (j + 0.5) * 2.5e-3 + jitter(rng),
                             1.25e-3 + k * 2.5e-3)}, kRadius, mat);
     PlaneWall w;
     w.material = mat;
-    s.walls.push_back(w);
+    s.edit().walls.push_back(w);
     s.set_up();
     s.run(2000);
-    std::vector<Vec3> x(s.beads.size());
-    for (size_t k = 0; k < s.beads.size(); ++k) x[s.beads.gid[k]] = s.beads.x[k];
-    return std::make_pair(x, s.book.last_sort_step);
+    std::vector<Vec3> x(s.scene().beads.size());
+    for (size_t k = 0; k < s.scene().beads.size(); ++k) x[s.scene().beads.gid[k]] = s.scene().beads.x[k];
+    return std::make_pair(x, s.scene().book.last_sort_step);
   };
   const auto [unsorted, never] = bed(0);
   const auto [sorted, last_sort] = bed(100);

@@ -19,11 +19,11 @@ System network(int n, int beads, const Vec3& shift, unsigned seed, Scheme scheme
   m.transverse_modulus = 1.1e9;
   m.restitution = 1.0;
   m.friction = 0.0;
-  s.add_material(m);
-  s.domain.lo = Vec3(0, 0, 0);
-  s.domain.hi = Vec3(400e-6, 400e-6, 200e-6);
-  s.domain.periodic[0] = s.domain.periodic[1] = true;
-  s.domain.periodic[2] = true;
+  s.edit().add_material(m);
+  s.edit().domain.lo = Vec3(0, 0, 0);
+  s.edit().domain.hi = Vec3(400e-6, 400e-6, 200e-6);
+  s.edit().domain.periodic[0] = s.edit().domain.periodic[1] = true;
+  s.edit().domain.periodic[2] = true;
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0, 1);
   for (int f = 0; f < n; ++f) {
@@ -32,14 +32,14 @@ System network(int n, int beads, const Vec3& shift, unsigned seed, Scheme scheme
     std::vector<Vec3> centres;
     for (int k = 0; k < beads; ++k)
       centres.push_back(start + shift + 2 * a * k * Vec3(std::cos(phi), std::sin(phi), 0));
-    const int first = static_cast<int>(s.beads.size());
-    s.add_fibre(centres, a, 0);
+    const int first = static_cast<int>(s.scene().beads.size());
+    s.edit().add_fibre(centres, a, 0);
     for (int k = 0; k < beads; ++k)
-      s.beads.v[first + k] = Vec3(u(rng) - 0.5, u(rng) - 0.5, 2 * (u(rng) - 0.5)) * 0.05;
+      s.edit().beads.v[first + k] = Vec3(u(rng) - 0.5, u(rng) - 0.5, 2 * (u(rng) - 0.5)) * 0.05;
   }
-  s.contact.normal = NormalLaw::Hertz;
-  s.contact.friction = false;
-  s.integration.scheme = scheme;
+  s.edit_contact().normal = NormalLaw::Hertz;
+  s.edit_contact().friction = false;
+  s.edit_integration().scheme = scheme;
   return s;
 }
 
@@ -50,21 +50,21 @@ System network(int n, int beads, const Vec3& shift, unsigned seed, Scheme scheme
 TEST(Periodic, FibreAcrossBoundaryBehavesAsInside) {
   System inside = network(6, 12, Vec3::Zero(), 42, Scheme::VelocityVerlet);
   System shifted = network(6, 12, Vec3(200e-6, 200e-6, 0), 42, Scheme::VelocityVerlet);
-  inside.integration.sort_every = shifted.integration.sort_every = 0;
+  inside.edit_integration().sort_every = shifted.edit_integration().sort_every = 0;
   inside.set_up();
-  shifted.integration.dt = inside.integration.dt;
+  shifted.edit_integration().dt = inside.edit_integration().dt;
   shifted.set_up();
   int crossing = 0;
-  for (size_t k = 0; k + 1 < shifted.beads.size(); ++k)
-    if (shifted.beads.fibre[k] == shifted.beads.fibre[k + 1] &&
-        (shifted.beads.x[k + 1] - shifted.beads.x[k]).norm() > 100e-6)
+  for (size_t k = 0; k + 1 < shifted.scene().beads.size(); ++k)
+    if (shifted.scene().beads.fibre[k] == shifted.scene().beads.fibre[k + 1] &&
+        (shifted.scene().beads.x[k + 1] - shifted.scene().beads.x[k]).norm() > 100e-6)
       ++crossing;
   ASSERT_GT(crossing, 0) << "no fibre crosses the boundary in the shifted scene";
   inside.run(3000);
   shifted.run(3000);
   double worst = 0;
-  for (size_t k = 0; k < inside.beads.size(); ++k) {
-    const Vec3 d = inside.domain.minimum_image(shifted.beads.x[k] - inside.beads.x[k] -
+  for (size_t k = 0; k < inside.scene().beads.size(); ++k) {
+    const Vec3 d = inside.scene().domain.minimum_image(shifted.scene().beads.x[k] - inside.scene().beads.x[k] -
                                                Vec3(200e-6, 200e-6, 0));
     worst = std::max(worst, d.norm());
   }

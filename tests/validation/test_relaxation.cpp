@@ -21,8 +21,8 @@ constexpr double kTipLoad = 1e-6;  // [N] (δ/L ~ 1e-3, as in test_beam.cpp)
 Beam loaded_cantilever(double damping_per_s = 0, double safety = 0.25) {
   Beam b = make_cantilever(20, damping_per_s);
   const int tip = b.tip;
-  b.s.force_hooks.push_back([tip](System& s) { s.beads.f[tip].z() -= kTipLoad; });
-  b.s.integration.safety = safety;
+  b.s.push_force_hook([tip](Scene& s, double) { s.beads.f[tip].z() -= kTipLoad; });
+  b.s.edit_integration().safety = safety;
   b.s.set_up();
   return b;
 }
@@ -35,14 +35,14 @@ double timoshenko(const Beam& b) {
 // The largest residual force (or torque / radius) over the free beads at the current state,
 // without damping (the cantilever has no contact history, so an extra force pass changes nothing).
 double residual(System& s) {
-  const IntegrationSettings keep = s.integration;
-  s.integration.global_damping = 0;
+  const IntegrationSettings keep = s.integration();
+  s.set_damping(0, keep.local_damping);
   s.compute_forces();
-  s.integration = keep;
+  s.set_damping(keep.global_damping, keep.local_damping);
   double r = 0;
-  for (size_t i = 0; i < s.beads.size(); ++i)
-    if (s.beads.inv_mass[i] > 0)
-      r = std::max({r, s.beads.f[i].norm(), s.beads.t[i].norm() / s.beads.radius[i]});
+  for (size_t i = 0; i < s.scene().beads.size(); ++i)
+    if (s.scene().beads.inv_mass[i] > 0)
+      r = std::max({r, s.scene().beads.f[i].norm(), s.scene().beads.t[i].norm() / s.scene().beads.radius[i]});
   return r;
 }
 
@@ -56,13 +56,13 @@ System pressed_sphere(NormalLaw law, double F, double E, double nu) {
   m.shear_modulus = E / (2 * (1 + nu));
   m.restitution = 0.3;
   m.friction = 0.5;
-  s.add_material(m);
-  s.contact.normal = law;
-  s.domain.lo = Vec3::Constant(-4e-3);
-  s.domain.hi = Vec3::Constant(4e-3);
-  s.add_fibre({Vec3(0, 0, 1e-3)}, 1e-3, 0);
-  s.walls.emplace_back();
-  s.force_hooks.push_back([F](System& sys) { sys.beads.f[0].z() -= F; });
+  s.edit().add_material(m);
+  s.edit_contact().normal = law;
+  s.edit().domain.lo = Vec3::Constant(-4e-3);
+  s.edit().domain.hi = Vec3::Constant(4e-3);
+  s.edit().add_fibre({Vec3(0, 0, 1e-3)}, 1e-3, 0);
+  s.edit().walls.emplace_back();
+  s.push_force_hook([F](Scene& sys, double) { sys.beads.f[0].z() -= F; });
   s.set_up();
   return s;
 }
@@ -77,16 +77,16 @@ TEST(Relaxation, CantileverTipLoadMatchesTimoshenko) {
   c.tolerance = 1e-7;
   c.force_scale = kTipLoad;
   const RelaxResult r = relax(b.s, c);
-  const double got = -b.s.beads.x[b.tip].z(), expected = timoshenko(b);
+  const double got = -b.s.scene().beads.x[b.tip].z(), expected = timoshenko(b);
   std::printf("[ figure   ] FIRE cantilever: tip deflection %.6e m vs Timoshenko %.6e m (error "
               "%+.2e), %lld force evaluations, residual %.2e N\n", got, expected, got / expected - 1,
               static_cast<long long>(r.force_evaluations), r.residual);
   EXPECT_LE(r.residual, 1e-7 * kTipLoad);
   EXPECT_NEAR(got / expected, 1.0, 1e-3);
   // The relaxation is in pseudo-time and leaves the free beads at rest.
-  EXPECT_EQ(b.s.time, 0.0);
-  EXPECT_EQ(b.s.step, 0);
-  for (const Vec3& v : b.s.beads.v) EXPECT_EQ(v.norm(), 0.0);
+  EXPECT_EQ(b.s.scene().time, 0.0);
+  EXPECT_EQ(b.s.scene().step, 0);
+  for (const Vec3& v : b.s.scene().beads.v) EXPECT_EQ(v.norm(), 0.0);
 }
 
 // Static overlap of a sphere on a wall (R* = a, one material, so E_t* = E and
@@ -102,13 +102,13 @@ TEST(Relaxation, SphereOnWallReachesStaticLinearAndHertzOverlap) {
     const double Y = E / (2 * (1 - nu * nu));
     const double expected = law == NormalLaw::Linear ? F / (kPi * E * a)
                                                      : std::pow(3 * F / (4 * Y * std::sqrt(a)), 2.0 / 3);
-    const double got = a - s.beads.x[0].z();
+    const double got = a - s.scene().beads.x[0].z();
     std::printf("[ figure   ] FIRE sphere on wall (%s): overlap %.8e m vs %.8e m (error %+.2e), "
                 "%lld force evaluations\n", law == NormalLaw::Linear ? "linear" : "Hertz", got,
                 expected, got / expected - 1, static_cast<long long>(r.force_evaluations));
     EXPECT_DOUBLE_EQ(r.force_scale, F);  // the load at the start: the sphere does not touch yet
     EXPECT_NEAR(got / expected, 1.0, 1e-6);
-    EXPECT_NEAR(s.walls[0].force.z(), -F, 1e-6 * F);
+    EXPECT_NEAR(s.scene().walls[0].force.z(), -F, 1e-6 * F);
   }
 }
 
@@ -137,10 +137,10 @@ TEST(Relaxation, FasterThanViscousDampingToTheSameResidual) {
     std::printf("[ figure   ] residual 1e-6 P: FIRE %lld force evaluations, viscous α = 2ω₁ at "
                 "dt = %.2g dt_c %lld steps, ratio %.1f; tip deflections %.6e and %.6e m\n",
                 static_cast<long long>(fire_evaluations), safety, static_cast<long long>(steps),
-                ratio, -fire.s.beads.x[fire.tip].z(), -damped.s.beads.x[tip].z());
+                ratio, -fire.s.scene().beads.x[fire.tip].z(), -damped.s.scene().beads.x[tip].z());
     EXPECT_LT(residual(damped.s), tol);
     EXPECT_GE(ratio, at_least);
-    EXPECT_NEAR(fire.s.beads.x[fire.tip].z() / damped.s.beads.x[tip].z(), 1.0, 1e-4);
+    EXPECT_NEAR(fire.s.scene().beads.x[fire.tip].z() / damped.s.scene().beads.x[tip].z(), 1.0, 1e-4);
   }
 }
 
@@ -148,18 +148,18 @@ TEST(Relaxation, FasterThanViscousDampingToTheSameResidual) {
 // relaxation, and get their velocities back after it.
 TEST(Relaxation, HoldsKinematicBeadsAndWalls) {
   System s = pressed_sphere(NormalLaw::Linear, 1e-3, 1e8, 0.3);
-  s.walls[0].velocity = Vec3(0, 0, 0.1);
-  s.add_fibre({Vec3(2.5e-3, 0, 2e-3)}, 1e-3, 0);  // a held bead off the wall, moving sideways
-  s.beads.make_kinematic(1);
-  s.beads.v[1] = Vec3(1, 0, 0);
+  s.edit().walls[0].velocity = Vec3(0, 0, 0.1);
+  s.edit().add_fibre({Vec3(2.5e-3, 0, 2e-3)}, 1e-3, 0);  // a held bead off the wall, moving sideways
+  s.edit().beads.make_kinematic(1);
+  s.edit().beads.v[1] = Vec3(1, 0, 0);
   s.set_up();
-  const Vec3 held = s.beads.x[1], wall = s.walls[0].point;
+  const Vec3 held = s.scene().beads.x[1], wall = s.scene().walls[0].point;
   relax(s, RelaxSettings{});
-  EXPECT_EQ(s.beads.x[1], held);
-  EXPECT_EQ(s.walls[0].point, wall);
-  EXPECT_EQ(s.beads.v[1], Vec3(1, 0, 0));
-  EXPECT_EQ(s.walls[0].velocity, Vec3(0, 0, 0.1));
-  EXPECT_EQ(s.beads.v[0], Vec3::Zero());
+  EXPECT_EQ(s.scene().beads.x[1], held);
+  EXPECT_EQ(s.scene().walls[0].point, wall);
+  EXPECT_EQ(s.scene().beads.v[1], Vec3(1, 0, 0));
+  EXPECT_EQ(s.scene().walls[0].velocity, Vec3(0, 0, 0.1));
+  EXPECT_EQ(s.scene().beads.v[0], Vec3::Zero());
 }
 
 // Too few iterations: an Error naming the residual and the tolerance.

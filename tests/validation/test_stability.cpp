@@ -32,9 +32,9 @@ Material material(double Et, double E = 30e9) {
 void excite(System& s, double speed, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1, 1);
-  for (size_t k = 0; k < s.beads.size(); ++k) {
-    s.beads.v[k] = speed * Vec3(u(rng), u(rng), u(rng));
-    s.beads.w[k] = speed / a * Vec3(u(rng), u(rng), u(rng));
+  for (size_t k = 0; k < s.scene().beads.size(); ++k) {
+    s.edit().beads.v[k] = speed * Vec3(u(rng), u(rng), u(rng));
+    s.edit().beads.w[k] = speed / a * Vec3(u(rng), u(rng), u(rng));
   }
 }
 
@@ -47,41 +47,41 @@ PlaneWall wall(double z, double nz) {
 
 // Scenes of the sweep; every bead keeps its contacts (overlaps ≫ the excitation
 // amplitude).
-enum class Scene { Column, FibreOnFloor, Crossing };
-const char* name(Scene s) {
-  return s == Scene::Column         ? "column of 4 spheres between walls"
-         : s == Scene::FibreOnFloor ? "bonded fibre on a floor"
+enum class Arrangement { Column, FibreOnFloor, Crossing };
+const char* name(Arrangement s) {
+  return s == Arrangement::Column         ? "column of 4 spheres between walls"
+         : s == Arrangement::FibreOnFloor ? "bonded fibre on a floor"
                                     : "two crossing fibres between walls";
 }
 
-System scene(Scene kind, double Et, Scheme scheme, double E = 30e9) {
+System scene(Arrangement kind, double Et, Scheme scheme, double E = 30e9) {
   System s;
-  s.add_material(material(Et, E));
-  s.domain.lo = Vec3::Constant(-1e-3);
-  s.domain.hi = Vec3::Constant(1e-3);
-  s.contact.normal = NormalLaw::Linear;
-  s.contact.friction = false;
-  s.integration.scheme = scheme;
-  s.integration.check_every = 0;    // the sweep detects blow-up itself
+  s.edit().add_material(material(Et, E));
+  s.edit().domain.lo = Vec3::Constant(-1e-3);
+  s.edit().domain.hi = Vec3::Constant(1e-3);
+  s.edit_contact().normal = NormalLaw::Linear;
+  s.edit_contact().friction = false;
+  s.edit_integration().scheme = scheme;
+  s.set_check_every(0);    // the sweep detects blow-up itself
   const double squeeze = 0.01 * a;  // overlap of every contact
-  if (kind == Scene::Column) {
+  if (kind == Arrangement::Column) {
     for (int k = 0; k < 4; ++k)
-      s.add_fibre({Vec3(0, 0, (2 * k + 1) * a - (k + 0.5) * squeeze)}, a, 0);
-    s.walls = {wall(0, 1), wall(8 * a - 4 * squeeze, -1)};
-  } else if (kind == Scene::FibreOnFloor) {
+      s.edit().add_fibre({Vec3(0, 0, (2 * k + 1) * a - (k + 0.5) * squeeze)}, a, 0);
+    s.edit().walls = {wall(0, 1), wall(8 * a - 4 * squeeze, -1)};
+  } else if (kind == Arrangement::FibreOnFloor) {
     std::vector<Vec3> c;
     for (int k = 0; k < 10; ++k) c.emplace_back(2 * a * k, 0, a - squeeze);
-    s.add_fibre(c, a, 0);
-    s.walls = {wall(0, 1)};
+    s.edit().add_fibre(c, a, 0);
+    s.edit().walls = {wall(0, 1)};
   } else {
     std::vector<Vec3> x, y;
     for (int k = -3; k <= 3; ++k) {
       x.emplace_back(2 * a * k, 0, a - squeeze);
       y.emplace_back(0, 2 * a * k, 3 * a - 2 * squeeze);
     }
-    s.add_fibre(x, a, 0);
-    s.add_fibre(y, a, 0);
-    s.walls = {wall(0, 1), wall(4 * a - 3 * squeeze, -1)};
+    s.edit().add_fibre(x, a, 0);
+    s.edit().add_fibre(y, a, 0);
+    s.edit().walls = {wall(0, 1), wall(4 * a - 3 * squeeze, -1)};
   }
   excite(s, 1e-4, 11);
   return s;
@@ -90,9 +90,9 @@ System scene(Scene kind, double Et, Scheme scheme, double E = 30e9) {
 // 4000 steps at dt: the total energy leaves [0.5, 2] × its start, or turns
 // non-finite.
 bool blows_up(System s, double dt) {
-  s.integration.dt = 0;
+  s.edit_integration().dt = 0;
   s.set_up();
-  s.integration.dt = dt;  // past set-up's check on purpose
+  s.set_dt(dt);  // past set-up's check on purpose
   const double E0 = s.energies().total();
   for (int block = 0; block < 8; ++block) {
     s.run(500);
@@ -156,8 +156,8 @@ const char* scheme_name(Scheme s) {
 // that lifts off loses the stiff mode, so the growth saturates until dt far
 // exceeds the estimate).
 TEST(Stability, CriticalStepOfSharedBeadsWithinBand) {
-  const std::pair<Scene, double> bands[] = {
-      {Scene::Column, 1.1}, {Scene::FibreOnFloor, 3.0}, {Scene::Crossing, 1.5}};
+  const std::pair<Arrangement, double> bands[] = {
+      {Arrangement::Column, 1.1}, {Arrangement::FibreOnFloor, 3.0}, {Arrangement::Crossing, 1.5}};
   for (const auto& [kind, upper] : bands)
     for (double Et : {1e9, 10e9, 100e9})
       for (Scheme scheme : {Scheme::SymplecticEuler, Scheme::VelocityVerlet}) {
@@ -173,9 +173,9 @@ TEST(Stability, CriticalStepOfSharedBeadsWithinBand) {
 // within 3 % (the linear law's energy error at each contact opening and
 // closing, largest for E_t = 100 GPa).
 TEST(Stability, AutomaticStepKeepsEnergyBounded) {
-  for (Scene kind : {Scene::Column, Scene::FibreOnFloor, Scene::Crossing}) {
+  for (Arrangement kind : {Arrangement::Column, Arrangement::FibreOnFloor, Arrangement::Crossing}) {
     System s = scene(kind, 100e9, Scheme::VelocityVerlet);
-    s.integration.check_every = 100;
+    s.set_check_every(100);
     s.set_up();
     const double E0 = s.energies().total();
     double worst = 0;
@@ -194,13 +194,13 @@ TEST(Stability, AutomaticStepKeepsEnergyBounded) {
 TEST(Stability, InstabilityStopsBeforeNaNReachesTheOutput) {
   const std::string path =
       (std::filesystem::temp_directory_path() / "fibrenet_test_unstable.h5").string();
-  for (Scene kind : {Scene::Column, Scene::FibreOnFloor})
+  for (Arrangement kind : {Arrangement::Column, Arrangement::FibreOnFloor})
     for (double factor : {1.5, 10.0, 100.0}) {
       SCOPED_TRACE(std::string(name(kind)) + " × " + std::to_string(factor));
       System s = scene(kind, 10e9, Scheme::SymplecticEuler);
-      s.integration.check_every = 100;
+      s.set_check_every(100);
       s.set_up();
-      s.integration.dt = factor * s.estimate_time_step().dt_critical;
+      s.set_dt(factor * s.estimate_time_step().dt_critical);
       std::string message;
       {
         OutputFile out(path, "");
@@ -230,12 +230,12 @@ TEST(Stability, ShippedCasesAreStableAtTheirAutomaticStep) {
     SCOPED_TRACE(path);
     Case c = read_case(path);
     c.set_up();
-    ASSERT_TRUE(c.system.integration.auto_dt);
-    c.system.integration.check_every = 50;
+    ASSERT_TRUE(c.system.integration().auto_dt);
+    c.system.set_check_every(50);
     EXPECT_NO_THROW(c.system.run(300));
     const double E = c.system.energies().total();
     std::printf("%s: %zu beads, dt = %.4g s (%s), 300 steps, energy %.4g J\n", path.c_str(),
-                c.system.beads.size(), c.system.dt(),
+                c.system.scene().beads.size(), c.system.dt(),
                 c.system.estimate_time_step().limited_by.c_str(), E);
     EXPECT_TRUE(std::isfinite(E));
   }
@@ -244,9 +244,9 @@ TEST(Stability, ShippedCasesAreStableAtTheirAutomaticStep) {
 // A fibre of E = E_t = 1 TPa (33 × wood): the estimate follows its stiffness
 // and the run is stable.
 TEST(Stability, VeryStiffFibreRuns) {
-  System soft = scene(Scene::FibreOnFloor, 30e9, Scheme::SymplecticEuler);
-  System stiff = scene(Scene::FibreOnFloor, 1e12, Scheme::SymplecticEuler, 1e12);
-  stiff.integration.check_every = 100;
+  System soft = scene(Arrangement::FibreOnFloor, 30e9, Scheme::SymplecticEuler);
+  System stiff = scene(Arrangement::FibreOnFloor, 1e12, Scheme::SymplecticEuler, 1e12);
+  stiff.set_check_every(100);
   soft.set_up();
   stiff.set_up();
   // Stiffness × 33 → step / sqrt(33) (bond modes; contacts × 33 as well).
@@ -262,19 +262,19 @@ TEST(Stability, VeryStiffFibreRuns) {
 // energy; nothing is refused.
 TEST(Stability, HeavyOverlapAtStartRuns) {
   System s;
-  s.add_material(material(10e9));
-  s.domain.lo = Vec3::Constant(-1e-3);
-  s.domain.hi = Vec3::Constant(1e-3);
-  s.contact.normal = NormalLaw::Linear;
-  s.add_fibre({Vec3(-0.7 * a, 0, 0)}, a, 0);
-  s.add_fibre({Vec3(0.7 * a, 0, 0)}, a, 0);  // overlap 0.6 a = 60 % of 2 R* = a
+  s.edit().add_material(material(10e9));
+  s.edit().domain.lo = Vec3::Constant(-1e-3);
+  s.edit().domain.hi = Vec3::Constant(1e-3);
+  s.edit_contact().normal = NormalLaw::Linear;
+  s.edit().add_fibre({Vec3(-0.7 * a, 0, 0)}, a, 0);
+  s.edit().add_fibre({Vec3(0.7 * a, 0, 0)}, a, 0);  // overlap 0.6 a = 60 % of 2 R* = a
   s.set_up();
   const double E0 = s.energies().total();
   s.run(1000);
   const Energies E = s.energies();
   EXPECT_EQ(E.contact_normal, 0) << "still in contact";
   EXPECT_NEAR(E.total() / E0, 1, 0.01);
-  EXPECT_GT(s.beads.x[1].x() - s.beads.x[0].x(), 2 * a);
+  EXPECT_GT(s.scene().beads.x[1].x() - s.scene().beads.x[0].x(), 2 * a);
 }
 
 // A straight fibre 1.5 times as long as its periodic box overlaps its own
@@ -282,14 +282,14 @@ TEST(Stability, HeavyOverlapAtStartRuns) {
 // with that reason, not NaN.
 TEST(Stability, FibreLongerThanThePeriodicBoxIsRefused) {
   System s;
-  s.add_material(material(10e9));
-  s.domain.lo = Vec3(0, 0, 0);
-  s.domain.hi = Vec3(390e-6, 390e-6, 390e-6);
-  s.domain.periodic[0] = true;
-  s.contact.normal = NormalLaw::Linear;
+  s.edit().add_material(material(10e9));
+  s.edit().domain.lo = Vec3(0, 0, 0);
+  s.edit().domain.hi = Vec3(390e-6, 390e-6, 390e-6);
+  s.edit().domain.periodic[0] = true;
+  s.edit_contact().normal = NormalLaw::Linear;
   std::vector<Vec3> c;
   for (int k = 0; k < 30; ++k) c.emplace_back(2 * a * k, 200e-6, 200e-6);
-  s.add_fibre(c, a, 0);
+  s.edit().add_fibre(c, a, 0);
   std::string message;
   try {
     s.set_up();
@@ -301,5 +301,5 @@ TEST(Stability, FibreLongerThanThePeriodicBoxIsRefused) {
   EXPECT_NE(message.find("overlap"), std::string::npos) << message;
   EXPECT_NE(message.find("meets its own image through the periodic boundary"), std::string::npos)
       << message;
-  for (const Vec3& x : s.beads.x) EXPECT_TRUE(x.allFinite());
+  for (const Vec3& x : s.scene().beads.x) EXPECT_TRUE(x.allFinite());
 }

@@ -146,27 +146,27 @@ TEST(EmbeddedFlow, FibreSinksAtSlenderBodyVelocity) {
     System s;
     Material m;
     m.density = 1500;
-    const int mat = s.add_material(m);
+    const int mat = s.edit().add_material(m);
     const double a = 10e-6, l = 2 * a;
     std::vector<Vec3> c;
     for (int k = 0; k < 21; ++k) c.push_back(vertical ? Vec3(0, 0, k * l) : Vec3(k * l, 0, 0));
-    s.add_fibre(c, a, mat);
-    s.scale_mass(1e-2);  // a hundredth of the inertia: the same terminal state, reached sooner
-    s.contact.normal = NormalLaw::None;
-    s.domain.lo = Vec3::Constant(-1e-2);
-    s.domain.hi = Vec3::Constant(1e-2);
-    s.gravity = Vec3(0, 0, -9.81);
+    s.edit().add_fibre(c, a, mat);
+    s.edit().scale_mass(1e-2);  // a hundredth of the inertia: the same terminal state, reached sooner
+    s.edit_contact().normal = NormalLaw::None;
+    s.edit().domain.lo = Vec3::Constant(-1e-2);
+    s.edit().domain.hi = Vec3::Constant(1e-2);
+    s.edit().gravity = Vec3(0, 0, -9.81);
     EmbeddedFlow water;
     water.density = 998;
     water.viscosity = 1e-3;
-    s.force_hooks.push_back(embedded_flow_hook(s, water));
+    s.push_force_hook(embedded_flow_hook(s.scene(), water));
     s.set_up();
     s.run(200000);
     double vz = 0;
-    for (const Vec3& v : s.beads.v) vz += v.z() / s.beads.size();
+    for (const Vec3& v : s.scene().beads.v) vz += v.z() / s.scene().beads.size();
     const double L = 20 * l, p = L / (2 * a);
     const auto xi = fibrecfd::slender_body_resistance(water.viscosity, p);
-    const double weight = s.mass_total() * 9.81 * (1 - water.density / m.density);
+    const double weight = s.scene().mass_total() * 9.81 * (1 - water.density / m.density);
     const double expected = weight / ((vertical ? xi.xi_t : xi.xi_n) * L);
     EXPECT_NEAR(-vz / expected, 1.0, 1e-2) << (vertical ? "end-on" : "broadside");
     U[vertical] = -vz;
@@ -188,7 +188,7 @@ release = false
   EXPECT_NEAR(curve_attribute(dir / "press.h5", "pressed_thickness") / 40e-6, 1.0, 1e-2);
   EXPECT_GT(curve_attribute(dir / "press.h5", "pressure_at_hold"), 0.0);
   const System s = checkpoint::load((dir / "press.checkpoint.h5").string());
-  for (size_t i = 0; i < s.beads.size(); ++i) EXPECT_LT(s.beads.x[i].z(), 40e-6) << i;
+  for (size_t i = 0; i < s.scene().beads.size(); ++i) EXPECT_LT(s.scene().beads.x[i].z(), 40e-6) << i;
 }
 
 // A bowed fibre (an arc 30 µm high over 200 µm, ends on the floor) pressed flat to a 25 µm gap
@@ -313,14 +313,14 @@ steps = 3000
   run(chain, b);
   const System sa = checkpoint::load((a / "dynamics.checkpoint.h5").string());
   const System sb = checkpoint::load((b / "dynamics.checkpoint.h5").string());
-  ASSERT_EQ(sa.beads.size(), sb.beads.size());
-  EXPECT_EQ(std::memcmp(sa.beads.x.data(), sb.beads.x.data(), sa.beads.size() * sizeof(Vec3)), 0)
+  ASSERT_EQ(sa.scene().beads.size(), sb.scene().beads.size());
+  EXPECT_EQ(std::memcmp(sa.scene().beads.x.data(), sb.scene().beads.x.data(), sa.scene().beads.size() * sizeof(Vec3)), 0)
       << "two runs of one case differ";
   run(chain, b, "bond");
   const System sr = checkpoint::load((b / "dynamics.checkpoint.h5").string());
-  EXPECT_EQ(std::memcmp(sa.beads.x.data(), sr.beads.x.data(), sa.beads.size() * sizeof(Vec3)), 0)
+  EXPECT_EQ(std::memcmp(sa.scene().beads.x.data(), sr.scene().beads.x.data(), sa.scene().beads.size() * sizeof(Vec3)), 0)
       << "--from bond differs from the uninterrupted chain";
-  EXPECT_EQ(std::memcmp(sa.beads.v.data(), sr.beads.v.data(), sa.beads.size() * sizeof(Vec3)), 0);
+  EXPECT_EQ(std::memcmp(sa.scene().beads.v.data(), sr.scene().beads.v.data(), sa.scene().beads.size() * sizeof(Vec3)), 0);
 }
 
 namespace {
@@ -519,10 +519,10 @@ pattern_pitch = "300 um"
   EXPECT_NEAR(curve_attribute(dir / "emboss.h5", "pressed_thickness") / 30e-6, 1.0, 2e-2);
   const System s = checkpoint::load((dir / "emboss.checkpoint.h5").string());
   double under = 0, between = 0;  // highest bead top near a bump centre / far from any
-  for (size_t i = 0; i < s.beads.size(); ++i) {
+  for (size_t i = 0; i < s.scene().beads.size(); ++i) {
     double hx, hy;
-    const double h = s.walls.back().pattern.protrusion(s.beads.x[i].x(), s.beads.x[i].y(), hx, hy);
-    const double top = s.beads.x[i].z() + s.beads.radius[i];
+    const double h = s.scene().walls.back().pattern.protrusion(s.scene().beads.x[i].x(), s.scene().beads.x[i].y(), hx, hy);
+    const double top = s.scene().beads.x[i].z() + s.scene().beads.radius[i];
     if (h > 0.9 * 60e-6) under = std::max(under, top);
     if (h == 0) between = std::max(between, top);
   }
@@ -624,10 +624,10 @@ tolerance = 1e-6
   const System s = checkpoint::load((dir / "relax.checkpoint.h5").string());
   const double a = 10e-6, L = 0.98e-3, E = 30e9, q = 1500 * kPi * a * a * 1e4;
   const double expected = q * std::pow(L, 4) / (8 * E * kPi * std::pow(a, 4) / 4);
-  const double got = -s.beads.x[s.beads.size() - 1].z();
+  const double got = -s.scene().beads.x[s.scene().beads.size() - 1].z();
   std::printf("[ figure   ] relax stage: tip deflection %.6e m vs q L^4/8EI %.6e m (error %+.2e)\n",
               got, expected, got / expected - 1);
   EXPECT_NEAR(got / expected, 1.0, 1e-2);
-  EXPECT_EQ(s.time, 0.0);  // pseudo-time
+  EXPECT_EQ(s.scene().time, 0.0);  // pseudo-time
   EXPECT_EQ(curve_column(dir / "relax.h5", "stress").size(), 0u);  // a stage without a curve
 }

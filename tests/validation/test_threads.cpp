@@ -22,12 +22,12 @@ System network(int threads) {
   Material m;  // E = 30 GPa, G = 11.5 GPa (the defaults)
   m.transverse_modulus = 1.1e9;
   m.friction = 0.3;
-  const int mat = s.add_material(m);
+  const int mat = s.edit().add_material(m);
   const int per_layer = 36, layers = 3;
   const double side = 75.6 * kA, pitch = side / per_layer, gap = 1.9 * kA, z0 = 0.95 * kA;
-  s.domain.lo = Vec3(0, 0, 0);
-  s.domain.hi = Vec3(side, side, 10 * kA);
-  s.domain.periodic[0] = s.domain.periodic[1] = true;
+  s.edit().domain.lo = Vec3(0, 0, 0);
+  s.edit().domain.hi = Vec3(side, side, 10 * kA);
+  s.edit().domain.periodic[0] = s.edit().domain.periodic[1] = true;
   std::mt19937 rng(6);
   std::uniform_real_distribution<double> along(0, side);
   for (int layer = 0; layer < layers; ++layer)
@@ -38,7 +38,7 @@ System network(int threads) {
         const double p = centre + (k - 9.5) * 2 * kA;
         beads.push_back(layer % 2 ? Vec3(across, p, z) : Vec3(p, across, z));
       }
-      s.add_fibre(beads, kA, mat);
+      s.edit().add_fibre(beads, kA, mat);
     }
   PlaneWall floor, platen;
   floor.name = "floor";
@@ -46,33 +46,33 @@ System network(int threads) {
   platen.point = Vec3(0, 0, 2 * z0 + (layers - 1) * gap);
   platen.normal = Vec3(0, 0, -1);
   platen.velocity = Vec3(0, 0, -1);
-  s.walls = {floor, platen};
-  s.gravity = Vec3(0, 0, -9.81);
-  s.contact.normal = NormalLaw::Linear;
-  s.integration.local_damping = 0.05;
-  s.integration.threads = threads;
+  s.edit().walls = {floor, platen};
+  s.edit().gravity = Vec3(0, 0, -9.81);
+  s.edit_contact().normal = NormalLaw::Linear;
+  s.edit_integration().local_damping = 0.05;
+  s.edit_integration().threads = threads;
   s.set_up();
   return s;
 }
 
 size_t touching(const System& s) {
   size_t n = 0;
-  for (size_t k = 0; k < s.neighbors.size(); ++k) {
-    const int i = s.neighbors.i[k], j = s.neighbors.j[k];
-    if (s.domain.minimum_image(s.beads.x[i] - s.beads.x[j]).norm() < s.beads.radius[i] + s.beads.radius[j]) ++n;
+  for (size_t k = 0; k < s.neighbors().size(); ++k) {
+    const int i = s.neighbors().i[k], j = s.neighbors().j[k];
+    if (s.scene().domain.minimum_image(s.scene().beads.x[i] - s.scene().beads.x[j]).norm() < s.scene().beads.radius[i] + s.scene().beads.radius[j]) ++n;
   }
   return n;
 }
 
 TEST(Threads, NeighbourListDoesNotDependOnThreads) {
   const System s = network(1);
-  const ContactExclusion excluded{s.contact.exclusion_bonds, &s.book.bonded_pairs};
+  const ContactExclusion excluded{s.contact().exclusion_bonds, &s.scene().book.bonded_pairs};
   NeighborList one, two, three;
-  one.skin = two.skin = three.skin = s.neighbors.skin;
+  one.skin = two.skin = three.skin = s.neighbors().skin;
   std::vector<int> order1, order2;
-  one.build(s.beads, s.domain, excluded, false, &order1, 1);
-  two.build(s.beads, s.domain, excluded, false, &order2, 2);
-  three.build(s.beads, s.domain, excluded, false, nullptr, 3);
+  one.build(s.scene().beads, s.scene().domain, excluded, false, &order1, 1);
+  two.build(s.scene().beads, s.scene().domain, excluded, false, &order2, 2);
+  three.build(s.scene().beads, s.scene().domain, excluded, false, nullptr, 3);
   ASSERT_GT(one.size(), 1500u);
   EXPECT_EQ(one.i, two.i);
   EXPECT_EQ(one.j, two.j);
@@ -86,17 +86,17 @@ TEST(Threads, TwoThreadsRepeatBitForBit) {
   a.run(kSteps);
   b.run(kSteps);
   EXPECT_GT(touching(a), 300u);
-  EXPECT_TRUE(a.beads.x == b.beads.x);
-  EXPECT_TRUE(a.beads.v == b.beads.v);
-  EXPECT_TRUE(a.beads.w == b.beads.w);
-  EXPECT_TRUE(a.beads.f == b.beads.f);
-  EXPECT_TRUE(a.beads.t == b.beads.t);
-  for (size_t k = 0; k < a.beads.size(); ++k) ASSERT_TRUE(a.beads.q[k].coeffs() == b.beads.q[k].coeffs()) << k;
-  EXPECT_TRUE(a.neighbors.i == b.neighbors.i);
-  EXPECT_TRUE(a.neighbors.shear == b.neighbors.shear);
-  for (size_t w = 0; w < a.walls.size(); ++w) {
-    EXPECT_TRUE(a.walls[w].force == b.walls[w].force) << a.walls[w].name;
-    EXPECT_TRUE(a.walls[w].shear == b.walls[w].shear) << a.walls[w].name;
+  EXPECT_TRUE(a.scene().beads.x == b.scene().beads.x);
+  EXPECT_TRUE(a.scene().beads.v == b.scene().beads.v);
+  EXPECT_TRUE(a.scene().beads.w == b.scene().beads.w);
+  EXPECT_TRUE(a.scene().beads.f == b.scene().beads.f);
+  EXPECT_TRUE(a.scene().beads.t == b.scene().beads.t);
+  for (size_t k = 0; k < a.scene().beads.size(); ++k) ASSERT_TRUE(a.scene().beads.q[k].coeffs() == b.scene().beads.q[k].coeffs()) << k;
+  EXPECT_TRUE(a.neighbors().i == b.neighbors().i);
+  EXPECT_TRUE(a.neighbors().shear == b.neighbors().shear);
+  for (size_t w = 0; w < a.scene().walls.size(); ++w) {
+    EXPECT_TRUE(a.scene().walls[w].force == b.scene().walls[w].force) << a.scene().walls[w].name;
+    EXPECT_TRUE(a.scene().walls[w].shear == b.scene().walls[w].shear) << a.scene().walls[w].name;
   }
   const Energies ea = a.energies(), eb = b.energies();
   EXPECT_EQ(ea.strain(), eb.strain());
@@ -112,16 +112,16 @@ TEST(Threads, OneAndTwoThreadsAgreeToRoundOff) {
   ASSERT_GT(touching(one), 300u);
   EXPECT_EQ(touching(one), touching(two));
   double dx = 0, dv = 0, vmax = 0;
-  for (size_t k = 0; k < one.beads.size(); ++k) {
-    dx = std::max(dx, (one.beads.x[k] - two.beads.x[k]).norm());
-    dv = std::max(dv, (one.beads.v[k] - two.beads.v[k]).norm());
-    vmax = std::max(vmax, one.beads.v[k].norm());
+  for (size_t k = 0; k < one.scene().beads.size(); ++k) {
+    dx = std::max(dx, (one.scene().beads.x[k] - two.scene().beads.x[k]).norm());
+    dv = std::max(dv, (one.scene().beads.v[k] - two.scene().beads.v[k]).norm());
+    vmax = std::max(vmax, one.scene().beads.v[k].norm());
   }
   EXPECT_LT(dx / kA, 1e-12);
   EXPECT_LT(dv / vmax, 1e-10);
   const double e1 = one.energies().strain(), e2 = two.energies().strain();
   EXPECT_NEAR(e1, e2, 1e-10 * e1);
-  EXPECT_NEAR(one.walls[1].force.z(), two.walls[1].force.z(), 1e-8 * std::fabs(one.walls[1].force.z()));
+  EXPECT_NEAR(one.scene().walls[1].force.z(), two.scene().walls[1].force.z(), 1e-8 * std::fabs(one.scene().walls[1].force.z()));
 }
 
 TEST(Threads, CaseKey) {
@@ -140,10 +140,10 @@ type = "dynamics"
 duration = "1 us"
 )";
   const Case c = parse_case(text, "case.toml");
-  EXPECT_EQ(c.system.integration.threads, 2);
+  EXPECT_EQ(c.system.integration().threads, 2);
   EXPECT_EQ(*c.resolved["integration"]["threads"].value<int64_t>(), 2);
   EXPECT_EQ(parse_case(text.substr(0, text.find("[integration]")) + text.substr(text.find("[[stages]]")),
-                       "case.toml").system.integration.threads, 0);
+                       "case.toml").system.integration().threads, 0);
   EXPECT_THROW(parse_case(text.substr(0, text.find("threads = 2")) + "threads = -1" +
                           text.substr(text.find("threads = 2") + 11), "case.toml"), Error);
 }

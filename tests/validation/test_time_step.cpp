@@ -17,40 +17,40 @@ System chain(double transverse_modulus, bool contacts) {
   m.transverse_modulus = transverse_modulus;
   m.restitution = 1.0;
   m.friction = 0;
-  s.add_material(m);
+  s.edit().add_material(m);
   const double a = 10e-6;
   if (contacts) {
     // A loose sphere squeezed between two walls (linear contact law), oscillating.
-    s.add_fibre({Vec3(0, 0, 0)}, a, 0);
-    s.beads.v[0] = Vec3(0, 0, 0.01);
+    s.edit().add_fibre({Vec3(0, 0, 0)}, a, 0);
+    s.edit().beads.v[0] = Vec3(0, 0, 0.01);
     PlaneWall floor, ceiling;
     floor.point = Vec3(0, 0, -0.99 * a);
     ceiling.point = Vec3(0, 0, 0.99 * a);
     ceiling.normal = -Vec3::UnitZ();
-    s.walls = {floor, ceiling};
-    s.contact.normal = NormalLaw::Linear;
+    s.edit().walls = {floor, ceiling};
+    s.edit_contact().normal = NormalLaw::Linear;
   } else {
     std::vector<Vec3> c;
     for (int k = 0; k < 10; ++k) c.emplace_back(2 * a * k, 0, 0);
-    s.add_fibre(c, a, 0);
+    s.edit().add_fibre(c, a, 0);
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> u(-1, 1);
-    for (size_t k = 0; k < s.beads.size(); ++k) {
-      s.beads.v[k] = 1e-3 * Vec3(u(rng), u(rng), u(rng));
-      s.beads.w[k] = 1e2 * Vec3(u(rng), u(rng), u(rng));
+    for (size_t k = 0; k < s.scene().beads.size(); ++k) {
+      s.edit().beads.v[k] = 1e-3 * Vec3(u(rng), u(rng), u(rng));
+      s.edit().beads.w[k] = 1e2 * Vec3(u(rng), u(rng), u(rng));
     }
-    s.contact.normal = NormalLaw::None;
+    s.edit_contact().normal = NormalLaw::None;
   }
-  s.domain.lo = Vec3::Constant(-1e-3);
-  s.domain.hi = Vec3::Constant(1e-3);
-  s.integration.check_every = 0;
+  s.edit().domain.lo = Vec3::Constant(-1e-3);
+  s.edit().domain.hi = Vec3::Constant(1e-3);
+  s.set_check_every(0);
   return s;
 }
 
 bool blows_up(System s, double dt) {
-  s.integration.dt = 0;
+  s.edit_integration().dt = 0;
   s.set_up();
-  s.integration.dt = dt;
+  s.set_dt(dt);
   const double E0 = s.energies().total();
   for (int block = 0; block < 40; ++block) {
     s.run(500);
@@ -90,7 +90,7 @@ TEST(TimeStep, EstimateBoundsTheMeasuredCriticalStep) {
 TEST(TimeStep, TooLargeStepIsRefusedAtStart) {
   System s = chain(30e9, false);
   const double dtc = s.estimate_time_step().dt_critical;
-  s.integration.dt = 2 * dtc;
+  s.edit_integration().dt = 2 * dtc;
   try {
     s.set_up();
     FAIL() << "a step above the critical one was accepted";
@@ -105,8 +105,8 @@ TEST(TimeStep, TooLargeStepIsRefusedAtStart) {
 TEST(TimeStep, InstabilityStopsWithAClearError) {
   System s = chain(30e9, false);
   s.set_up();
-  s.integration.dt *= 20;  // bypass the start check
-  s.integration.check_every = 10;
+  s.set_dt(20 * s.dt());  // bypass the start check
+  s.set_check_every(10);
   try {
     s.run(100000);
     FAIL() << "the unstable run did not stop";
@@ -116,5 +116,5 @@ TEST(TimeStep, InstabilityStopsWithAClearError) {
     EXPECT_NE(msg.find("bead"), std::string::npos) << msg;
     EXPECT_NE(msg.find("a safe step is"), std::string::npos) << msg;
   }
-  for (const Vec3& x : s.beads.x) EXPECT_TRUE(x.allFinite());
+  for (const Vec3& x : s.scene().beads.x) EXPECT_TRUE(x.allFinite());
 }

@@ -30,7 +30,7 @@ struct Case {
 };
 
 // Parses a case; `file_name` names it in messages. Every error is an Error naming file:line,
-// the key and the reason; so are overlapping beads (System::kMaxOverlap) and what a stage
+// the key and the reason; so are overlapping beads (Scene::kMaxOverlap) and what a stage
 // needs of the scene (check_stages).
 Case parse_case(std::string_view text, const std::string& file_name);
 // Reads and parses a case file, its warnings printed to stderr.

@@ -17,7 +17,10 @@ struct ContactSettings {
   bool friction = true;          // tangential spring with Coulomb limit
   TangentialLaw tangential = TangentialLaw::Luding;
   int exclusion_bonds = 2;       // beads of one chain within this many bonds never touch
-  double skin = -1;              // Verlet skin [m]; <0: 0.3 × smallest bead radius
+  double skin = -1;              // Verlet skin [m]; <0: kSkinPerRadius × smallest bead radius
+  // The default skin in bead radii: the list is rebuilt once a bead moved half of it, 0.15 a
+  // (LAMMPS' default skin is 0.3 σ in reduced units).
+  static constexpr double kSkinPerRadius = 0.3;
 };
 
 // Parameters of one pair of materials, precomputed at set-up.

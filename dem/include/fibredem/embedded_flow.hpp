@@ -17,7 +17,7 @@ struct EmbeddedFlow {
   bool buoyancy = true;           // −ρ_f V g on each bead (V = bead mass / wall density)
 };
 
-// A force hook for System::force_hooks. Fibre aspect ratios are taken from the system as it is now.
-std::function<void(System&)> embedded_flow_hook(const System& s, const EmbeddedFlow& flow);
+// A force hook (System::push_force_hook). Fibre aspect ratios are taken from the scene as it is now.
+std::function<void(Scene&, double)> embedded_flow_hook(const Scene& s, const EmbeddedFlow& flow);
 
 }  // namespace fibredem

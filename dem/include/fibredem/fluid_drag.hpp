@@ -3,7 +3,7 @@
 // buoyancy (docs/coupling.md, "Drag laws"). Indexed by fibre id and bead gid, so it holds
 // through spatial sorting and broken bonds.
 #pragma once
-#include "fibredem/system.hpp"
+#include "fibredem/scene.hpp"
 #include "fibrecfd/segment_drag.hpp"
 #include "fibrecfd/sphere_drag.hpp"
 
@@ -20,7 +20,7 @@ class FluidDrag {
   // fibreFoam's momentum equation (F1) balances.
   // `rotation` adds each bead's rotational Stokes drag (R1), which gives a rigid fibre its
   // finite Jeffery period.
-  FluidDrag(const System& s, Law law, double density, double viscosity, bool buoyancy,
+  FluidDrag(const Scene& s, Law law, double density, double viscosity, bool buoyancy,
             fibrecfd::SphereDragLaw sphere_law = fibrecfd::SphereDragLaw::SchillerNaumann,
             bool rotation = false);
 
@@ -32,7 +32,7 @@ class FluidDrag {
   };
   // Calls f(site, bond index or −1, bead index or −1) for every drag site of `s` as it is now.
   template <class F>
-  void for_each_site(const System& s, F&& f) const;
+  void for_each_site(const Scene& s, F&& f) const;
   // The fluid at a site: velocity and void fraction.
   struct Local {
     Vec3 u;
@@ -42,12 +42,12 @@ class FluidDrag {
   // reports each drag force with its secant coefficient β [kg/s] (segments: a third of the
   // resistance's trace) to record(site, force, β).
   template <class Fluid, class Record>
-  void apply(System& s, Fluid&& fluid, Record&& record) const;
+  void apply(Scene& s, Fluid&& fluid, Record&& record) const;
 
   // (R1) T = 8πμa³(Ω − ω) on every bead, Ω = spin(bead index) half the fluid's vorticity there;
   // the fluid receives no torque (as in CFDEMcoupling). Nothing unless `rotation`.
   template <class Spin>
-  void apply_rotation(System& s, Spin&& spin) const;
+  void apply_rotation(Scene& s, Spin&& spin) const;
   bool rotation() const { return rotation_; }
   // Whether a site's void fraction enters the drag (a dense-suspension sphere law).
   bool uses_void_fraction() const { return dense_; }
@@ -55,7 +55,7 @@ class FluidDrag {
   double density() const { return density_; }
   double viscosity() const { return viscosity_; }
   // Shortest drag relaxation time m / β of a bead at rest (segment: its half of a bond) [s].
-  double relaxation_time(const System& s) const;
+  double relaxation_time(const Scene& s) const;
 
  private:
   Law law_;
@@ -69,7 +69,7 @@ class FluidDrag {
 };
 
 template <class F>
-void FluidDrag::for_each_site(const System& s, F&& f) const {
+void FluidDrag::for_each_site(const Scene& s, F&& f) const {
   if (law_ == Law::None) return;
   const Beads& b = s.beads;
   const Bonds& bd = s.bonds;
@@ -86,7 +86,7 @@ void FluidDrag::for_each_site(const System& s, F&& f) const {
 }
 
 template <class Fluid, class Record>
-void FluidDrag::apply(System& s, Fluid&& fluid, Record&& record) const {
+void FluidDrag::apply(Scene& s, Fluid&& fluid, Record&& record) const {
   Beads& b = s.beads;
   if (buoyancy_ && density_ > 0)
     for (size_t i = 0; i < b.size(); ++i)
@@ -114,7 +114,7 @@ void FluidDrag::apply(System& s, Fluid&& fluid, Record&& record) const {
 }
 
 template <class Spin>
-void FluidDrag::apply_rotation(System& s, Spin&& spin) const {
+void FluidDrag::apply_rotation(Scene& s, Spin&& spin) const {
   if (!rotation_) return;
   Beads& b = s.beads;
   for (size_t i = 0; i < b.size(); ++i) {

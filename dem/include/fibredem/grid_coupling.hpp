@@ -14,16 +14,16 @@ namespace fibredem {
 class GridCoupling {
  public:
   // Throws Error when the DEM domain does not fit the grid (periodic axes must match it).
-  GridCoupling(const System& s, const FluidGrid& grid, const FluidDrag& drag,
+  GridCoupling(const Scene& s, const FluidGrid& grid, const FluidDrag& drag,
                double kernel_width_factor);
 
   // Starts a fluid step: the velocity (3 per cell) the DEM sees until the next call, interpolated
   // at the drag sites of `s` as it is now.
-  void set_fluid_velocity(std::vector<double> u, const System& s);
+  void set_fluid_velocity(std::vector<double> u, const Scene& s);
   // Force hook: buoyancy and drag on the beads, the drag impulse accumulated for the exchange.
-  void apply(System& s);
+  void apply(Scene& s, double dt);
   // The fields for the fluid after `interval` [s] of sub-steps since set_fluid_velocity.
-  ExchangeFields exchange(const System& s, double interval, const Exchange& what);
+  ExchangeFields exchange(const Scene& s, double interval, const Exchange& what);
 
   const fibrecfd::VoidFractionGrid& grid() const { return grid_; }
 
@@ -38,7 +38,7 @@ class GridCoupling {
   };
   Site& site(const FluidDrag::Site& s);  // adds a site that appeared during the step
   FluidDrag::Local fluid_at(const Vec3& x) const;
-  void fill_void_fraction(const System& s);
+  void fill_void_fraction(const Scene& s);
   void fill_spin();
   fibrecfd::VoidFractionGrid grid_;
   FluidDrag drag_;

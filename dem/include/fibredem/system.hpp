@@ -1,21 +1,26 @@
-// A DEM scene and its time loop: beads, bonds, contacts, walls, body forces, integration.
-// set_up() chooses the force kernels for the physics present (a scene never pays for physics it
-// does not use), checks the time step and builds the neighbour list.
+// The engine that advances a Scene: contact and integration settings, the neighbour list (which
+// carries the pair contact history), the force kernels and the time loop. set_up() chooses the
+// kernels for the physics present (a scene never pays for physics it does not use), checks the
+// time step and builds the neighbour list.
+//
+// The scene is read through scene() and changed through two explicit calls: edit() for changes of
+// structure (beads, bonds, materials, walls, domain, masses: set_up() again before the next step)
+// and drive() for prescribed motion and loads during a run (wall and kinematic-bead velocities,
+// forces in a hook), which keep the engine as it is. Queries (energies, estimates, checks) are
+// const and change nothing.
 #pragma once
-#include "fibredem/beads.hpp"
-#include "fibredem/bonds.hpp"
 #include "fibredem/contact.hpp"
-#include "fibredem/domain.hpp"
 #include "fibredem/energies.hpp"
 #include "fibredem/integration.hpp"
 #include "fibredem/neighbor_list.hpp"
-#include "fibredem/wall.hpp"
+#include "fibredem/scene.hpp"
 #include <functional>
 #include <memory>
 
 namespace fibredem {
 
 class ForceKernels;
+struct ForceOutput;
 
 class System {
  public:
@@ -26,90 +31,62 @@ class System {
   System(System&&) noexcept;
   System& operator=(System&&) noexcept;
 
-  Domain domain;
-  Beads beads;
-  Bonds bonds;
-  std::vector<BondType> bond_types;
-  std::vector<Material> materials;
-  std::vector<PlaneWall> walls;
-  ContactSettings contact;
-  IntegrationSettings integration;
-  Vec3 gravity = Vec3::Zero();
-  NeighborList neighbors;
-  std::vector<BrokenBond> broken_bonds;
+  const Scene& scene() const { return scene_; }
+  // The scene for a change of structure; the engine must be set up again before the next step.
+  Scene& edit();
+  // The scene for prescribed motion and loads during a run; the engine stays set up.
+  Scene& drive() { return scene_; }
 
-  double time = 0;
-  int64_t step = 0;
+  const ContactSettings& contact() const { return contact_; }
+  ContactSettings& edit_contact();
+  const IntegrationSettings& integration() const { return integration_; }
+  IntegrationSettings& edit_integration();
+  const NeighborList& neighbors() const { return neighbors_; }
 
-  // Internal counters; part of the state a checkpoint saves.
-  struct Bookkeeping {
-    double max_drift2 = 0;          // largest squared displacement since the last list build
-    int64_t last_sort_step = 0;
-    int32_t next_chain = 0, next_fibre = 0;
-    int64_t next_bond_gid = 0, next_bead_gid = 0;
-    std::vector<std::pair<int64_t, int64_t>> bonded_pairs;  // inter-fibre bonded gids, sorted
-  } book;
+  // Called with the scene and dt after the interaction forces of every step, in order: drag,
+  // test loads, servo controls.
+  using ForceHook = std::function<void(Scene&, double)>;
+  void push_force_hook(ForceHook hook) { force_hooks_.push_back(std::move(hook)); }
+  void pop_force_hook() { force_hooks_.pop_back(); }
+  size_t force_hook_count() const { return force_hooks_.size(); }
 
-  // Called after the interaction forces of every step: drag, test loads, servo controls.
-  std::vector<std::function<void(System&)>> force_hooks;
-
-  // Adds a fibre through the given bead centres (spacing must be ≤ 2a); returns the fibre id.
-  // Bead mass and inertia carry the cylinder's mass per length ρπa² (mass_correction), else spheres.
-  int add_fibre(const std::vector<Vec3>& centres, double radius, int material,
-                bool mass_correction = true);
-  // Adds a bond of the given type between two existing beads in their current configuration.
-  void add_bond(int i, int j, int type);
-  // Removes bond n (keeps the gid order); a cut fibre becomes two chains, an unbonded pair may
-  // touch again (from the next neighbour-list build).
-  void remove_bond(size_t n);
-  // Plastic set: every bond's reference state (length, bond vector, relative orientation) becomes
-  // its present one, so the present shape of the fibres is stress-free (a wet-pressed sheet dried
-  // in its pressed shape). Returns the bond strain energy released [J].
+  // Plastic set: every bond's reference state becomes its present one, so the present shape of
+  // the fibres is stress-free (a wet-pressed sheet dried in its pressed shape). Returns the bond
+  // strain energy released [J].
   double set_bond_shapes();
-  int add_material(const Material& m);
-  int add_bond_type(const BondType& t);
 
   void set_up();                       // must be called before stepping (and after changes)
-  // After every field was restored from a checkpoint: chooses the kernels, keeps the saved
-  // neighbour list and forces (so the run continues bit for bit).
-  void resume();
+  // After the scene and settings were restored from a checkpoint: chooses the kernels and takes
+  // the saved neighbour list (with its history); the saved forces stay, so the run continues bit
+  // for bit.
+  void resume(NeighborList saved);
   void run(int64_t steps);             // advances; throws Error on instability
   void step_once();
   TimeStepEstimate estimate_time_step() const;
   // Throws Error naming the bead, the stiffest interaction and a safe dt if the state is
   // non-finite, a bead moves too far in one step, or contacts overlap beyond their bound.
   void check_stability() const;
-  Energies energies();                 // by mode, at the current state
+  // By mode, at the current state: the force loops evaluated with energy tallies (as LAMMPS'
+  // eflag) on scratch copies of the forces and histories they update.
+  Energies energies() const;
   void compute_forces();               // forces and torques of the current state
   // One pseudo-time step of an energy minimiser (relax(), relaxation.hpp): kicks every bead by
   // dt F/m and dt T/I with the current forces, drifts it by dt and rebuilds the neighbour list
   // when due (without sorting, so bead indices stay); walls, time and step do not advance.
   void advance_beads(double dt);
 
-  // Mass scaling for quasi-static stages: every mass and inertia × factor (the critical step
-  // grows by sqrt(factor) at the next set-up); factor 1/previous undoes it.
-  void scale_mass(double factor);
-
-  double dt() const { return integration.dt; }
-  double mass_total() const;
+  double dt() const { return integration_.dt; }
+  // Settings a run may change without a new set-up: the time step of the following steps (a
+  // divisor of a fluid step, FIRE's pseudo-time step; the stability monitor still watches it) and
+  // the damping.
+  void set_dt(double dt);
+  void set_damping(double global, double local);
+  void set_check_every(int steps) { integration_.check_every = steps; }  // 0: no checks
   bool set_up_done() const { return kernels_ != nullptr; }
   std::string kernel_description() const;  // the physics the chosen force kernels contain
 
-  // δ = a_i + a_j − |x_j − x_i| (minimum image): how far beads i and j overlap (< 0: their gap).
-  double overlap(int i, int j) const {
-    return beads.radius[i] + beads.radius[j] -
-           domain.minimum_image(beads.x[j] - beads.x[i]).norm();
-  }
-  // δ over the pair's contact radius 2 a_i a_j / (a_i + a_j) (a for equal beads).
-  double relative_overlap(int i, int j) const {
-    return overlap(i, j) * (beads.radius[i] + beads.radius[j]) /
-           (2 * beads.radius[i] * beads.radius[j]);
-  }
-  // The largest relative overlap of a contact: beyond it the beads tunnel through each other, an
-  // instability (check_stability) and an error in a case file.
-  static constexpr double kMaxOverlap = 0.5;
-
  private:
+  void compute_forces(const ForceOutput& out);  // writing forces and histories to `out`
   void move_walls();
   void integrate_first_half();
   void integrate_second_half();
@@ -118,18 +95,11 @@ class System {
   void rebuild_neighbors(bool allow_sort);
   void break_bonds();
 
-  // Restores the contact history (and wall forces) a force evaluation changes, on scope exit.
-  class HistoryGuard {
-   public:
-    explicit HistoryGuard(System& s);
-    ~HistoryGuard();
-   private:
-    System& s_;
-    std::vector<Vec3> shear_;
-    std::vector<std::vector<Vec3>> wall_shear_;
-    std::vector<Vec3> wall_force_;
-  };
-
+  Scene scene_;
+  ContactSettings contact_;
+  IntegrationSettings integration_;
+  NeighborList neighbors_;
+  std::vector<ForceHook> force_hooks_;
   std::unique_ptr<ForceKernels> kernels_;
 };
 

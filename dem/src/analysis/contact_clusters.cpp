@@ -48,13 +48,13 @@ ClusterStats contact_clusters(size_t n, const std::vector<std::pair<int, int>>& 
 }
 
 ClusterStats contact_clusters(const System& s, int bottom, int top) {
-  const Beads& b = s.beads;
+  const Beads& b = s.scene().beads;
   std::vector<std::pair<int, int>> edges;
   std::vector<double> energy;
-  for (size_t n = 0; n < s.neighbors.size(); ++n) {
-    const int i = s.neighbors.i[n], j = s.neighbors.j[n];
+  for (size_t n = 0; n < s.neighbors().size(); ++n) {
+    const int i = s.neighbors().i[n], j = s.neighbors().j[n];
     if (b.fibre[i] == b.fibre[j]) continue;
-    const double delta = s.overlap(i, j);
+    const double delta = s.scene().overlap(i, j);
     if (delta <= 0) continue;
     edges.emplace_back(i, j);
     energy.push_back(contact_elastic(s, i, j, delta).energy);
@@ -62,7 +62,7 @@ ClusterStats contact_clusters(const System& s, int bottom, int top) {
   auto touching = [&](int w) {
     std::vector<char> flag(b.size(), 0);
     if (w < 0) return flag;
-    const PlaneWall& wall = s.walls[w];
+    const PlaneWall& wall = s.scene().walls[w];
     const Vec3 p = wall.point;
     for (size_t k = 0; k < b.size(); ++k) flag[k] = (b.x[k] - p).dot(wall.normal) < b.radius[k];
     return flag;

@@ -11,22 +11,22 @@ void check_sheet_box(const Domain& d) {
 }
 
 SampleGeometry sample_geometry(const System& s) {
-  check_sheet_box(s.domain);
+  check_sheet_box(s.scene().domain);
   SampleGeometry g;
-  g.area = s.domain.length()[0] * s.domain.length()[1];
-  g.basis_weight = s.mass_total() / g.area;
+  g.area = s.scene().domain.length()[0] * s.scene().domain.length()[1];
+  g.basis_weight = s.scene().mass_total() / g.area;
   g.bottom = kInfinity;
   g.top = -kInfinity;
-  for (size_t i = 0; i < s.beads.size(); ++i) {
-    g.bottom = std::min(g.bottom, s.beads.x[i].z() - s.beads.radius[i]);
-    g.top = std::max(g.top, s.beads.x[i].z() + s.beads.radius[i]);
+  for (size_t i = 0; i < s.scene().beads.size(); ++i) {
+    g.bottom = std::min(g.bottom, s.scene().beads.x[i].z() - s.scene().beads.radius[i]);
+    g.top = std::max(g.top, s.scene().beads.x[i].z() + s.scene().beads.radius[i]);
   }
   return g;
 }
 
 int floor_wall(const System& s) {
-  for (size_t k = 0; k < s.walls.size(); ++k)
-    if (s.walls[k].normal.z() > 0.999) return static_cast<int>(k);
+  for (size_t k = 0; k < s.scene().walls.size(); ++k)
+    if (s.scene().walls[k].normal.z() > 0.999) return static_cast<int>(k);
   return -1;
 }
 
@@ -36,8 +36,8 @@ void check_floor(const System& s) {
 }
 
 int top_platen(const System& s) {
-  for (size_t k = 0; k < s.walls.size(); ++k)
-    if (s.walls[k].normal.z() < -0.999) return static_cast<int>(k);
+  for (size_t k = 0; k < s.scene().walls.size(); ++k)
+    if (s.scene().walls[k].normal.z() < -0.999) return static_cast<int>(k);
   return -1;
 }
 
@@ -46,10 +46,10 @@ int add_top_platen(System& s, double z, double vz, int floor) {
   platen.name = "platen";
   platen.point = Vec3(0, 0, z);
   platen.normal = -Vec3::UnitZ();
-  platen.material = s.walls[floor].material;
+  platen.material = s.scene().walls[floor].material;
   platen.velocity = Vec3(0, 0, vz);
-  s.walls.push_back(platen);
-  return static_cast<int>(s.walls.size()) - 1;
+  s.edit().walls.push_back(platen);
+  return static_cast<int>(s.scene().walls.size()) - 1;
 }
 
 }  // namespace fibredem

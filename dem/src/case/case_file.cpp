@@ -29,46 +29,46 @@ struct CaseItem {
 CaseItem case_item(const Section& f, const toml::table& entry, std::string table, size_t index,
                    std::string_view key, const System& s, size_t first) {
   return {std::move(table), index, f.where(key), entry.get(key)->source().begin.line, first,
-          s.beads.size() - first};
+          s.scene().beads.size() - first};
 }
 
 // A warning for the first bead of `item` outside the box in a direction it is not periodic in.
 void warn_outside(const CaseItem& item, const System& s, std::vector<std::string>& warnings) {
   for (size_t k = item.first; k < item.first + item.count; ++k)
     for (int d = 0; d < 3; ++d) {
-      const double x = s.beads.x[k][d];
-      if (s.domain.periodic[d] || (x >= s.domain.lo[d] && x <= s.domain.hi[d])) continue;
+      const double x = s.scene().beads.x[k][d];
+      if (s.scene().domain.periodic[d] || (x >= s.scene().domain.lo[d] && x <= s.scene().domain.hi[d])) continue;
       warnings.push_back(fmt::format(
           "{}: {} is outside the box in {} ({} = {}, the box [{}, {}]); beads out of a box that is "
           "not periodic there move on freely: the box bounds only the contact search, which "
           "puts them in its edge cells",
           item.where, item.bead(k), "xyz"[d], "xyz"[d], format_quantity(x, dim::length),
-          format_quantity(s.domain.lo[d], dim::length),
-          format_quantity(s.domain.hi[d], dim::length)));
+          format_quantity(s.scene().domain.lo[d], dim::length),
+          format_quantity(s.scene().domain.hi[d], dim::length)));
       return;
     }
 }
 
-// Beads of the case that a contact sees overlapping by more than System::kMaxOverlap: the first
+// Beads of the case that a contact sees overlapping by more than Scene::kMaxOverlap: the first
 // pair in the case's order is named, at the entry of its later bead.
 void check_overlaps(const System& s, const std::vector<CaseItem>& items) {
-  if (s.contact.normal == NormalLaw::None || s.beads.size() < 2) return;
+  if (s.contact().normal == NormalLaw::None || s.scene().beads.size() < 2) return;
   NeighborList near;  // the contact search, with the pairs it excludes (chain neighbours)
   near.skin = 0;
   // Over the beads' extent in the non-periodic directions: beads outside the box would all
   // share its edge cells, and the search would compare each with every other.
-  Domain extent = s.domain;
-  for (size_t i = 0; i < s.beads.size(); ++i)
+  Domain extent = s.scene().domain;
+  for (size_t i = 0; i < s.scene().beads.size(); ++i)
     for (int k = 0; k < 3; ++k)
       if (!extent.periodic[k]) {
-        extent.lo[k] = std::min(extent.lo[k], s.beads.x[i][k] - s.beads.radius[i]);
-        extent.hi[k] = std::max(extent.hi[k], s.beads.x[i][k] + s.beads.radius[i]);
+        extent.lo[k] = std::min(extent.lo[k], s.scene().beads.x[i][k] - s.scene().beads.radius[i]);
+        extent.hi[k] = std::max(extent.hi[k], s.scene().beads.x[i][k] + s.scene().beads.radius[i]);
       }
-  near.build(s.beads, extent, {s.contact.exclusion_bonds, &s.book.bonded_pairs}, false);
+  near.build(s.scene().beads, extent, {s.contact().exclusion_bonds, &s.scene().book.bonded_pairs}, false);
   std::pair<int, int> first{-1, -1};  // (later, earlier)
   size_t pairs = 0;
   for (size_t n = 0; n < near.size(); ++n) {
-    if (s.relative_overlap(near.i[n], near.j[n]) <= System::kMaxOverlap) continue;
+    if (s.scene().relative_overlap(near.i[n], near.j[n]) <= Scene::kMaxOverlap) continue;
     const std::pair<int, int> p{near.j[n], near.i[n]};  // i < j
     if (pairs++ == 0 || p < first) first = p;
   }
@@ -80,33 +80,33 @@ void check_overlaps(const System& s, const std::vector<CaseItem>& items) {
   };
   const auto [j, i] = first;
   const CaseItem &b = item_of(j), &a = item_of(i);
-  const int along = s.beads.position_in_fibre[j] - s.beads.position_in_fibre[i];
+  const int along = s.scene().beads.position_in_fibre[j] - s.scene().beads.position_in_fibre[i];
   throw Error(fmt::format(
       "{}: {} overlaps {} (line {}) by {:.3g} % of their contact radius 2 a_i a_j / (a_i + a_j); "
       "beads that touch may overlap by {:.3g} % at most{}{}",
-      b.where, b.bead(j), a.bead(i), a.line, 100 * s.relative_overlap(i, j),
-      100 * System::kMaxOverlap,
-      s.beads.chain[i] == s.beads.chain[j]
+      b.where, b.bead(j), a.bead(i), a.line, 100 * s.scene().relative_overlap(i, j),
+      100 * Scene::kMaxOverlap,
+      s.scene().beads.chain[i] == s.scene().beads.chain[j]
           ? fmt::format(" (these are {} bonds apart along one fibre, more than "
                         "contact.exclusion_bonds = {}: raise that or the bead spacing)",
-                        along, s.contact.exclusion_bonds)
+                        along, s.contact().exclusion_bonds)
           : "",
       pairs > 1 ? fmt::format("; {} pairs overlap so", pairs) : ""));
 }
 
 void read_domain(Section& top, System& s, toml::table& out) {
   Section d(top.table("domain"), case_table("domain"), "domain");
-  s.domain.lo = d.vector("lo");
-  s.domain.hi = d.vector("hi");
+  s.edit().domain.lo = d.vector("lo");
+  s.edit().domain.hi = d.vector("hi");
   for (int k = 0; k < 3; ++k) {
-    if (!(s.domain.hi[k] > s.domain.lo[k]))
+    if (!(s.scene().domain.hi[k] > s.scene().domain.lo[k]))
       d.fail("hi", fmt::format("the domain is empty in {}: hi = {} is not above lo = {}", "xyz"[k],
-                               format_quantity(s.domain.hi[k], dim::length),
-                               format_quantity(s.domain.lo[k], dim::length)));
-    if (!std::isfinite(s.domain.hi[k] - s.domain.lo[k]))
+                               format_quantity(s.scene().domain.hi[k], dim::length),
+                               format_quantity(s.scene().domain.lo[k], dim::length)));
+    if (!std::isfinite(s.scene().domain.hi[k] - s.scene().domain.lo[k]))
       d.fail("hi", fmt::format("the domain's size in {} overflows", "xyz"[k]));
   }
-  for (const std::string& axis : d.names("periodic")) s.domain.periodic[axis[0] - 'x'] = true;
+  for (const std::string& axis : d.names("periodic")) s.edit().domain.periodic[axis[0] - 'x'] = true;
   out.insert("domain", std::move(d.resolved));
 }
 
@@ -139,7 +139,7 @@ std::vector<std::string> read_materials(Section& top, System& s, toml::table& ou
     mat.shear_strength = m.quantity("shear_strength");
     mat.bending_strength = m.quantity("bending_strength");
     mat.twist_strength = m.quantity("twist_strength");
-    s.add_material(mat);
+    s.edit().add_material(mat);
     names.push_back(name);
     resolved.insert(name, std::move(m.resolved));
   }
@@ -182,21 +182,21 @@ std::vector<Vec3> fibre_centres(Section& f, double a) {
 
 // Before `more` beads join the scene from section `f`: the case file's total within kMaxCaseBeads.
 void check_bead_count(const Section& f, const System& s, size_t more) {
-  if (static_cast<double>(s.beads.size() + more) > kMaxCaseBeads)
+  if (static_cast<double>(s.scene().beads.size() + more) > kMaxCaseBeads)
     f.fail("radius", fmt::format("{} more beads would make {}, more than the {:.0e} a case file may "
                                  "list (generate larger scenes)",
-                                 more, s.beads.size() + more, kMaxCaseBeads));
+                                 more, s.scene().beads.size() + more, kMaxCaseBeads));
 }
 
 // After beads from `first` on joined with section `f`'s radius: their mass and inertia (ρπa²ℓ
 // or 4/3ρπa³, and ⅖ma²) finite and positive, which absurd radii overflow or underflow.
 void check_bead_masses(const Section& f, const System& s, size_t first) {
-  for (size_t k = first; k < s.beads.size(); ++k) {
-    const double m = s.beads.mass[k], I = s.beads.inertia[k];
+  for (size_t k = first; k < s.scene().beads.size(); ++k) {
+    const double m = s.scene().beads.mass[k], I = s.scene().beads.inertia[k];
     if (!(m > 0 && I > 0 && std::isfinite(m) && std::isfinite(I)))
       f.fail("radius", fmt::format("a radius of {} gives beads of mass {:.3g} kg and inertia {:.3g} "
                                    "kg m^2, outside the range of a double",
-                                   format_quantity(s.beads.radius[k], dim::length), m, I));
+                                   format_quantity(s.scene().beads.radius[k], dim::length), m, I));
   }
 }
 
@@ -210,15 +210,15 @@ void read_fibres(Section& top, System& s, const std::vector<std::string>& materi
     const std::vector<Vec3> centres = fibre_centres(f, a);
     const Vec3 velocity = f.vector("velocity");
     const std::vector<int64_t> fixed = f.indices("fixed_beads");
-    const int first = static_cast<int>(s.beads.size()), n = static_cast<int>(centres.size());
+    const int first = static_cast<int>(s.scene().beads.size()), n = static_cast<int>(centres.size());
     check_bead_count(f, s, centres.size());
-    s.add_fibre(centres, a, material, f.boolean("mass_correction"));
+    s.edit().add_fibre(centres, a, material, f.boolean("mass_correction"));
     check_bead_masses(f, s, first);
-    for (int k = first; k < first + n; ++k) s.beads.v[k] = velocity;
+    for (int k = first; k < first + n; ++k) s.edit().beads.v[k] = velocity;
     for (int64_t i : fixed) {
       if (i < -n || i >= n)
         f.fail("fixed_beads", fmt::format("bead {} does not exist: the fibre has {} beads", i, n));
-      s.beads.make_kinematic(first + static_cast<int>(i < 0 ? n + i : i));
+      s.edit().beads.make_kinematic(first + static_cast<int>(i < 0 ? n + i : i));
     }
     items.push_back(case_item(f, *entry.as_table(), "fibres", resolved.size(),
                               f.has("points") ? "points" : "beads", s, first));
@@ -235,12 +235,12 @@ void read_spheres(Section& top, System& s, const std::vector<std::string>& mater
     const int material = static_cast<int>(g.choice("material", materials));
     const double a = g.quantity("radius");
     const Vec3 velocity = g.vector("velocity");
-    const size_t first = s.beads.size();
+    const size_t first = s.scene().beads.size();
     const std::vector<Vec3> positions = g.points("positions");
     check_bead_count(g, s, positions.size());
     for (const Vec3& x : positions) {
-      s.add_fibre({x}, a, material);
-      s.beads.v.back() = velocity;
+      s.edit().add_fibre({x}, a, material);
+      s.edit().beads.v.back() = velocity;
     }
     check_bead_masses(g, s, first);
     items.push_back(
@@ -256,13 +256,13 @@ void read_walls(Section& top, System& s, const std::vector<std::string>& materia
   for (const toml::node& entry : top.tables("walls")) {
     Section w(*entry.as_table(), case_table("walls"), "walls");
     PlaneWall wall;
-    wall.name = w.text("name", fmt::format("wall{}", s.walls.size()));
+    wall.name = w.text("name", fmt::format("wall{}", s.scene().walls.size()));
     wall.point = w.vector("point");
     wall.normal = w.vector("normal");
     if (wall.normal.norm() == 0) w.fail("normal", "the normal is zero");
     wall.velocity = w.vector("velocity");
     wall.material = static_cast<int>(w.choice("material", materials));
-    s.walls.push_back(wall);
+    s.edit().walls.push_back(wall);
     resolved.push_back(std::move(w.resolved));
   }
   out.insert("walls", std::move(resolved));
@@ -271,19 +271,19 @@ void read_walls(Section& top, System& s, const std::vector<std::string>& materia
 void read_contact(Section& top, System& s, toml::table& out) {
   Section c(top.table("contact"), case_table("contact"), "contact");
   const NormalLaw laws[] = {NormalLaw::Hertz, NormalLaw::Linear, NormalLaw::None};  // as declared
-  s.contact.normal = laws[c.choice("model")];
-  s.contact.friction = c.boolean("friction");
+  s.edit_contact().normal = laws[c.choice("model")];
+  s.edit_contact().friction = c.boolean("friction");
   const TangentialLaw tangential[] = {TangentialLaw::Luding, TangentialLaw::Liggghts};  // as declared
-  s.contact.tangential = tangential[c.choice("tangential")];
-  s.contact.exclusion_bonds = c.small_integer("exclusion_bonds");
-  s.contact.skin = c.quantity_or_auto("skin").value_or(-1);
+  s.edit_contact().tangential = tangential[c.choice("tangential")];
+  s.edit_contact().exclusion_bonds = c.small_integer("exclusion_bonds");
+  s.edit_contact().skin = c.quantity_or_auto("skin").value_or(-1);
   out.insert("contact", std::move(c.resolved));
 }
 
 void read_integration(Section& top, System& s, toml::table& out) {
   Section i(top.table("integration"), case_table("integration"), "integration");
   const Scheme schemes[] = {Scheme::SymplecticEuler, Scheme::VelocityVerlet};  // as declared
-  IntegrationSettings& in = s.integration;
+  IntegrationSettings& in = s.edit_integration();
   in.scheme = schemes[i.choice("scheme")];
   const std::optional<double> dt = i.quantity_or_auto("dt");
   in.dt = dt.value_or(0);
@@ -362,7 +362,7 @@ Case parse_case(std::string_view text, const std::string& file_name) {
   Section top(c.document, case_table(""), "");
   System& s = c.system;
   toml::table& out = c.resolved;
-  s.gravity = top.vector("gravity");
+  s.edit().gravity = top.vector("gravity");
   out = std::move(top.resolved);
   read_domain(top, s, out);
   const std::vector<std::string> materials = read_materials(top, s, out);
@@ -376,11 +376,11 @@ Case parse_case(std::string_view text, const std::string& file_name) {
   read_integration(top, s, out);
   c.output = read_output(top, out);
   std::vector<std::string> provided;
-  if (s.beads.size() > 0) provided.push_back("beads");
-  if (s.bonds.size() > 0) provided.push_back("fibres");
+  if (s.scene().beads.size() > 0) provided.push_back("beads");
+  if (s.scene().bonds.size() > 0) provided.push_back("fibres");
   toml::array stages;
   c.stages = plan_stages(top.tables("stages"), provided, stages);
-  if (s.beads.size() == 0 && (c.stages.empty() || c.stages.front().type->name != "generate"))
+  if (s.scene().beads.size() == 0 && (c.stages.empty() || c.stages.front().type->name != "generate"))
     throw Error(fmt::format("{}: the scene has no beads: add [[fibres]] or [[spheres]], or start "
                             "the stages with a generate stage", file_name));
   out.insert("stages", std::move(stages));
@@ -429,10 +429,10 @@ Section stage_section(const Case& c, size_t k) {
 
 void check_stages(const Case& c, const System& scene, size_t first) {
   System layout;  // what the stages find of the scene: its box, walls and materials
-  layout.domain = scene.domain;
-  layout.walls = scene.walls;
-  for (PlaneWall& w : layout.walls) w.normal.normalize();  // as set-up does (parsing refused 0)
-  layout.materials = scene.materials;
+  layout.edit().domain = scene.scene().domain;
+  layout.edit().walls = scene.scene().walls;
+  for (PlaneWall& w : layout.edit().walls) w.normal.normalize();  // as set-up does (parsing refused 0)
+  layout.edit().materials = scene.scene().materials;
   for (size_t k = first; k < c.stages.size(); ++k) {
     const PlannedStage& st = c.stages[k];
     try {
@@ -459,7 +459,7 @@ void check_schedule(const Case& c, double dt) {
   interval("checkpoint_every", c.output.checkpoint_every, "or 0: at each stage's end");
   for (size_t k = 0; k < c.stages.size(); ++k) {
     const PlannedStage& st = c.stages[k];
-    const double step = st.dt_at(dt, c.system.integration.auto_dt);
+    const double step = st.dt_at(dt, c.system.integration().auto_dt);
     const double steps = st.steps ? static_cast<double>(*st.steps) : *st.duration / step;
     if (steps <= kMaxStageSteps) continue;
     const std::string at = st.steps ? ""

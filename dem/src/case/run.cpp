@@ -68,7 +68,7 @@ class Driver final : public StageRun {
         out_(out),
         progress_(progress),
         case_toml_(std::move(case_toml)),
-        t0_(resume ? resume->stage_start : s.time),
+        t0_(resume ? resume->stage_start : s.scene().time),
         snapshots_(sched.snapshot_every, t0_),
         rows_(sched.timeseries_every.value_or(stage.steps_at(s.dt()) * s.dt() / 200), t0_),
         checkpoints_(sched.checkpoint_every, t0_),
@@ -77,8 +77,8 @@ class Driver final : public StageRun {
     if (!resume) return;
     done_ = resume_at_ = resume->steps_done;
     values_ = resume->values;
-    snapshot_step_ = row_step_ = s.step;  // the partial checkpoint came after both
-    for (Schedule* sc : {&snapshots_, &rows_, &checkpoints_}) sc->skip_past(s.time, s.dt());
+    snapshot_step_ = row_step_ = s.scene().step;  // the partial checkpoint came after both
+    for (Schedule* sc : {&snapshots_, &rows_, &checkpoints_}) sc->skip_past(s.scene().time, s.dt());
   }
 
   System& system() override { return s_; }
@@ -93,9 +93,9 @@ class Driver final : public StageRun {
     while (done_ < requested_) {
       s_.step_once();
       ++done_;
-      if (snapshots_.due(s_.time, s_.dt())) snapshot();
-      if (rows_.due(s_.time, s_.dt())) row();
-      if (checkpoints_.due(s_.time, s_.dt())) save_partial();
+      if (snapshots_.due(s_.scene().time, s_.dt())) snapshot();
+      if (rows_.due(s_.scene().time, s_.dt())) row();
+      if (checkpoints_.due(s_.scene().time, s_.dt())) save_partial();
       if (done_ % 64 == 0 && Clock::now() - last_report_ >= std::chrono::seconds(2)) report(false);
       if (const int sig = stop_signal.load()) interrupt(sig);
     }
@@ -109,13 +109,14 @@ class Driver final : public StageRun {
       fs::remove(old, ec);
       if (ec) throw Error(fmt::format("cannot remove the earlier {}: {}", old, ec.message()));
     }
+    if (!s_.set_up_done()) s_.set_up();  // the first row's energies need the force kernels
     snapshot();
     row();
   }
 
   void finish() {
-    if (snapshot_step_ != s_.step) snapshot();
-    if (row_step_ != s_.step) row();
+    if (snapshot_step_ != s_.scene().step) snapshot();
+    if (row_step_ != s_.scene().step) row();
     out_.write_broken_bonds(s_);
     checkpoint::save(final_, s_, {case_toml_, "", 0, 0, {}});
     std::error_code ignored;  // there is none unless checkpoint_every wrote one
@@ -126,11 +127,11 @@ class Driver final : public StageRun {
  private:
   void snapshot() {
     out_.write_snapshot(s_);
-    snapshot_step_ = s_.step;
+    snapshot_step_ = s_.scene().step;
   }
   void row() {
     out_.append_timeseries(s_);
-    row_step_ = s_.step;
+    row_step_ = s_.scene().step;
   }
   void save_partial() {
     checkpoint::Provenance p{case_toml_, stage_.name, t0_, done_, {}};
@@ -146,7 +147,7 @@ class Driver final : public StageRun {
         sig, fmt::format("stopped by {} in stage \"{}\" at step {} (t = {}); what was written "
                          "is complete{}",
                          sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal",
-                         stage_.name, s_.step, format_quantity(s_.time, dim::time),
+                         stage_.name, s_.scene().step, format_quantity(s_.scene().time, dim::time),
                          stage_.stage->resumable()
                              ? fmt::format("; --resume goes on from {}", partial_)
                              : fmt::format("; stage \"{}\" restarts with --from {}",
@@ -155,7 +156,7 @@ class Driver final : public StageRun {
 
   // The share of the stage done: of its duration, or of its steps.
   double fraction() const {
-    return stage_.duration ? (s_.time - t0_) / *stage_.duration
+    return stage_.duration ? (s_.scene().time - t0_) / *stage_.duration
                            : static_cast<double>(done_) / static_cast<double>(*stage_.steps);
   }
 
@@ -170,7 +171,7 @@ class Driver final : public StageRun {
                              : f > 0 ? fmt::format("ETA {}", clock_text(wall * (1 - f) / f))
                                      : std::string("ETA ?");
     fmt::print(progress_, "fibrenet: {} step {} ({:.0f}%)  t = {}  {:.3g} steps/s  {}  {}\n",
-               stage_.name, done_, 100 * f, format_quantity(s_.time, dim::time), rate, when,
+               stage_.name, done_, 100 * f, format_quantity(s_.scene().time, dim::time), rate, when,
                stage_.stage->figure(s_));
     std::fflush(progress_);
   }
@@ -231,7 +232,7 @@ System load_checked(const std::string& path, const Case& c, size_t stages, const
                             "follow from {} as it is now; run from the first stage it changes "
                             "(or from the start)",
                             option, path, changed, c.file));
-  s.integration.threads = c.system.integration.threads;  // a run setting, not saved state
+  s.edit_integration().threads = c.system.integration().threads;  // a run setting, not saved state
   return s;
 }
 

@@ -243,21 +243,21 @@ std::vector<int> add_to_system(System& system, const std::vector<GeneratedFibre>
   std::vector<int> ids;
   ids.reserve(fibres.size());
   for (const GeneratedFibre& g : fibres) {
-    const int first = static_cast<int>(system.beads.size());
-    const size_t first_bond = system.bonds.size();
-    ids.push_back(system.add_fibre(g.centres, g.radius, g.material));
-    for (size_t k = 0; k < g.orientations.size(); ++k) system.beads.q[first + k] = g.orientations[k];
+    const int first = static_cast<int>(system.scene().beads.size());
+    const size_t first_bond = system.scene().bonds.size();
+    ids.push_back(system.edit().add_fibre(g.centres, g.radius, g.material));
+    for (size_t k = 0; k < g.orientations.size(); ++k) system.edit().beads.q[first + k] = g.orientations[k];
     // The fibre's bonds are the last ones; re-add them so Bonds::add takes the twisted frames
     // as their reference state.
     struct Made { int i, j, type; int64_t gid; };
     std::vector<Made> made;
-    Bonds& b = system.bonds;
+    Bonds& b = system.edit().bonds;
     for (size_t k = first_bond; k < b.size(); ++k) made.push_back({b.i[k], b.j[k], b.type[k], b.gid[k]});
     while (b.size() > first_bond) b.remove(b.size() - 1);
     for (const Made& e : made)
       b.add(e.i, e.j, e.gid, e.type,
-            system.domain.minimum_image(system.beads.x[e.j] - system.beads.x[e.i]),
-            system.beads.q[e.i], system.beads.q[e.j]);
+            system.scene().domain.minimum_image(system.scene().beads.x[e.j] - system.scene().beads.x[e.i]),
+            system.scene().beads.q[e.i], system.scene().beads.q[e.j]);
   }
   return ids;
 }

@@ -17,7 +17,7 @@ struct Chain {
 };
 
 std::vector<Chain> chains_of(const System& s) {
-  const Beads& b = s.beads;
+  const Beads& b = s.scene().beads;
   std::vector<int> order;
   for (size_t k = 0; k < b.size(); ++k)
     if (b.fibre[k] >= 0) order.push_back(static_cast<int>(k));
@@ -33,10 +33,10 @@ std::vector<Chain> chains_of(const System& s) {
       chains.back().radius = b.radius[k];
     } else {
       const Vec3 prev = chains.back().x.back();
-      chains.back().x.push_back(prev + s.domain.minimum_image(b.x[k] - b.x[order[n - 1]]));
+      chains.back().x.push_back(prev + s.scene().domain.minimum_image(b.x[k] - b.x[order[n - 1]]));
     }
     chains.back().mass += b.mass[k];
-    chains.back().solid_volume += b.mass[k] / s.materials[b.material[k]].density;
+    chains.back().solid_volume += b.mass[k] / s.scene().materials[b.material[k]].density;
   }
   return chains;
 }
@@ -135,7 +135,7 @@ NetworkReport summarise(const std::vector<Chain>& chains, const Domain& domain, 
 }  // namespace
 
 double thickness_from_height_profile(const System& system, int cells) {
-  return thickness_from_height_profile(system, system.domain, cells);
+  return thickness_from_height_profile(system, system.scene().domain, cells);
 }
 
 double thickness_from_height_profile(const System& system, const Domain& box, int cells) {
@@ -143,7 +143,7 @@ double thickness_from_height_profile(const System& system, const Domain& box, in
 }
 
 NetworkReport report_network(const System& system, int height_cells) {
-  return summarise(chains_of(system), system.domain, height_cells);
+  return summarise(chains_of(system), system.scene().domain, height_cells);
 }
 
 NetworkReport report_network(const std::vector<GeneratedFibre>& fibres,

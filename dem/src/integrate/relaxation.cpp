@@ -14,27 +14,27 @@ namespace {
 class HeldScene {
  public:
   explicit HeldScene(System& s)
-      : s_(s), settings_(s.integration), v_(s.beads.v), w_(s.beads.w) {
-    for (PlaneWall& wall : s.walls) {
+      : s_(s), settings_(s.integration()), v_(s.scene().beads.v), w_(s.scene().beads.w) {
+    for (PlaneWall& wall : s.drive().walls) {
       wall_velocity_.push_back(wall.velocity);
       wall.velocity.setZero();
     }
-    s.integration.global_damping = 0;
-    s.integration.local_damping = 0;
+    s.set_damping(0, 0);
     // Every bead starts at rest: the kinematic ones stay so, the free ones start FIRE from rest.
-    for (size_t i = 0; i < s.beads.size(); ++i) {
-      s.beads.v[i].setZero();
-      s.beads.w[i].setZero();
+    for (size_t i = 0; i < s.scene().beads.size(); ++i) {
+      s.drive().beads.v[i].setZero();
+      s.drive().beads.w[i].setZero();
     }
   }
   ~HeldScene() {
-    Beads& b = s_.beads;
+    Beads& b = s_.drive().beads;
     for (size_t i = 0; i < b.size(); ++i) {
       b.v[i] = b.inv_mass[i] > 0 ? Vec3::Zero() : v_[i];
       b.w[i] = b.inv_inertia[i] > 0 ? Vec3::Zero() : w_[i];
     }
-    for (size_t k = 0; k < s_.walls.size(); ++k) s_.walls[k].velocity = wall_velocity_[k];
-    s_.integration = settings_;
+    for (size_t k = 0; k < s_.drive().walls.size(); ++k) s_.drive().walls[k].velocity = wall_velocity_[k];
+    s_.set_damping(settings_.global_damping, settings_.local_damping);
+    s_.set_dt(settings_.dt);
   }
   HeldScene(const HeldScene&) = delete;
   HeldScene& operator=(const HeldScene&) = delete;
@@ -64,8 +64,8 @@ double largest_residual(const Beads& b, size_t& bead) {
 // The load at the start: the largest force on any bead (kinematic ones included) or wall.
 double load_scale(const System& s) {
   double scale = 0;
-  for (const Vec3& f : s.beads.f) scale = std::max(scale, f.norm());
-  for (const PlaneWall& w : s.walls) scale = std::max(scale, w.force.norm());
+  for (const Vec3& f : s.scene().beads.f) scale = std::max(scale, f.norm());
+  for (const PlaneWall& w : s.scene().walls) scale = std::max(scale, w.force.norm());
   return scale;
 }
 
@@ -78,11 +78,11 @@ RelaxResult relax(System& s, const RelaxSettings& c) {
       !(c.f_alpha > 0 && c.f_alpha <= 1) || c.dt_start < 0 || !(c.dt_max_factor >= 1))
     throw Error("relax(): the settings need tolerance > 0, max_iterations ≥ 1, N_min ≥ 0, "
                 "f_inc > 1, 0 < f_dec < 1, 0 < α_start < 1, 0 < f_α ≤ 1, dt_0 ≥ 0, dt_max ≥ dt_0");
-  Beads& b = s.beads;
+  Beads& b = s.drive().beads;
   const HeldScene held(s);
   const double dt0 = c.dt_start > 0 ? c.dt_start : 0.1 * s.estimate_time_step().dt_critical;
   const double dt_max = c.dt_max_factor * dt0;
-  const int check_every = s.integration.check_every;
+  const int check_every = s.integration().check_every;
   double dt = dt0, alpha = c.alpha_start;
   int n_positive = 0;
   RelaxResult out;
@@ -137,7 +137,7 @@ RelaxResult relax(System& s, const RelaxSettings& c) {
     }
     // Symplectic Euler in pseudo-time: v ← v + dt F/m, x ← x + dt v (and ω, q).
     s.advance_beads(dt);
-    s.integration.dt = dt;  // the next force pass advances contact histories by v dt of this drift
+    s.set_dt(dt);  // the next force pass advances contact histories by v dt of this drift
     if (check_every > 0 && out.force_evaluations % check_every == 0) s.check_stability();
   }
 }

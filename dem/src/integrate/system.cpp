@@ -6,20 +6,14 @@
 
 namespace fibredem {
 
-static std::pair<int64_t, int64_t> ordered_pair(int64_t a, int64_t b) {
-  return a < b ? std::make_pair(a, b) : std::make_pair(b, a);
-}
-
 System::System() = default;
 System::~System() = default;
 System::System(System&&) noexcept = default;
 
 // A copy is independent: the force kernels (function pointers and tables) are cloned.
 System::System(const System& o)
-    : domain(o.domain), beads(o.beads), bonds(o.bonds), bond_types(o.bond_types),
-      materials(o.materials), walls(o.walls), contact(o.contact), integration(o.integration),
-      gravity(o.gravity), neighbors(o.neighbors), broken_bonds(o.broken_bonds), time(o.time),
-      step(o.step), book(o.book), force_hooks(o.force_hooks),
+    : scene_(o.scene_), contact_(o.contact_), integration_(o.integration_),
+      neighbors_(o.neighbors_), force_hooks_(o.force_hooks_),
       kernels_(o.kernels_ ? std::make_unique<ForceKernels>(*o.kernels_) : nullptr) {}
 
 System& System::operator=(const System& o) {
@@ -28,166 +22,92 @@ System& System::operator=(const System& o) {
 }
 System& System::operator=(System&&) noexcept = default;
 
-int System::add_material(const Material& m) {
-  materials.push_back(m);
-  return static_cast<int>(materials.size()) - 1;
-}
-
-int System::add_bond_type(const BondType& t) {
-  bond_types.push_back(t);
-  return static_cast<int>(bond_types.size()) - 1;
-}
-
-int System::add_fibre(const std::vector<Vec3>& centres, double radius, int material,
-                      bool mass_correction) {
-  if (centres.empty()) throw Error("a fibre needs at least one bead");
-  if (material < 0 || material >= static_cast<int>(materials.size()))
-    throw Error(fmt::format("fibre material {} does not exist", material));
-  const Material& m = materials[material];
-  const size_t n = centres.size();
-  std::vector<double> seg(n > 1 ? n - 1 : 0);
-  double mean = 0;
-  for (size_t k = 0; k + 1 < n; ++k) {
-    seg[k] = (centres[k + 1] - centres[k]).norm();
-    if (seg[k] > 2 * radius * (1 + 1e-9) || seg[k] <= 0)
-      throw Error(fmt::format("bead spacing {:.4g} m between beads {} and {} of a fibre must be in "
-                              "(0, 2a = {:.4g} m]", seg[k], k, k + 1, 2 * radius));
-    mean += seg[k] / static_cast<double>(n - 1);
-  }
-  const int fibre = book.next_fibre++;
-  const int chain = book.next_chain++;
-  if (n > 1) beads.enable_orientation();
-  int first = -1;
-  for (size_t k = 0; k < n; ++k) {
-    double mass, inertia;
-    if (n == 1 || !mass_correction) {
-      // A sphere: m = 4/3 π a³ ρ, I = 2/5 m a².
-      mass = 4.0 / 3.0 * kPi * radius * radius * radius * m.density;
-      inertia = 0.4 * mass * radius * radius;
-    } else {
-      // The bead carries the cylinder between the midpoints of its bonds: m = ρ π a² ℓ_b,
-      // I = m (a²/4 + ℓ_b²/12) (transverse axis of that cylinder).
-      const double share = 0.5 * ((k > 0 ? seg[k - 1] : 0) + (k + 1 < n ? seg[k] : 0));
-      mass = m.density * kPi * radius * radius * share;
-      inertia = mass * (radius * radius / 4 + share * share / 12);
-    }
-    const int idx = beads.add(centres[k], radius, mass, inertia, book.next_bead_gid++, fibre,
-                              static_cast<int>(k), material);
-    beads.chain[idx] = chain;
-    if (k == 0) first = idx;
-  }
-  if (n > 1) {
-    // One bond type per (material, radius, mean spacing).
-    int type = -1;
-    for (size_t t = 0; t < bond_types.size(); ++t) {
-      const BondType& bt = bond_types[t];
-      if (bt.fibre_bond && bt.name == m.name &&
-          std::fabs(bt.kn - m.youngs_modulus * kPi * radius * radius / mean) <= 1e-9 * bt.kn &&
-          std::fabs(bt.kb - m.youngs_modulus * kPi * std::pow(radius, 4) / 4 / mean) <= 1e-9 * bt.kb)
-        type = static_cast<int>(t);
-    }
-    if (type < 0) {
-      BondType bt = BondType::beam(m.name, m.youngs_modulus, m.shear_modulus, m.shear_coefficient,
-                                   radius, mean);
-      bt.damping = m.bond_damping;
-      bt.Fr0 = m.normal_strength;
-      bt.Fs0 = m.shear_strength;
-      bt.Gb0 = m.bending_strength;
-      bt.Gt0 = m.twist_strength;
-      type = add_bond_type(bt);
-    }
-    for (size_t k = 0; k + 1 < n; ++k) add_bond(first + static_cast<int>(k), first + static_cast<int>(k) + 1, type);
-  }
+Scene& System::edit() {
   kernels_.reset();
-  return fibre;
+  return scene_;
 }
 
-void System::add_bond(int i, int j, int type) {
-  beads.enable_orientation();
-  const Vec3 r0 = domain.minimum_image(beads.x[j] - beads.x[i]);
-  bonds.add(i, j, book.next_bond_gid++, type, r0, beads.q[i], beads.q[j]);
-  if (!bond_types[type].fibre_bond) {
-    auto key = ordered_pair(beads.gid[i], beads.gid[j]);
-    book.bonded_pairs.insert(std::lower_bound(book.bonded_pairs.begin(), book.bonded_pairs.end(), key), key);
-  }
+ContactSettings& System::edit_contact() {
   kernels_.reset();
+  return contact_;
+}
+
+IntegrationSettings& System::edit_integration() {
+  kernels_.reset();
+  return integration_;
+}
+
+void System::set_dt(double dt) {
+  if (!(dt > 0) || !std::isfinite(dt)) throw Error(fmt::format("time step {} s is not > 0", dt));
+  integration_.dt = dt;
+}
+
+void System::set_damping(double global, double local) {
+  if (!(global >= 0) || !(local >= 0 && local < 1))
+    throw Error(fmt::format("damping must be ≥ 0 (global {}, local {} < 1)", global, local));
+  integration_.global_damping = global;
+  integration_.local_damping = local;
 }
 
 double System::set_bond_shapes() {
   const double released = energies().bond();
-  for (size_t k = 0; k < bonds.size(); ++k) {
-    const int i = bonds.i[k], j = bonds.j[k];
-    bonds.set_reference(k, domain.minimum_image(beads.x[j] - beads.x[i]), beads.q[i], beads.q[j]);
-  }
+  scene_.set_bond_references();
   compute_forces();
   return released;
 }
 
-void System::scale_mass(double factor) {
-  for (size_t i = 0; i < beads.size(); ++i) {
-    beads.mass[i] *= factor;
-    beads.inertia[i] *= factor;
-    beads.inv_mass[i] /= factor;
-    beads.inv_inertia[i] /= factor;
-  }
-}
-
-double System::mass_total() const {
-  double m = 0;
-  for (double mi : beads.mass) m += mi;
-  return m;
-}
-
 void System::set_up() {
-  if (beads.size() == 0) throw Error("the scene has no beads");
+  if (scene_.beads.size() == 0) throw Error("the scene has no beads");
   for (int k = 0; k < 3; ++k)
-    if (!(domain.hi[k] > domain.lo[k]))
+    if (!(scene_.domain.hi[k] > scene_.domain.lo[k]))
       throw Error(fmt::format("the domain is empty in direction {} (lo {:.4g} m ≥ hi {:.4g} m)",
-                              "xyz"[k], domain.lo[k], domain.hi[k]));
-  if (!walls.empty() && contact.normal == NormalLaw::None)
+                              "xyz"[k], scene_.domain.lo[k], scene_.domain.hi[k]));
+  if (!scene_.walls.empty() && contact_.normal == NormalLaw::None)
     throw Error("walls need a contact law: set contact.model to \"hertz\" or \"linear\"");
-  for (PlaneWall& w : walls) {
+  for (PlaneWall& w : scene_.walls) {
     if (w.normal.norm() == 0) throw Error(fmt::format("wall '{}' has a zero normal", w.name));
     w.normal.normalize();
   }
   double amin = kInfinity, amax = 0;
-  for (double a : beads.radius) {
+  for (double a : scene_.beads.radius) {
     amin = std::min(amin, a);
     amax = std::max(amax, a);
   }
-  if (contact.skin < 0) contact.skin = 0.3 * amin;
-  neighbors.skin = contact.skin;
-  if (contact.normal != NormalLaw::None)
+  if (contact_.skin < 0) contact_.skin = ContactSettings::kSkinPerRadius * amin;
+  neighbors_.skin = contact_.skin;
+  if (contact_.normal != NormalLaw::None)
     for (int k = 0; k < 3; ++k)
-      if (domain.periodic[k] && domain.length()[k] < 2 * (2 * amax + contact.skin))
+      if (scene_.domain.periodic[k] && scene_.domain.length()[k] < 2 * (2 * amax + contact_.skin))
         throw Error(fmt::format("the periodic box is {:.4g} m long in {}, less than twice the "
-                                "contact cut-off {:.4g} m", domain.length()[k], "xyz"[k],
-                                2 * amax + contact.skin));
+                                "contact cut-off {:.4g} m", scene_.domain.length()[k], "xyz"[k],
+                                2 * amax + contact_.skin));
   kernels_ = ForceKernels::choose(*this);
-  for (PlaneWall& w : walls)
-    if (kernels_->friction) w.shear.resize(beads.size(), Vec3::Zero());
+  for (PlaneWall& w : scene_.walls)
+    if (kernels_->friction) w.shear.resize(scene_.beads.size(), Vec3::Zero());
 
   const TimeStepEstimate est = estimate_time_step();
-  if (integration.dt <= 0 || integration.auto_dt) {
-    integration.dt = integration.safety * est.dt_critical;
-    integration.auto_dt = true;
-  } else if (integration.dt > est.dt_critical) {
+  if (integration_.dt <= 0 || integration_.auto_dt) {
+    integration_.dt = integration_.safety * est.dt_critical;
+    integration_.auto_dt = true;
+  } else if (integration_.dt > est.dt_critical) {
     throw Error(fmt::format("time step {:.4g} s exceeds the critical step {:.4g} s set by {}; "
-                            "use dt ≤ {:.4g} s or dt = \"auto\"", integration.dt, est.dt_critical,
-                            est.limited_by, integration.safety * est.dt_critical));
+                            "use dt ≤ {:.4g} s or dt = \"auto\"", integration_.dt, est.dt_critical,
+                            est.limited_by, integration_.safety * est.dt_critical));
   }
-  if (!std::isfinite(integration.dt) || integration.dt <= 0)
+  if (!std::isfinite(integration_.dt) || integration_.dt <= 0)
     throw Error("no time step: the scene has no interaction and no dt was given");
   rebuild_neighbors(false);
-  if (integration.scheme == Scheme::VelocityVerlet) {
+  if (integration_.scheme == Scheme::VelocityVerlet) {
     // The first half kick needs forces; evaluating them must not advance the contact history
-    // (as LAMMPS/LIGGGHTS set-up, shearupdate = 0).
-    const HistoryGuard keep(*this);
-    compute_forces();
+    // or the wall forces (as LAMMPS/LIGGGHTS set-up, shearupdate = 0).
+    std::vector<Vec3> pair_shear = neighbors_.shear;
+    std::vector<PlaneWall> walls = scene_.walls;
+    compute_forces({scene_.beads.f, scene_.beads.t, pair_shear, walls});
   }
 }
 
-void System::resume() {
+void System::resume(NeighborList saved) {
+  neighbors_ = std::move(saved);
   kernels_ = ForceKernels::choose(*this);
 }
 
@@ -196,57 +116,65 @@ std::string System::kernel_description() const {
 }
 
 void System::rebuild_neighbors(bool allow_sort) {
-  for (Vec3& x : beads.x) domain.wrap(x);
-  if (contact.normal == NormalLaw::None) {
-    neighbors.x_ref = beads.x;
-    book.max_drift2 = 0;
+  for (Vec3& x : scene_.beads.x) scene_.domain.wrap(x);
+  if (contact_.normal == NormalLaw::None) {  // no pairs to list
+    neighbors_.i.clear();
+    neighbors_.j.clear();
+    neighbors_.shear.clear();
+    neighbors_.x_ref = scene_.beads.x;
+    scene_.book.max_drift2 = 0;
     return;
   }
-  const ContactExclusion excluded{contact.exclusion_bonds, &book.bonded_pairs};
+  const ContactExclusion excluded{contact_.exclusion_bonds, &scene_.book.bonded_pairs};
   const bool history = kernels_->friction;
-  if (allow_sort && integration.sort_every > 0 && step - book.last_sort_step >= integration.sort_every) {
+  if (allow_sort && integration_.sort_every > 0 && scene_.step - scene_.book.last_sort_step >= integration_.sort_every) {
     std::vector<int> order;
-    neighbors.build(beads, domain, excluded, history, &order, kernels_->threads);
+    neighbors_.build(scene_.beads, scene_.domain, excluded, history, &order, kernels_->threads);
     std::vector<int> new_of_old(order.size());
     for (size_t k = 0; k < order.size(); ++k) new_of_old[order[k]] = static_cast<int>(k);
-    beads.permute(order);
-    bonds.remap(new_of_old);
+    scene_.beads.permute(order);
+    scene_.bonds.remap(new_of_old);
     // The list just built (and its history) still names beads by their old index.
-    for (int32_t& a : neighbors.i) a = new_of_old[a];
-    for (int32_t& a : neighbors.j) a = new_of_old[a];
-    for (PlaneWall& w : walls)
+    for (int32_t& a : neighbors_.i) a = new_of_old[a];
+    for (int32_t& a : neighbors_.j) a = new_of_old[a];
+    for (PlaneWall& w : scene_.walls)
       if (!w.shear.empty()) {
         std::vector<Vec3> s(w.shear.size());
         for (size_t k = 0; k < order.size(); ++k) s[k] = w.shear[order[k]];
         w.shear.swap(s);
       }
-    book.last_sort_step = step;
+    scene_.book.last_sort_step = scene_.step;
   }
-  neighbors.build(beads, domain, excluded, history, nullptr, kernels_->threads);
-  book.max_drift2 = 0;
+  neighbors_.build(scene_.beads, scene_.domain, excluded, history, nullptr, kernels_->threads);
+  scene_.book.max_drift2 = 0;
 }
 
 void System::compute_forces() {
-  Beads& b = beads;
+  compute_forces({scene_.beads.f, scene_.beads.t, neighbors_.shear, scene_.walls});
+}
+
+void System::compute_forces(const ForceOutput& out) {
+  Beads& b = scene_.beads;
   parallel::for_chunks(b.size(), kernels_->threads, [&](int, size_t begin, size_t end) FIBREDEM_LOOP_BODY {
     for (size_t i = begin; i < end; ++i) {
-      b.f[i] = b.mass[i] * gravity;
+      b.f[i] = b.mass[i] * scene_.gravity;
       b.t[i].setZero();
     }
   });
   kernels_->breaking.clear();
-  if (kernels_->bonds[0]) kernels_->bonds[0](*this, *kernels_, nullptr);
-  if (kernels_->contacts[0]) kernels_->contacts[0](*this, *kernels_, nullptr);
-  if (kernels_->walls[0]) kernels_->walls[0](*this, *kernels_, nullptr);
-  for (auto& hook : force_hooks) hook(*this);
+  const ForceInput in{scene_, neighbors_, integration_.dt};
+  if (kernels_->bonds[0]) kernels_->bonds[0](in, out, *kernels_, nullptr);
+  if (kernels_->contacts[0]) kernels_->contacts[0](in, out, *kernels_, nullptr);
+  if (kernels_->walls[0]) kernels_->walls[0](in, out, *kernels_, nullptr);
+  for (auto& hook : force_hooks_) hook(scene_, integration_.dt);
   apply_damping();
   if (!kernels_->breaking.empty()) break_bonds();
 }
 
 void System::apply_damping() {
   // Kinematic beads (prescribed motion) are not damped.
-  Beads& b = beads;
-  const double a = integration.global_damping, al = integration.local_damping;
+  Beads& b = scene_.beads;
+  const double a = integration_.global_damping, al = integration_.local_damping;
   if (a <= 0 && al <= 0) return;
   parallel::for_chunks(b.size(), kernels_->threads, [&](int, size_t begin, size_t end) FIBREDEM_LOOP_BODY {
     if (a > 0)
@@ -265,53 +193,20 @@ void System::apply_damping() {
   });
 }
 
-void System::remove_bond(size_t n) {
-  const int i = bonds.i[n], j = bonds.j[n];
-  const bool fibre_bond = bond_types[bonds.type[n]].fibre_bond;
-  bonds.remove(n);
-  if (fibre_bond) {
-    // The fibre splits: the beads after the cut form a new chain, free to touch the others.
-    const int chain = beads.chain[i], split = std::max(beads.position_in_fibre[i], beads.position_in_fibre[j]);
-    const int fresh = book.next_chain++;
-    for (size_t k = 0; k < beads.size(); ++k)
-      if (beads.chain[k] == chain && beads.position_in_fibre[k] >= split) beads.chain[k] = fresh;
-  } else {
-    // The pair is no longer bonded: it may touch again.
-    const auto key = ordered_pair(beads.gid[i], beads.gid[j]);
-    auto it = std::lower_bound(book.bonded_pairs.begin(), book.bonded_pairs.end(), key);
-    if (it != book.bonded_pairs.end() && *it == key) book.bonded_pairs.erase(it);
-  }
-}
-
 void System::break_bonds() {
   auto& brk = kernels_->breaking;
   std::sort(brk.begin(), brk.end(), [](auto& p, auto& q) { return p.bond > q.bond; });
   for (const auto& e : brk) {
     const size_t n = e.bond;
-    const int i = bonds.i[n], j = bonds.j[n];
-    BrokenBond log{bonds.gid[n], beads.gid[i], beads.gid[j], bonds.type[n], time,
-                   beads.x[i] + 0.5 * domain.minimum_image(beads.x[j] - beads.x[i]),
+    const int i = scene_.bonds.i[n], j = scene_.bonds.j[n];
+    BrokenBond log{scene_.bonds.gid[n], scene_.beads.gid[i], scene_.beads.gid[j], scene_.bonds.type[n], scene_.time,
+                   scene_.beads.x[i] + 0.5 * scene_.domain.minimum_image(scene_.beads.x[j] - scene_.beads.x[i]),
                    {e.ratio[0], e.ratio[1], e.ratio[2], e.ratio[3]}};
-    broken_bonds.push_back(log);
-    remove_bond(n);
+    scene_.broken_bonds.push_back(log);
+    scene_.remove_bond(n);
   }
   brk.clear();
   rebuild_neighbors(false);  // the freed pairs may touch from now on
-}
-
-System::HistoryGuard::HistoryGuard(System& s) : s_(s), shear_(s.neighbors.shear) {
-  for (const PlaneWall& w : s.walls) {
-    wall_shear_.push_back(w.shear);
-    wall_force_.push_back(w.force);
-  }
-}
-
-System::HistoryGuard::~HistoryGuard() {
-  s_.neighbors.shear = std::move(shear_);
-  for (size_t k = 0; k < s_.walls.size(); ++k) {
-    s_.walls[k].shear = std::move(wall_shear_[k]);
-    s_.walls[k].force = wall_force_[k];
-  }
 }
 
 static inline void rotate(Quat& q, const Vec3& w, double dt) {
@@ -344,14 +239,14 @@ static double kick_drift(Beads& b, const std::vector<Vec3>& x_ref, double kick, 
 
 void System::integrate_first_half() {
   // Velocity Verlet: half kick, then drift.
-  const double dt = integration.dt;
-  book.max_drift2 = std::max(book.max_drift2,
-                             kick_drift(beads, neighbors.x_ref, 0.5 * dt, dt, kernels_->threads));
+  const double dt = integration_.dt;
+  scene_.book.max_drift2 = std::max(scene_.book.max_drift2,
+                             kick_drift(scene_.beads, neighbors_.x_ref, 0.5 * dt, dt, kernels_->threads));
 }
 
 void System::integrate_second_half() {
-  Beads& b = beads;
-  const double h = 0.5 * integration.dt;
+  Beads& b = scene_.beads;
+  const double h = 0.5 * integration_.dt;
   parallel::for_chunks(b.size(), kernels_->threads, [&](int, size_t begin, size_t end) FIBREDEM_LOOP_BODY {
     const double hk = h;  // a local: a store to b.v cannot change it
     for (size_t i = begin; i < end; ++i) {
@@ -362,66 +257,66 @@ void System::integrate_second_half() {
 }
 
 void System::maybe_rebuild(bool allow_sort) {
-  const double half = 0.5 * neighbors.skin;
-  if (book.max_drift2 > half * half) rebuild_neighbors(allow_sort);
+  const double half = 0.5 * neighbors_.skin;
+  if (scene_.book.max_drift2 > half * half) rebuild_neighbors(allow_sort);
 }
 
 void System::advance_beads(double dt) {
   if (!kernels_) throw Error("System::set_up() must be called before relaxing");
-  book.max_drift2 = std::max(book.max_drift2,
-                             kick_drift(beads, neighbors.x_ref, dt, dt, kernels_->threads));
+  scene_.book.max_drift2 = std::max(scene_.book.max_drift2,
+                             kick_drift(scene_.beads, neighbors_.x_ref, dt, dt, kernels_->threads));
   maybe_rebuild(false);
 }
 
 void System::move_walls() {
-  for (PlaneWall& w : walls) w.point += integration.dt * w.velocity;
+  for (PlaneWall& w : scene_.walls) w.point += integration_.dt * w.velocity;
 }
 
 void System::step_once() {
   if (!kernels_) throw Error("System::set_up() must be called before stepping");
-  const double dt = integration.dt;
-  if (integration.scheme == Scheme::SymplecticEuler) {
+  const double dt = integration_.dt;
+  if (integration_.scheme == Scheme::SymplecticEuler) {
     // ESyS-Particle: forces at x_n, v_{n+1} = v_n + dt a_n, x_{n+1} = x_n + dt v_{n+1}.
     compute_forces();
-    book.max_drift2 = std::max(book.max_drift2,
-                               kick_drift(beads, neighbors.x_ref, dt, dt, kernels_->threads));
+    scene_.book.max_drift2 = std::max(scene_.book.max_drift2,
+                               kick_drift(scene_.beads, neighbors_.x_ref, dt, dt, kernels_->threads));
     move_walls();
-    time += dt;
-    ++step;
+    scene_.time += dt;
+    ++scene_.step;
     maybe_rebuild(true);
   } else {
     integrate_first_half();
     move_walls();
-    time += dt;
-    ++step;
+    scene_.time += dt;
+    ++scene_.step;
     maybe_rebuild(true);
     compute_forces();
     integrate_second_half();
   }
-  if (integration.check_every > 0 && step % integration.check_every == 0) check_stability();
+  if (integration_.check_every > 0 && scene_.step % integration_.check_every == 0) check_stability();
 }
 
 void System::run(int64_t steps) {
   for (int64_t n = 0; n < steps; ++n) step_once();
 }
 
-Energies System::energies() {
-  if (!kernels_) set_up();
+Energies System::energies() const {
+  if (!kernels_) throw Error("System::set_up() must be called before evaluating energies");
   Energies E;
-  {
-    // Evaluate on copies of the state a force pass changes (history, forces).
-    const HistoryGuard keep(*this);
-    const std::vector<Vec3> f = beads.f, t = beads.t;
-    if (kernels_->bonds[1]) kernels_->bonds[1](*this, *kernels_, &E);
-    if (kernels_->contacts[1]) kernels_->contacts[1](*this, *kernels_, &E);
-    if (kernels_->walls[1]) kernels_->walls[1](*this, *kernels_, &E);
-    beads.f = f;
-    beads.t = t;
-  }
-  for (size_t i = 0; i < beads.size(); ++i) {
-    if (beads.inv_mass[i] > 0) E.kinetic += 0.5 * beads.mass[i] * beads.v[i].squaredNorm();
-    if (beads.inv_inertia[i] > 0) E.rotational += 0.5 * beads.inertia[i] * beads.w[i].squaredNorm();
-    E.potential -= beads.mass[i] * gravity.dot(beads.x[i]);
+  // The loops with energy tallies, on scratch copies of what a force pass writes.
+  std::vector<Vec3> f(scene_.beads.size(), Vec3::Zero()), t(scene_.beads.size(), Vec3::Zero());
+  std::vector<Vec3> pair_shear = neighbors_.shear;
+  std::vector<PlaneWall> walls = scene_.walls;
+  const ForceInput in{scene_, neighbors_, integration_.dt};
+  const ForceOutput out{f, t, pair_shear, walls};
+  if (kernels_->bonds[1]) kernels_->bonds[1](in, out, *kernels_, &E);
+  if (kernels_->contacts[1]) kernels_->contacts[1](in, out, *kernels_, &E);
+  if (kernels_->walls[1]) kernels_->walls[1](in, out, *kernels_, &E);
+  const Beads& b = scene_.beads;
+  for (size_t i = 0; i < b.size(); ++i) {
+    if (b.inv_mass[i] > 0) E.kinetic += 0.5 * b.mass[i] * b.v[i].squaredNorm();
+    if (b.inv_inertia[i] > 0) E.rotational += 0.5 * b.inertia[i] * b.w[i].squaredNorm();
+    E.potential -= b.mass[i] * scene_.gravity.dot(b.x[i]);
   }
   return E;
 }

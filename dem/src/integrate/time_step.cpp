@@ -11,19 +11,19 @@
 namespace fibredem {
 
 TimeStepEstimate System::estimate_time_step() const {
-  const size_t N = beads.size();
+  const size_t N = scene_.beads.size();
   std::vector<double> wt(N, 0.0), wr(N, 0.0);  // ω² bounds, translation and rotation
   std::vector<int> mode_t(N, -1), mode_r(N, -1);
   const auto geo = [](double a, double b) { return std::sqrt(a * b); };  // of inverse masses
-  for (size_t n = 0; n < bonds.size(); ++n) {
-    const int i = bonds.i[n], j = bonds.j[n];
-    const BondType& T = bond_types[bonds.type[n]];
-    const double l = bonds.length0[n];
+  for (size_t n = 0; n < scene_.bonds.size(); ++n) {
+    const int i = scene_.bonds.i[n], j = scene_.bonds.j[n];
+    const BondType& T = scene_.bond_types[scene_.bonds.type[n]];
+    const double l = scene_.bonds.length0[n];
     const double k = std::max(T.kn, T.ks);
     const double kr = std::max(T.kb, T.kt) + T.ks * l * l / 4;
     const double c = T.ks * l / 2;  // shear–rotation coupling
-    const double mi = beads.inv_mass[i], mj = beads.inv_mass[j];
-    const double ii = beads.inv_inertia[i], ij = beads.inv_inertia[j];
+    const double mi = scene_.beads.inv_mass[i], mj = scene_.beads.inv_mass[j];
+    const double ii = scene_.beads.inv_inertia[i], ij = scene_.beads.inv_inertia[j];
     wt[i] += k * (mi + geo(mi, mj)) + c * (geo(mi, ii) + geo(mi, ij));
     wt[j] += k * (mj + geo(mi, mj)) + c * (geo(mj, ij) + geo(mj, ii));
     wr[i] += kr * (ii + geo(ii, ij)) + c * (geo(ii, mi) + geo(ii, mj));
@@ -40,33 +40,33 @@ TimeStepEstimate System::estimate_time_step() const {
       est.bead_gid = gid;
     }
   };
-  const bool linear = contact.normal == NormalLaw::Linear;
+  const bool linear = contact_.normal == NormalLaw::Linear;
   for (size_t i = 0; i < N; ++i) {
     double wc = 0;
-    if (linear && beads.inv_mass[i] > 0) {
+    if (linear && scene_.beads.inv_mass[i] > 0) {
       // Two contacts (an equal bead or a wall on each side), Gershgorin: ω² ≤ 4 k_n / m.
-      const Material& m = materials[beads.material[i]];
+      const Material& m = scene_.materials[scene_.beads.material[i]];
       const ContactPair p = ContactPair::of(m, m);
-      wc = 2 * kPi * p.Et_eff * beads.radius[i] * beads.inv_mass[i];
+      wc = 2 * kPi * p.Et_eff * scene_.beads.radius[i] * scene_.beads.inv_mass[i];
     }
-    const std::string bead = fmt::format("bead {} (fibre {})", beads.gid[i], beads.fibre[i]);
+    const std::string bead = fmt::format("bead {} (fibre {})", scene_.beads.gid[i], scene_.beads.fibre[i]);
     if (mode_t[i] >= 0)
-      consider(wt[i] + wc, fmt::format("bond {} at {}, stretch/shear", bonds.gid[mode_t[i]], bead),
-               beads.gid[i]);
+      consider(wt[i] + wc, fmt::format("bond {} at {}, stretch/shear", scene_.bonds.gid[mode_t[i]], bead),
+               scene_.beads.gid[i]);
     else
-      consider(wc, fmt::format("linear contact of {}", bead), beads.gid[i]);
+      consider(wc, fmt::format("linear contact of {}", bead), scene_.beads.gid[i]);
     if (mode_r[i] >= 0)
-      consider(wr[i], fmt::format("bond {} at {}, bending/twist", bonds.gid[mode_r[i]], bead),
-               beads.gid[i]);
-    if (contact.normal == NormalLaw::Hertz && beads.inv_mass[i] > 0) {
-      const Material& m = materials[beads.material[i]];
-      const double rho = beads.mass[i] / (4.0 / 3.0 * kPi * std::pow(beads.radius[i], 3));
+      consider(wr[i], fmt::format("bond {} at {}, bending/twist", scene_.bonds.gid[mode_r[i]], bead),
+               scene_.beads.gid[i]);
+    if (contact_.normal == NormalLaw::Hertz && scene_.beads.inv_mass[i] > 0) {
+      const Material& m = scene_.materials[scene_.beads.material[i]];
+      const double rho = scene_.beads.mass[i] / (4.0 / 3.0 * kPi * std::pow(scene_.beads.radius[i], 3));
       const double G = m.transverse_modulus / (2 * (1 + m.poisson_ratio));
-      const double tr = kPi * beads.radius[i] * std::sqrt(rho / G) / (0.1631 * m.poisson_ratio + 0.8766);
+      const double tr = kPi * scene_.beads.radius[i] * std::sqrt(rho / G) / (0.1631 * m.poisson_ratio + 0.8766);
       if (tr < est.dt_critical) {
         est.dt_critical = tr;
         est.limited_by = fmt::format("Hertz contact (Rayleigh time) of {}", bead);
-        est.bead_gid = beads.gid[i];
+        est.bead_gid = scene_.beads.gid[i];
       }
     }
   }
@@ -74,43 +74,43 @@ TimeStepEstimate System::estimate_time_step() const {
 }
 
 void System::check_stability() const {
-  const double dt = integration.dt;
-  for (size_t i = 0; i < beads.size(); ++i) {
-    const double speed = beads.v[i].norm();
-    const bool finite = beads.x[i].allFinite() && std::isfinite(speed) && beads.w[i].allFinite();
-    const double per_step = speed * dt / beads.radius[i];
-    if (finite && per_step <= integration.max_step_fraction) continue;
+  const double dt = integration_.dt;
+  for (size_t i = 0; i < scene_.beads.size(); ++i) {
+    const double speed = scene_.beads.v[i].norm();
+    const bool finite = scene_.beads.x[i].allFinite() && std::isfinite(speed) && scene_.beads.w[i].allFinite();
+    const double per_step = speed * dt / scene_.beads.radius[i];
+    if (finite && per_step <= integration_.max_step_fraction) continue;
     const TimeStepEstimate est = estimate_time_step();
     throw Error(fmt::format(
         "unstable at step {} (t = {:.6g} s): bead {} of fibre {} at ({:.4g}, {:.4g}, {:.4g}) m {}; "
         "the stiffest interaction is {}, critical step {:.4g} s; dt = {:.4g} s is in use, a safe "
         "step is ≤ {:.4g} s (or lower the loading rate)",
-        step, time, beads.gid[i], beads.fibre[i], beads.x[i][0], beads.x[i][1], beads.x[i][2],
+        scene_.step, scene_.time, scene_.beads.gid[i], scene_.beads.fibre[i], scene_.beads.x[i][0], scene_.beads.x[i][1], scene_.beads.x[i][2],
         finite ? fmt::format("moves {:.3g} radii per step (limit {:.3g})", per_step,
-                             integration.max_step_fraction)
+                             integration_.max_step_fraction)
                : std::string("has a non-finite position or velocity"),
-        est.limited_by, est.dt_critical, dt, integration.safety * est.dt_critical));
+        est.limited_by, est.dt_critical, dt, integration_.safety * est.dt_critical));
   }
-  for (size_t n = 0; n < neighbors.size(); ++n) {
-    const int i = neighbors.i[n], j = neighbors.j[n];
-    const double overlap = relative_overlap(i, j);
-    if (overlap <= kMaxOverlap) continue;
+  for (size_t n = 0; n < neighbors_.size(); ++n) {
+    const int i = neighbors_.i[n], j = neighbors_.j[n];
+    const double overlap = scene_.relative_overlap(i, j);
+    if (overlap <= Scene::kMaxOverlap) continue;
     const std::string where = fmt::format("unstable at step {} (t = {:.6g} s): beads {} and {} overlap by "
                                           "{:.3g} of their contact radius (limit {})",
-                                          step, time, beads.gid[i], beads.gid[j], overlap, kMaxOverlap);
+                                          scene_.step, scene_.time, scene_.beads.gid[i], scene_.beads.gid[j], overlap, Scene::kMaxOverlap);
     // Two beads of one fibre further apart along it than a periodic box edge: most likely the
     // fibre is longer than the box and meets its own image.
     double edge = std::numeric_limits<double>::infinity();
     for (int a = 0; a < 3; ++a)
-      if (domain.periodic[a]) edge = std::min(edge, domain.length()[a]);
-    const double along = std::abs(beads.position_in_fibre[i] - beads.position_in_fibre[j]) *
-                         (beads.radius[i] + beads.radius[j]);
-    if (beads.fibre[i] == beads.fibre[j] && along + beads.radius[i] + beads.radius[j] > edge)
+      if (scene_.domain.periodic[a]) edge = std::min(edge, scene_.domain.length()[a]);
+    const double along = std::abs(scene_.beads.position_in_fibre[i] - scene_.beads.position_in_fibre[j]) *
+                         (scene_.beads.radius[i] + scene_.beads.radius[j]);
+    if (scene_.beads.fibre[i] == scene_.beads.fibre[j] && along + scene_.beads.radius[i] + scene_.beads.radius[j] > edge)
       throw Error(fmt::format("{}: both are beads of fibre {}, {:.4g} m apart along it, as much as "
                               "the periodic box's {:.4g} m, so the fibre most likely meets its own "
                               "image through the periodic boundary; enlarge the box or shorten "
                               "the fibre",
-                              where, beads.fibre[i], along, edge));
+                              where, scene_.beads.fibre[i], along, edge));
     throw Error(fmt::format("{}; the contact is too soft for the load or dt = {:.4g} s is too large",
                             where, dt));
   }

@@ -2,11 +2,11 @@
 
 namespace fibredem {
 
-std::function<void(System&)> embedded_flow_hook(const System& s, const EmbeddedFlow& flow) {
+std::function<void(Scene&, double)> embedded_flow_hook(const Scene& s, const EmbeddedFlow& flow) {
   const FluidDrag drag(s, flow.drag, flow.density, flow.viscosity, flow.buoyancy,
                        flow.sphere_law, flow.rotation);
   const FluidDrag::Local fluid{flow.velocity, 1.0};
-  return [drag, fluid](System& sys) {
+  return [drag, fluid](Scene& sys, double) {
     drag.apply(
         sys, [&fluid](const FluidDrag::Site&) { return fluid; },
         [](const FluidDrag::Site&, const Vec3&, double) {});

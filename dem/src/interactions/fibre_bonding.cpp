@@ -7,11 +7,11 @@
 namespace fibredem {
 
 ContactElastic contact_elastic(const System& s, int i, int j, double delta) {
-  if (delta <= 0 || s.contact.normal == NormalLaw::None) return {};
-  const ContactPair p = ContactPair::of(s.materials[s.beads.material[i]], s.materials[s.beads.material[j]]);
-  const double reff = s.beads.radius[i] * s.beads.radius[j] / (s.beads.radius[i] + s.beads.radius[j]);
+  if (delta <= 0 || s.contact().normal == NormalLaw::None) return {};
+  const ContactPair p = ContactPair::of(s.scene().materials[s.scene().beads.material[i]], s.scene().materials[s.scene().beads.material[j]]);
+  const double reff = s.scene().beads.radius[i] * s.scene().beads.radius[j] / (s.scene().beads.radius[i] + s.scene().beads.radius[j]);
   double kn, kt, d;
-  if (s.contact.normal == NormalLaw::Hertz) {
+  if (s.contact().normal == NormalLaw::Hertz) {
     detail::HertzNormal::stiffness(p, reff, delta, 0, kn, kt, d);
     return {kn * delta, detail::HertzNormal::energy_factor * kn * delta * delta};
   }
@@ -21,13 +21,13 @@ ContactElastic contact_elastic(const System& s, int i, int j, double delta) {
 
 BondingResult create_fibre_bonds(System& s, const BondingCriterion& c, const FibreBondSpec& spec) {
   if (!s.set_up_done()) s.set_up();
-  const Beads& b = s.beads;
+  const Beads& b = s.scene().beads;
   struct Candidate { int64_t gi, gj; int i, j; double delta; };
   std::vector<Candidate> cand;
-  for (size_t n = 0; n < s.neighbors.size(); ++n) {
-    const int i = s.neighbors.i[n], j = s.neighbors.j[n];
+  for (size_t n = 0; n < s.neighbors().size(); ++n) {
+    const int i = s.neighbors().i[n], j = s.neighbors().j[n];
     if (b.fibre[i] == b.fibre[j]) continue;
-    const double delta = s.overlap(i, j);
+    const double delta = s.scene().overlap(i, j);
     const bool near = c.kind == BondingCriterion::Kind::WithinGap ? -delta <= c.gap : delta > 0;
     if (!near) continue;
     if (c.kind == BondingCriterion::Kind::MinimumForce && contact_elastic(s, i, j, delta).force < c.min_force)
@@ -49,7 +49,7 @@ BondingResult create_fibre_bonds(System& s, const BondingCriterion& c, const Fib
   // One bond type per distinct rounded length would be overkill: the stiffness uses the mean
   // centre distance of the chosen pairs; each bond keeps its own reference length.
   double mean = 0;
-  for (auto [i, j] : chosen) mean += s.domain.minimum_image(b.x[j] - b.x[i]).norm() / chosen.size();
+  for (auto [i, j] : chosen) mean += s.scene().domain.minimum_image(b.x[j] - b.x[i]).norm() / chosen.size();
   if (chosen.empty()) return result;
   BondType t;
   if (spec.kn > 0) {
@@ -70,8 +70,8 @@ BondingResult create_fibre_bonds(System& s, const BondingCriterion& c, const Fib
   t.Fs0 = spec.strength_scale * spec.Fs0;
   t.Gb0 = spec.strength_scale * spec.Gb0;
   t.Gt0 = spec.strength_scale * spec.Gt0;
-  const int type = s.add_bond_type(t);
-  for (auto [i, j] : chosen) s.add_bond(i, j, type);
+  const int type = s.edit().add_bond_type(t);
+  for (auto [i, j] : chosen) s.edit().add_bond(i, j, type);
   result.created = chosen.size();
   s.set_up();
   return result;

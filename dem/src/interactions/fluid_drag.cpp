@@ -5,7 +5,7 @@
 
 namespace fibredem {
 
-FluidDrag::FluidDrag(const System& s, Law law, double density, double viscosity, bool buoyancy,
+FluidDrag::FluidDrag(const Scene& s, Law law, double density, double viscosity, bool buoyancy,
                      fibrecfd::SphereDragLaw sphere_law, bool rotation)
     : law_(law),
       density_(density),
@@ -35,7 +35,7 @@ FluidDrag::FluidDrag(const System& s, Law law, double density, double viscosity,
   }
 }
 
-double FluidDrag::relaxation_time(const System& s) const {
+double FluidDrag::relaxation_time(const Scene& s) const {
   double tau = std::numeric_limits<double>::infinity();
   if (law_ == Law::None) return tau;
   const Beads& b = s.beads;

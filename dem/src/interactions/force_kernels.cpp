@@ -11,11 +11,12 @@ using detail::contact_force;
 using detail::V3;
 
 template <bool Failure, bool Damping, bool WithEnergy>
-void bond_loop(System& s, ForceKernels& k, Energies* E) {
-  Beads& b = s.beads;
+void bond_loop(const ForceInput& in, const ForceOutput& out, ForceKernels& k, Energies* E) {
+  const Scene& s = in.scene;
+  const Beads& b = s.beads;
   const Bonds& bd = s.bonds;
   k.clear_parts();
-  k.scatter.run(bd.size(), k.threads, b.f, &b.t,
+  k.scatter.run(bd.size(), k.threads, out.f, &out.t,
                 [&](int t, size_t begin, size_t end, Vec3* f, Vec3* tq) FIBREDEM_LOOP_BODY {
     ForceKernels::Part& part = k.parts[t];
     for (size_t n = begin; n < end; ++n) {
@@ -28,19 +29,19 @@ void bond_loop(System& s, ForceKernels& k, Energies* E) {
         ieff = ii > 0 ? 1 / ii : 0;
       }
       const BondType& T = s.bond_types[bd.type[n]];
-      const auto out = bond_force<Failure, Damping, WithEnergy>(
+      const auto load = bond_force<Failure, Damping, WithEnergy>(
           T, r, b.q[i], b.q[j], bd.d_i[n], bd.q0[n], bd.length0[n], b.v[j] - b.v[i],
           b.w[j] - b.w[i], meff, ieff, &part.energies);
       if constexpr (Failure) {
-        if (out.ratio[0] + out.ratio[1] + out.ratio[2] + out.ratio[3] >= 1.0) {
-          part.breaking.push_back({n, {out.ratio[0], out.ratio[1], out.ratio[2], out.ratio[3]}});
+        if (load.ratio[0] + load.ratio[1] + load.ratio[2] + load.ratio[3] >= 1.0) {
+          part.breaking.push_back({n, {load.ratio[0], load.ratio[1], load.ratio[2], load.ratio[3]}});
           continue;  // a bond that breaks this step carries no load
         }
       }
-      f[i] += out.force_i;
-      f[j] -= out.force_i;
-      tq[i] += out.torque_i;
-      tq[j] += out.torque_j;
+      f[i] += load.force_i;
+      f[j] -= load.force_i;
+      tq[i] += load.torque_i;
+      tq[j] += load.torque_j;
     }
   });
   k.combine_parts(E);
@@ -63,13 +64,15 @@ inline void set_lane(double (&a)[3][kBatch], int m, const Vec3& v) {
 }
 
 template <class Normal, class Tangential, bool WithEnergy>
-void contact_loop(System& s, ForceKernels& k, Energies* E) {
+void contact_loop(const ForceInput& in, const ForceOutput& out, ForceKernels& k, Energies* E) {
   constexpr bool Friction = Tangential::friction;
-  Beads& b = s.beads;
-  NeighborList& nl = s.neighbors;
-  const double dt = s.dt();
+  const Scene& s = in.scene;
+  const Beads& b = s.beads;
+  const NeighborList& nl = in.pairs;
+  std::vector<Vec3>& history = out.pair_shear;
+  const double dt = in.dt;
   k.clear_parts();
-  k.scatter.run(nl.size(), k.threads, b.f, Friction ? &b.t : nullptr,
+  k.scatter.run(nl.size(), k.threads, out.f, Friction ? &out.t : nullptr,
                 [&, dt](int t, size_t begin, size_t end, Vec3* f, Vec3* tq) FIBREDEM_LOOP_BODY {
     Energies* Et = &k.parts[t].energies;
     PairBatch B;
@@ -91,7 +94,7 @@ void contact_loop(System& s, ForceKernels& k, Energies* E) {
         apart += !touch;
       }
       if constexpr (Friction)
-        for (int a = 0; a < apart; ++a) nl.shear[B.apart[a]].setZero();
+        for (int a = 0; a < apart; ++a) history[B.apart[a]].setZero();
       for (int m = 0; m < touching; ++m) {
         const int n = B.pair[m], i = nl.i[n], j = nl.j[n];
         B.i[m] = i;
@@ -104,7 +107,7 @@ void contact_loop(System& s, ForceKernels& k, Energies* E) {
         if constexpr (Friction) {
           set_lane(B.wi, m, b.w[i]);
           set_lane(B.wj, m, b.w[j]);
-          set_lane(B.shear, m, nl.shear[n]);
+          set_lane(B.shear, m, history[n]);
         }
       }
       for (int m = 0; m < touching; ++m) {
@@ -125,13 +128,13 @@ void contact_loop(System& s, ForceKernels& k, Energies* E) {
             shear[c] = B.shear[c][m];
           }
         }
-        const auto out = contact_force<Normal, Tangential, WithEnergy>(
+        const auto load = contact_force<Normal, Tangential, WithEnergy>(
             k.pairs[B.materials[m]], en, delta, reff, meff, cri, crj, vr, wsum, shear, dt, Et);
         for (int c = 0; c < 3; ++c) {
-          B.force[c][m] = out.force[c];
+          B.force[c][m] = load.force[c];
           if constexpr (Friction) {
-            B.torque_i[c][m] = out.torque_i[c];
-            B.torque_j[c][m] = out.torque_j[c];
+            B.torque_i[c][m] = load.torque_i[c];
+            B.torque_j[c][m] = load.torque_j[c];
             B.shear[c][m] = shear[c];
           }
         }
@@ -143,7 +146,7 @@ void contact_loop(System& s, ForceKernels& k, Energies* E) {
         if constexpr (Friction) {
           tq[B.i[m]] += lane(B.torque_i, m);
           tq[B.j[m]] += lane(B.torque_j, m);
-          nl.shear[B.pair[m]] = lane(B.shear, m);
+          history[B.pair[m]] = lane(B.shear, m);
         }
       }
     }
@@ -153,12 +156,16 @@ void contact_loop(System& s, ForceKernels& k, Energies* E) {
 
 // Each bead touches a wall on its own: the threads write to their chunk of beads directly.
 template <class Normal, class Tangential, bool WithEnergy>
-void wall_loop(System& s, ForceKernels& k, Energies* E) {
+void wall_loop(const ForceInput& in, const ForceOutput& out, ForceKernels& k, Energies* E) {
   constexpr bool Friction = Tangential::friction;
-  Beads& b = s.beads;
-  const double dt = s.dt();
+  const Beads& b = in.scene.beads;
+  std::vector<Vec3>& f = out.f;
+  std::vector<Vec3>& tq = out.t;
+  const double dt = in.dt;
   k.clear_parts();
-  for (PlaneWall& wall : s.walls) {
+  for (size_t w = 0; w < in.scene.walls.size(); ++w) {
+    const PlaneWall& wall = in.scene.walls[w];
+    std::vector<Vec3>& history = out.walls[w].shear;
     parallel::for_chunks(b.size(), k.threads, [&, dt](int t, size_t begin, size_t end) FIBREDEM_LOOP_BODY {
       ForceKernels::Part& part = k.parts[t];
       Vec3 total = Vec3::Zero();
@@ -166,7 +173,7 @@ void wall_loop(System& s, ForceKernels& k, Energies* E) {
       auto touch = [&](size_t i, const Vec3& p, const Vec3& n) {
         const double delta = b.radius[i] - (b.x[i] - p).dot(n);
         if (delta <= 0) {
-          if constexpr (Friction) wall.shear[i].setZero();
+          if constexpr (Friction) history[i].setZero();
           return;
         }
         const double cr = b.radius[i] - 0.5 * delta;
@@ -177,21 +184,21 @@ void wall_loop(System& s, ForceKernels& k, Energies* E) {
           vr[c] = b.v[i][c] - wall.velocity[c];
           if constexpr (Friction) {
             wsum[c] = cr * b.w[i][c];
-            shear[c] = wall.shear[i][c];
+            shear[c] = history[i][c];
           }
         }
         Energies* Ew = nullptr;
         Energies local;
         if constexpr (WithEnergy) Ew = &local;
-        const auto out = contact_force<Normal, Tangential, WithEnergy>(
+        const auto load = contact_force<Normal, Tangential, WithEnergy>(
             k.pair(b.material[i], wall.material), en, delta, b.radius[i], meff, cr, 0, vr, wsum,
             shear, dt, Ew);
         if constexpr (WithEnergy) part.energies.wall += local.contact_normal + local.contact_tangential;
-        const Vec3 F(out.force[0], out.force[1], out.force[2]);
-        b.f[i] += F;
+        const Vec3 F(load.force[0], load.force[1], load.force[2]);
+        f[i] += F;
         if constexpr (Friction) {
-          b.t[i] += Vec3(out.torque_i[0], out.torque_i[1], out.torque_i[2]);
-          wall.shear[i] = Vec3(shear[0], shear[1], shear[2]);
+          tq[i] += Vec3(load.torque_i[0], load.torque_i[1], load.torque_i[2]);
+          history[i] = Vec3(shear[0], shear[1], shear[2]);
         }
         total -= F;
       };
@@ -210,8 +217,9 @@ void wall_loop(System& s, ForceKernels& k, Energies* E) {
       }
       part.wall_force = total;
     });
-    wall.force.setZero();
-    for (int t = 0; t < k.threads; ++t) wall.force += k.parts[t].wall_force;
+    Vec3& total = out.walls[w].force;
+    total.setZero();
+    for (int t = 0; t < k.threads; ++t) total += k.parts[t].wall_force;
   }
   k.combine_parts(E);
 }
@@ -273,21 +281,22 @@ void ForceKernels::combine_parts(Energies* E) {
 
 std::unique_ptr<ForceKernels> ForceKernels::choose(const System& s) {
   auto k = std::make_unique<ForceKernels>();
-  k->threads = parallel::thread_count(s.integration.threads);
+  const Scene& sc = s.scene();
+  k->threads = parallel::thread_count(s.integration().threads);
   k->parts.resize(k->threads);
-  k->materials = static_cast<int>(s.materials.size());
-  for (const Material& a : s.materials)
-    for (const Material& b : s.materials) k->pairs.push_back(ContactPair::of(a, b));
+  k->materials = static_cast<int>(sc.materials.size());
+  for (const Material& a : sc.materials)
+    for (const Material& b : sc.materials) k->pairs.push_back(ContactPair::of(a, b));
 
-  std::vector<char> used(s.bond_types.size(), 0);
-  for (int t : s.bonds.type) used[t] = 1;
+  std::vector<char> used(sc.bond_types.size(), 0);
+  for (int t : sc.bonds.type) used[t] = 1;
   bool damping = false;
   for (size_t t = 0; t < used.size(); ++t)
     if (used[t]) {
-      k->bond_failure |= s.bond_types[t].breakable();
-      damping |= s.bond_types[t].damping > 0;
+      k->bond_failure |= sc.bond_types[t].breakable();
+      damping |= sc.bond_types[t].damping > 0;
     }
-  if (s.bonds.size() > 0) {
+  if (sc.bonds.size() > 0) {
     if (k->bond_failure && damping) choose_bonds<true, true>(*k);
     else if (k->bond_failure) choose_bonds<true, false>(*k);
     else if (damping) choose_bonds<false, true>(*k);
@@ -298,17 +307,18 @@ std::unique_ptr<ForceKernels> ForceKernels::choose(const System& s) {
 
   bool any_mu = false;
   for (const ContactPair& p : k->pairs) any_mu |= p.mu > 0;
-  k->friction = s.contact.normal != NormalLaw::None && s.contact.friction && any_mu;
-  const bool walls = !s.walls.empty();
+  const ContactSettings& contact = s.contact();
+  k->friction = contact.normal != NormalLaw::None && contact.friction && any_mu;
+  const bool walls = !sc.walls.empty();
   const char* law = "no contacts";
-  if (s.contact.normal == NormalLaw::Hertz) {
+  if (contact.normal == NormalLaw::Hertz) {
     law = "hertz";
-    choose_tangential<detail::HertzNormal>(*k, s.contact.tangential, walls);
-  } else if (s.contact.normal == NormalLaw::Linear) {
+    choose_tangential<detail::HertzNormal>(*k, contact.tangential, walls);
+  } else if (contact.normal == NormalLaw::Linear) {
     law = "linear";
-    choose_tangential<detail::LinearNormal>(*k, s.contact.tangential, walls);
+    choose_tangential<detail::LinearNormal>(*k, contact.tangential, walls);
   }
-  const bool liggghts = s.contact.tangential == TangentialLaw::Liggghts;
+  const bool liggghts = contact.tangential == TangentialLaw::Liggghts;
   k->description += fmt::format("{}{}{}{}", k->description.empty() ? "" : " + ", law,
                                 k->friction ? (liggghts ? "/friction(liggghts)" : "/friction") : "",
                                 walls ? " + walls" : "");

@@ -8,12 +8,29 @@
 
 namespace fibredem {
 
+// What a force pass reads: the scene and the pair list, never written.
+struct ForceInput {
+  const Scene& scene;
+  const NeighborList& pairs;
+  double dt;
+};
+
+// What a force pass writes: forces and torques (added to), the contact histories it advances and
+// the walls' total forces. A step writes into the scene; set-up and energy queries into copies.
+struct ForceOutput {
+  std::vector<Vec3>& f;
+  std::vector<Vec3>& t;
+  std::vector<Vec3>& pair_shear;   // per listed pair
+  std::vector<PlaneWall>& walls;   // their `shear` and `force`
+};
+
 class ForceKernels {
  public:
-  using Loop = void (*)(System&, ForceKernels&, Energies*);
+  using Loop = void (*)(const ForceInput&, const ForceOutput&, ForceKernels&, Energies*);
   static std::unique_ptr<ForceKernels> choose(const System& s);
 
-  // [0]: forces only, [1]: forces and energies. Null when the scene has no such interaction.
+  // [0]: forces only, [1]: forces and energy tallies (the `eflag` of LAMMPS' pair styles).
+  // Null when the scene has no such interaction.
   Loop bonds[2] = {nullptr, nullptr};
   Loop contacts[2] = {nullptr, nullptr};
   Loop walls[2] = {nullptr, nullptr};

@@ -8,7 +8,7 @@ namespace fibredem {
 
 namespace {
 
-fibrecfd::VoidFractionGrid make_grid(const System& s, const FluidGrid& g, double width_factor) {
+fibrecfd::VoidFractionGrid make_grid(const Scene& s, const FluidGrid& g, double width_factor) {
   const char* axis = "xyz";
   for (int a = 0; a < 3; ++a) {
     const double tol = 1e-9 * (g.hi[a] - g.lo[a]);
@@ -34,14 +34,14 @@ fibrecfd::VoidFractionGrid make_grid(const System& s, const FluidGrid& g, double
 
 }  // namespace
 
-GridCoupling::GridCoupling(const System& s, const FluidGrid& grid, const FluidDrag& drag,
+GridCoupling::GridCoupling(const Scene& s, const FluidGrid& grid, const FluidDrag& drag,
                            double kernel_width_factor)
     : grid_(make_grid(s, grid, kernel_width_factor)),
       drag_(drag),
       u_(grid.size(), Vec3::Zero()),
       eps_(grid.size(), 1.0) {}
 
-void GridCoupling::set_fluid_velocity(std::vector<double> u, const System& s) {
+void GridCoupling::set_fluid_velocity(std::vector<double> u, const Scene& s) {
   if (u.size() != 3 * u_.size())
     throw Error(fmt::format("coupling: {} fluid velocity values for {} cells", u.size(), u_.size()));
   for (size_t c = 0; c < u_.size(); ++c) u_[c] = Vec3(u[3 * c], u[3 * c + 1], u[3 * c + 2]);
@@ -108,8 +108,7 @@ void GridCoupling::fill_spin() {
   }
 }
 
-void GridCoupling::apply(System& s) {
-  const double dt = s.dt();
+void GridCoupling::apply(Scene& s, double dt) {
   drag_.apply(
       s, [this](const FluidDrag::Site& x) { return site(x).fluid; },
       [this, dt](const FluidDrag::Site& x, const Vec3& f, double beta) {
@@ -120,7 +119,7 @@ void GridCoupling::apply(System& s) {
   drag_.apply_rotation(s, [this, &s](size_t i) { return bead_spin_[s.beads.gid[i]]; });
 }
 
-void GridCoupling::fill_void_fraction(const System& s) {  // (C6)
+void GridCoupling::fill_void_fraction(const Scene& s) {  // (C6)
   grid_.clear();
   const Beads& b = s.beads;
   for (size_t i = 0; i < b.size(); ++i) try {
@@ -131,7 +130,7 @@ void GridCoupling::fill_void_fraction(const System& s) {  // (C6)
     }
 }
 
-ExchangeFields GridCoupling::exchange(const System& s, double interval, const Exchange& what) {
+ExchangeFields GridCoupling::exchange(const Scene& s, double interval, const Exchange& what) {
   const size_t n = grid_.cell_count();
   const double per_volume = 1.0 / grid_.cell_volume();
   ExchangeFields out;

@@ -80,23 +80,24 @@ void items(Io& io, const std::string& group, V& list, Fields fields) {
   }
 }
 
-// Every field of System (S is System or const System); force hooks are not state.
-template <class Io, class S>
-void visit(Io& io, S& s) {
+// Every field of a System: its scene, settings and neighbour list (const for save()); force hooks
+// are not state.
+template <class Io, class Sc, class C, class I, class N>
+void visit(Io& io, Sc& scene, C& contact, I& integration, N& neighbors) {
   io.enter("/");
-  io("time", s.time);
-  io("step", s.step);
-  io("gravity", s.gravity);
-  io("broken_bonds", s.broken_bonds);
+  io("time", scene.time);
+  io("step", scene.step);
+  io("gravity", scene.gravity);
+  io("broken_bonds", scene.broken_bonds);
 
   io.enter("/domain");
-  io("lo", s.domain.lo);
-  io("hi", s.domain.hi);
-  io("periodic_x", s.domain.periodic[0]);
-  io("periodic_y", s.domain.periodic[1]);
-  io("periodic_z", s.domain.periodic[2]);
+  io("lo", scene.domain.lo);
+  io("hi", scene.domain.hi);
+  io("periodic_x", scene.domain.periodic[0]);
+  io("periodic_y", scene.domain.periodic[1]);
+  io("periodic_z", scene.domain.periodic[2]);
 
-  auto& b = s.beads;
+  auto& b = scene.beads;
   io.enter("/beads");
   io("x", b.x); io("v", b.v); io("f", b.f); io("w", b.w); io("t", b.t); io("q", b.q);
   io("radius", b.radius); io("mass", b.mass); io("inertia", b.inertia);
@@ -104,17 +105,17 @@ void visit(Io& io, S& s) {
   io("gid", b.gid); io("fibre", b.fibre); io("position_in_fibre", b.position_in_fibre);
   io("chain", b.chain); io("material", b.material);
 
-  auto& bd = s.bonds;
+  auto& bd = scene.bonds;
   io.enter("/bonds");
   io("i", bd.i); io("j", bd.j); io("gid", bd.gid); io("type", bd.type);
   io("length0", bd.length0); io("d_i", bd.d_i); io("q0", bd.q0);
 
-  items(io, "/bond_types", s.bond_types, [&io](auto& t) {
+  items(io, "/bond_types", scene.bond_types, [&io](auto& t) {
     io("name", t.name); io("kn", t.kn); io("ks", t.ks); io("kb", t.kb); io("kt", t.kt);
     io("damping", t.damping); io("Fr0", t.Fr0); io("Fs0", t.Fs0); io("Gb0", t.Gb0);
     io("Gt0", t.Gt0); io("fibre_bond", t.fibre_bond); io("strength_scale", t.strength_scale);
   });
-  items(io, "/materials", s.materials, [&io](auto& m) {
+  items(io, "/materials", scene.materials, [&io](auto& m) {
     io("name", m.name); io("density", m.density); io("youngs_modulus", m.youngs_modulus);
     io("shear_modulus", m.shear_modulus); io("poisson_ratio", m.poisson_ratio);
     io("transverse_modulus", m.transverse_modulus); io("shear_coefficient", m.shear_coefficient);
@@ -123,7 +124,7 @@ void visit(Io& io, S& s) {
     io("shear_strength", m.shear_strength); io("bending_strength", m.bending_strength);
     io("twist_strength", m.twist_strength);
   });
-  items(io, "/walls", s.walls, [&io](auto& w) {
+  items(io, "/walls", scene.walls, [&io](auto& w) {
     io("name", w.name); io("point", w.point); io("normal", w.normal); io("velocity", w.velocity);
     io("material", w.material); io("force", w.force); io("shear", w.shear);
     io("pattern", w.pattern.kind); io("pattern_height", w.pattern.height);
@@ -131,23 +132,23 @@ void visit(Io& io, S& s) {
   });
 
   io.enter("/contact");
-  io("normal", s.contact.normal); io("friction", s.contact.friction);
-  io("tangential", s.contact.tangential);
-  io("exclusion_bonds", s.contact.exclusion_bonds); io("skin", s.contact.skin);
+  io("normal", contact.normal); io("friction", contact.friction);
+  io("tangential", contact.tangential);
+  io("exclusion_bonds", contact.exclusion_bonds); io("skin", contact.skin);
 
-  auto& in = s.integration;
+  auto& in = integration;
   io.enter("/integration");
   io("scheme", in.scheme); io("dt", in.dt); io("auto_dt", in.auto_dt); io("safety", in.safety);
   io("global_damping", in.global_damping); io("local_damping", in.local_damping);
   io("check_every", in.check_every); io("max_step_fraction", in.max_step_fraction);
   io("sort_every", in.sort_every);
 
-  auto& nl = s.neighbors;
+  auto& nl = neighbors;
   io.enter("/neighbors");
   io("i", nl.i); io("j", nl.j); io("shear", nl.shear); io("x_ref", nl.x_ref);
   io("skin", nl.skin); io("builds", nl.builds);
 
-  auto& bk = s.book;
+  auto& bk = scene.book;
   io.enter("/book");
   io("max_drift2", bk.max_drift2); io("last_sort_step", bk.last_sort_step);
   io("next_chain", bk.next_chain); io("next_fibre", bk.next_fibre);
@@ -158,7 +159,8 @@ void visit(Io& io, S& s) {
 // The values a damaged file could hold that no run writes: non-finite numbers, beads outside the
 // periodic box, masses, radii and rest lengths that are not positive, a bond of a bead with
 // itself. (A flipped bit that leaves a plausible value is not detectable without a checksum.)
-void validate_values(const h5::File& f, const System& s) {
+void validate_values(const h5::File& f, const Scene& scene, const ContactSettings& contact,
+                     const IntegrationSettings& integration, const NeighborList& neighbors) {
   const auto expect = [&f](bool ok, const std::string& what) {
     if (!ok) f.fail("damaged checkpoint: " + what);
   };
@@ -174,28 +176,28 @@ void validate_values(const h5::File& f, const System& s) {
     }
     return true;
   };
-  const Beads& b = s.beads;
+  const Beads& b = scene.beads;
   const std::pair<const char*, bool> arrays[] = {
       {"/beads/x", finite(b.x)}, {"/beads/v", finite(b.v)}, {"/beads/f", finite(b.f)},
       {"/beads/w", finite(b.w)}, {"/beads/t", finite(b.t)}, {"/beads/q", finite(b.q)},
       {"/beads/radius", finite(b.radius)}, {"/beads/mass", finite(b.mass)},
       {"/beads/inertia", finite(b.inertia)}, {"/beads/inv_mass", finite(b.inv_mass)},
-      {"/beads/inv_inertia", finite(b.inv_inertia)}, {"/bonds/length0", finite(s.bonds.length0)},
-      {"/bonds/d_i", finite(s.bonds.d_i)}, {"/bonds/q0", finite(s.bonds.q0)},
-      {"/neighbors/shear", finite(s.neighbors.shear)}, {"/neighbors/x_ref", finite(s.neighbors.x_ref)}};
+      {"/beads/inv_inertia", finite(b.inv_inertia)}, {"/bonds/length0", finite(scene.bonds.length0)},
+      {"/bonds/d_i", finite(scene.bonds.d_i)}, {"/bonds/q0", finite(scene.bonds.q0)},
+      {"/neighbors/shear", finite(neighbors.shear)}, {"/neighbors/x_ref", finite(neighbors.x_ref)}};
   for (const auto& [name, ok] : arrays) expect(ok, fmt::format("{} holds a value that is not finite", name));
-  expect(std::isfinite(s.time) && s.step >= 0, "/ time or step is not a time or a step");
-  expect(std::isfinite(s.integration.dt) && s.integration.dt > 0, "/integration/dt is not a time step");
-  expect(s.gravity.allFinite(), "/ gravity is not finite");
+  expect(std::isfinite(scene.time) && scene.step >= 0, "/ time or step is not a time or a step");
+  expect(std::isfinite(integration.dt) && integration.dt > 0, "/integration/dt is not a time step");
+  expect(scene.gravity.allFinite(), "/ gravity is not finite");
   for (int a = 0; a < 3; ++a)
-    expect(std::isfinite(s.domain.lo[a]) && std::isfinite(s.domain.hi[a]) &&
-               s.domain.lo[a] < s.domain.hi[a],
+    expect(std::isfinite(scene.domain.lo[a]) && std::isfinite(scene.domain.hi[a]) &&
+               scene.domain.lo[a] < scene.domain.hi[a],
            "/domain lo and hi are not a box");
   for (size_t i = 0; i < b.size(); ++i) {
     for (int a = 0; a < 3; ++a) {
-      const double L = s.domain.hi[a] - s.domain.lo[a];  // wrap() keeps them in [lo, hi)
-      expect(!s.domain.periodic[a] ||
-                 (b.x[i][a] >= s.domain.lo[a] - 1e-9 * L && b.x[i][a] <= s.domain.hi[a] + 1e-9 * L),
+      const double L = scene.domain.hi[a] - scene.domain.lo[a];  // wrap() keeps them in [lo, hi)
+      expect(!scene.domain.periodic[a] ||
+                 (b.x[i][a] >= scene.domain.lo[a] - 1e-9 * L && b.x[i][a] <= scene.domain.hi[a] + 1e-9 * L),
              fmt::format("/beads/x row {} lies outside the periodic box", i));
     }
     expect(b.radius[i] > 0 && b.mass[i] > 0 && b.inertia[i] > 0 && b.inv_mass[i] >= 0 &&
@@ -205,24 +207,25 @@ void validate_values(const h5::File& f, const System& s) {
   // An intact bond ten times longer than at rest cannot be: it breaks, or the run's stability
   // check stops it, long before.
   constexpr double kLongestBond = 10;
-  for (size_t k = 0; k < s.bonds.size(); ++k) {
-    const int i = s.bonds.i[k], j = s.bonds.j[k];
-    expect(i != j && s.bonds.length0[k] > 0,
+  for (size_t k = 0; k < scene.bonds.size(); ++k) {
+    const int i = scene.bonds.i[k], j = scene.bonds.j[k];
+    expect(i != j && scene.bonds.length0[k] > 0,
            fmt::format("bond row {} joins a bead to itself or has no rest length", k));
-    const double rest = s.bonds.length0[k] + b.radius[i] + b.radius[j];
-    expect(s.domain.minimum_image(b.x[i] - b.x[j]).norm() <= kLongestBond * rest,
+    const double rest = scene.bonds.length0[k] + b.radius[i] + b.radius[j];
+    expect(scene.domain.minimum_image(b.x[i] - b.x[j]).norm() <= kLongestBond * rest,
            fmt::format("bond row {} (beads {} and {}) is stretched beyond {} times its length: "
                        "a position is damaged",
                        k, b.gid[i], b.gid[j], kLongestBond));
   }
-  for (const PlaneWall& w : s.walls)
+  for (const PlaneWall& w : scene.walls)
     expect(w.point.allFinite() && w.normal.allFinite() && w.velocity.allFinite() &&
                std::fabs(w.normal.norm() - 1) < 1e-6,
            "wall '" + w.name + "' has a point, normal or velocity that is not finite or a unit normal");
 }
 
 // The array lengths and indices a file could get wrong and the force loops would trust.
-void validate(const h5::File& f, const System& s) {
+void validate(const h5::File& f, const Scene& scene, const ContactSettings& contact,
+              const IntegrationSettings& integration, const NeighborList& neighbors) {
   const auto expect = [&f](bool ok, const std::string& what) {
     if (!ok) f.fail("inconsistent checkpoint: " + what);
   };
@@ -231,44 +234,44 @@ void validate(const h5::File& f, const System& s) {
       if (k < 0 || static_cast<size_t>(k) >= n) return false;
     return true;
   };
-  const Beads& b = s.beads;
-  const size_t N = b.size(), M = s.bonds.size(), P = s.neighbors.size();
+  const Beads& b = scene.beads;
+  const size_t N = b.size(), M = scene.bonds.size(), P = neighbors.size();
   for (size_t n : {b.v.size(), b.f.size(), b.w.size(), b.t.size(), b.radius.size(), b.mass.size(),
                    b.inertia.size(), b.inv_mass.size(), b.inv_inertia.size(), b.gid.size(),
                    b.fibre.size(), b.position_in_fibre.size(), b.chain.size(), b.material.size(),
-                   s.neighbors.x_ref.size()})
+                   neighbors.x_ref.size()})
     expect(n == N, "the /beads arrays and /neighbors/x_ref differ in length");
   expect(b.q.empty() ? M == 0 : b.q.size() == N, "/beads/q has the wrong length");
-  const Bonds& bd = s.bonds;
+  const Bonds& bd = scene.bonds;
   for (size_t n : {bd.j.size(), bd.gid.size(), bd.type.size(), bd.length0.size(), bd.d_i.size(),
                    bd.q0.size()})
     expect(n == M, "the /bonds arrays differ in length");
   expect(within(bd.i, N) && within(bd.j, N), "/bonds/i or /bonds/j is out of range");
-  expect(within(bd.type, s.bond_types.size()), "/bonds/type is out of range");
-  expect(within(b.material, s.materials.size()), "/beads/material is out of range");
+  expect(within(bd.type, scene.bond_types.size()), "/bonds/type is out of range");
+  expect(within(b.material, scene.materials.size()), "/beads/material is out of range");
   // Enums are stored as int32: a damaged one must not select a kernel that does not exist.
   const auto one_of = [](auto v, std::initializer_list<decltype(v)> valid) {
     return std::find(valid.begin(), valid.end(), v) != valid.end();
   };
-  expect(one_of(s.contact.normal, {NormalLaw::None, NormalLaw::Linear, NormalLaw::Hertz}),
+  expect(one_of(contact.normal, {NormalLaw::None, NormalLaw::Linear, NormalLaw::Hertz}),
          "/contact/normal is not a contact law");
-  expect(one_of(s.contact.tangential, {TangentialLaw::Luding, TangentialLaw::Liggghts}),
+  expect(one_of(contact.tangential, {TangentialLaw::Luding, TangentialLaw::Liggghts}),
          "/contact/tangential is not a tangential law");
-  expect(one_of(s.integration.scheme, {Scheme::SymplecticEuler, Scheme::VelocityVerlet}),
+  expect(one_of(integration.scheme, {Scheme::SymplecticEuler, Scheme::VelocityVerlet}),
          "/integration/scheme is not a scheme");
-  for (const PlaneWall& w : s.walls) {
+  for (const PlaneWall& w : scene.walls) {
     expect(one_of(w.pattern.kind, {WallPattern::Kind::None, WallPattern::Kind::Bumps,
                                    WallPattern::Kind::Ridges}),
            "the pattern of wall '" + w.name + "' is not a pattern");
-    expect(w.material >= 0 && static_cast<size_t>(w.material) < s.materials.size(),
+    expect(w.material >= 0 && static_cast<size_t>(w.material) < scene.materials.size(),
            "the material of wall '" + w.name + "' is out of range");
     expect(w.shear.empty() || w.shear.size() == N,
            "the shear of wall '" + w.name + "' has the wrong length");
   }
-  expect(s.neighbors.j.size() == P && (s.neighbors.shear.empty() || s.neighbors.shear.size() == P),
+  expect(neighbors.j.size() == P && (neighbors.shear.empty() || neighbors.shear.size() == P),
          "the /neighbors arrays differ in length");
-  expect(within(s.neighbors.i, N) && within(s.neighbors.j, N), "/neighbors/i or j is out of range");
-  validate_values(f, s);
+  expect(within(neighbors.i, N) && within(neighbors.j, N), "/neighbors/i or j is out of range");
+  validate_values(f, scene, contact, integration, neighbors);
 }
 
 
@@ -298,7 +301,7 @@ void checkpoint::save(const std::string& path, const System& s, const Provenance
   h5::File f = h5::File::create(path);
   f.set_attribute("/", kTag, kFormat);
   Saver io(f);
-  visit(io, s);
+  visit(io, s.scene(), s.contact(), s.integration(), s.neighbors());
   visit_provenance(io, provenance);
   f.commit();
 }
@@ -310,15 +313,22 @@ System checkpoint::load(const std::string& path, Provenance* provenance) {
   const auto format = f.attribute<int32_t>("/", kTag);
   if (format != kFormat)
     f.fail(fmt::format("checkpoint format {} is not the supported {}", format, kFormat));
-  System s;
+  Scene scene;
+  ContactSettings contact;
+  IntegrationSettings integration;
+  NeighborList neighbors;
   Loader io(f);
-  visit(io, s);
-  validate(f, s);
+  visit(io, scene, contact, integration, neighbors);
+  validate(f, scene, contact, integration, neighbors);
+  System s;
+  s.edit() = std::move(scene);
+  s.edit_contact() = contact;
+  s.edit_integration() = integration;
+  s.resume(std::move(neighbors));
   if (provenance) {
     *provenance = {};
     if (f.exists("/provenance")) visit_provenance(io, *provenance);
   }
-  s.resume();
   try {  // a saved state passed this check (save() runs it)
     s.check_stability();
   } catch (const Error& e) {

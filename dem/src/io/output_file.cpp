@@ -64,7 +64,7 @@ OutputFile::OutputFile(const std::string& path, const System& s, Continue) : pat
   size_t rows = 0;
   if (f.exists("/timeseries/step")) {
     const auto steps = f.read<int64_t>("/timeseries/step");
-    rows = static_cast<size_t>(std::upper_bound(steps.begin(), steps.end(), s.step) - steps.begin());
+    rows = static_cast<size_t>(std::upper_bound(steps.begin(), steps.end(), s.scene().step) - steps.begin());
   }
   const std::function<void(const std::string&)> cut = [&](const std::string& group) {
     for (const std::string& name : f.members(group)) {
@@ -75,12 +75,12 @@ OutputFile::OutputFile(const std::string& path, const System& s, Continue) : pat
   };
   cut("/timeseries");
   for (const std::string& name : f.members("/broken_bonds"))
-    f.truncate("/broken_bonds/" + name, s.broken_bonds.size());
-  impl_->broken_written = s.broken_bonds.size();
+    f.truncate("/broken_bonds/" + name, s.scene().broken_bonds.size());
+  impl_->broken_written = s.scene().broken_bonds.size();
   const std::string dir = std::filesystem::path(impl_->snapshot_dir).filename().string();
   for (const std::string& name : f.members("/snapshots")) {
     const std::string g = "/snapshots/" + name, file = dir + "/" + name + ".h5";
-    if (f.attribute<int64_t>(g, "step") > s.step) {
+    if (f.attribute<int64_t>(g, "step") > s.scene().step) {
       f.remove(g);
       remove_or_fail(std::filesystem::path(impl_->snapshot_dir) / (name + ".h5"));
       continue;
@@ -103,9 +103,9 @@ void OutputFile::write_snapshot(const System& s) {
   if (ec) throw Error(fmt::format("cannot create {}: {}", dir.string(), ec.message()));
   // The snapshot's own file is complete on disk before the results file links it.
   h5::File f = h5::File::create((dir / (name + ".h5")).string());
-  const Beads& b = s.beads;
-  f.set_attribute("/", "time", s.time);
-  f.set_attribute("/", "step", s.step);
+  const Beads& b = s.scene().beads;
+  f.set_attribute("/", "time", s.scene().time);
+  f.set_attribute("/", "step", s.scene().step);
   f.write("/position", b.x);
   f.write("/velocity", b.v);
   f.write("/angular_velocity", b.w);
@@ -114,19 +114,19 @@ void OutputFile::write_snapshot(const System& s) {
   f.write("/fibre", b.fibre);
   f.write("/global_id", b.gid);
 
-  std::vector<IndexPair> ends(s.bonds.size());
-  for (size_t k = 0; k < ends.size(); ++k) ends[k] = {s.bonds.i[k], s.bonds.j[k]};
+  std::vector<IndexPair> ends(s.scene().bonds.size());
+  for (size_t k = 0; k < ends.size(); ++k) ends[k] = {s.scene().bonds.i[k], s.scene().bonds.j[k]};
   f.write("/bonds/pairs", ends);
-  f.write("/bonds/gid", s.bonds.gid);
-  f.write("/bonds/type", s.bonds.type);
+  f.write("/bonds/gid", s.scene().bonds.gid);
+  f.write("/bonds/type", s.scene().bonds.type);
 
   // Pairs of the neighbour list that overlap now: δ = a_i + a_j − |x_i − x_j| > 0.
   std::vector<IndexPair> touching;
   std::vector<double> overlap;
-  const NeighborList& nl = s.neighbors;
+  const NeighborList& nl = s.neighbors();
   for (size_t k = 0; k < nl.size(); ++k) {
     const int i = nl.i[k], j = nl.j[k];
-    const double delta = s.overlap(i, j);
+    const double delta = s.scene().overlap(i, j);
     if (delta > 0) {
       touching.emplace_back(i, j);
       overlap.push_back(delta);
@@ -139,7 +139,7 @@ void OutputFile::write_snapshot(const System& s) {
   const std::string file = dir.filename().string() + "/" + name + ".h5";
   impl_->file.link_external("/snapshots/" + name, file);
   impl_->file.commit(false);
-  impl_->snapshots.push_back({name, file, s.time, b.size(), s.bonds.size()});
+  impl_->snapshots.push_back({name, file, s.scene().time, b.size(), s.scene().bonds.size()});
   xdmf::write(impl_->xdmf_path, impl_->snapshots);
 }
 
@@ -148,7 +148,7 @@ void OutputFile::append_timeseries(System& s) {
   h5::File& f = impl_->file;
   const Energies E = s.energies();
   const std::pair<const char*, double> values[] = {
-      {"time", s.time},
+      {"time", s.scene().time},
       {"kinetic", E.kinetic},
       {"rotational", E.rotational},
       {"bond_normal", E.bond_normal},
@@ -164,16 +164,16 @@ void OutputFile::append_timeseries(System& s) {
     if (!std::isfinite(v))
       throw Error(fmt::format("{}: the time-series value '{}' at step {} is {}: the state is not "
                               "physical (an unstable step?); the row is not written",
-                              path_, name, s.step, v));
+                              path_, name, s.scene().step, v));
   append_broken_bonds(s);
   for (const auto& [name, v] : values) f.append(std::string("/timeseries/") + name, &v, 1);
   const std::pair<const char*, int64_t> counts[] = {
-      {"step", s.step},
-      {"bonds", static_cast<int64_t>(s.bonds.size())},
-      {"broken", static_cast<int64_t>(s.broken_bonds.size())}};
+      {"step", s.scene().step},
+      {"bonds", static_cast<int64_t>(s.scene().bonds.size())},
+      {"broken", static_cast<int64_t>(s.scene().broken_bonds.size())}};
   for (const auto& [name, n] : counts) f.append(std::string("/timeseries/") + name, &n, 1);
-  for (size_t k = 0; k < s.walls.size(); ++k) {
-    const PlaneWall& w = s.walls[k];
+  for (size_t k = 0; k < s.scene().walls.size(); ++k) {
+    const PlaneWall& w = s.scene().walls[k];
     const std::string g =
         "/timeseries/walls/" + (w.name.empty() ? fmt::format("wall{}", k) : w.name);
     f.append(g + "/force", &w.force, 1);
@@ -188,11 +188,11 @@ void OutputFile::write_broken_bonds(const System& s) {
 }
 
 void OutputFile::append_broken_bonds(const System& s) {
-  const size_t n = s.broken_bonds.size(), done = impl_->broken_written;
+  const size_t n = s.scene().broken_bonds.size(), done = impl_->broken_written;
   // A test that puts its specimen back shortens the log to the specimen's: the file keeps the
   // bonds that broke in the test.
   if (n < done) return;
-  h5::append_broken_bonds(impl_->file, "/broken_bonds", s.broken_bonds.data() + done, n - done);
+  h5::append_broken_bonds(impl_->file, "/broken_bonds", s.scene().broken_bonds.data() + done, n - done);
   impl_->broken_written = n;
 }
 
@@ -210,12 +210,12 @@ void OutputFile::write_structure(const System& s) {
   const NetworkReport r = report_network(s);
   std::set<std::pair<int64_t, int64_t>> joined;  // fibre pairs in contact or bonded
   int64_t contacts = 0, bonds = 0;
-  for (size_t n = 0; n < s.neighbors.size(); ++n) {
-    const int i = s.neighbors.i[n], j = s.neighbors.j[n];
-    if (s.beads.fibre[i] == s.beads.fibre[j]) continue;
-    if (s.overlap(i, j) > 0) ++contacts;
+  for (size_t n = 0; n < s.neighbors().size(); ++n) {
+    const int i = s.neighbors().i[n], j = s.neighbors().j[n];
+    if (s.scene().beads.fibre[i] == s.scene().beads.fibre[j]) continue;
+    if (s.scene().overlap(i, j) > 0) ++contacts;
   }
-  for (size_t k = 0; k < s.bonds.size(); ++k) bonds += !s.bond_types[s.bonds.type[k]].fibre_bond;
+  for (size_t k = 0; k < s.scene().bonds.size(); ++k) bonds += !s.scene().bond_types[s.scene().bonds.type[k]].fibre_bond;
   Curve c;
   const double per_fibre = r.fibres > 0 ? 2.0 / r.fibres : 0;
   c.attributes = {{"fibres", static_cast<double>(r.fibres)}, {"beads", static_cast<double>(r.beads)},

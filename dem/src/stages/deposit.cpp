@@ -55,12 +55,12 @@ class Deposit final : public Stage {
  private:
   void run_embedded(StageRun& run) {
     System& s = run.system();
-    s.force_hooks.push_back(embedded_flow_hook(s, flow_));
+    s.push_force_hook(embedded_flow_hook(s.scene(), flow_));
     const int64_t total = run.planned_steps(), chunk = std::max<int64_t>(1, total / 400);
     Settling settling(run, *this);
     for (int64_t done = 0; done < total; done += chunk)
       if (run.advance(std::min(chunk, total - done)) && settling.settled(s)) break;
-    s.force_hooks.pop_back();
+    s.pop_force_hook();
   }
 
   // Each fluid step: the DEM sub-steps it in the fluid velocity of its start (C1), then hands the
@@ -68,28 +68,28 @@ class Deposit final : public Stage {
   void run_coupled(StageRun& run) {
     System& s = run.system();
     FluidSolver& fluid = *run.fluid();
-    const FluidDrag drag(s, flow_.drag, fluid.density(), fluid.viscosity(), flow_.buoyancy,
+    const FluidDrag drag(s.scene(), flow_.drag, fluid.density(), fluid.viscosity(), flow_.buoyancy,
                          flow_.sphere_law, flow_.rotation);
-    GridCoupling coupling(s, fluid.grid(), drag, kernel_width_);
+    GridCoupling coupling(s.scene(), fluid.grid(), drag, kernel_width_);
     // (C6) the DEM step divides the fluid step and is not above the DEM's own step or a fifth of
     // the shortest drag relaxation time (explicit drag).
-    const double dt_fluid = fluid.time_step(), dt_dem = s.dt(), tau = drag.relaxation_time(s);
+    const double dt_fluid = fluid.time_step(), dt_dem = s.dt(), tau = drag.relaxation_time(s.scene());
     const auto substeps = static_cast<int64_t>(std::ceil(dt_fluid / std::min(dt_dem, 0.2 * tau)));
-    s.integration.dt = dt_fluid / static_cast<double>(substeps);
+    s.set_dt(dt_fluid / static_cast<double>(substeps));
     fluid.message(fmt::format("fibreFoam: DEM step {:.4g} s = fluid step / {} (DEM critical step "
                               "× safety {:.4g} s, shortest drag relaxation time {:.4g} s)",
                               s.dt(), substeps, dt_dem, tau));
     const int64_t fluid_steps = (run.planned_steps() + substeps - 1) / substeps;
-    s.force_hooks.push_back([&coupling](System& sys) { coupling.apply(sys); });
+    s.push_force_hook([&coupling](Scene& scene, double dt) { coupling.apply(scene, dt); });
     Settling settling(run, *this);
     for (int64_t k = 0; k < fluid_steps; ++k) {
-      coupling.set_fluid_velocity(fluid.velocity(), s);
+      coupling.set_fluid_velocity(fluid.velocity(), s.scene());
       run.advance(substeps);
-      fluid.advance(coupling.exchange(s, dt_fluid, fluid.exchange()));
+      fluid.advance(coupling.exchange(s.scene(), dt_fluid, fluid.exchange()));
       if (settling.settled(s)) break;
     }
-    s.force_hooks.pop_back();
-    s.integration.dt = dt_dem;
+    s.pop_force_hook();
+    s.set_dt(dt_dem);
   }
 
   // The end criterion: kinetic energy below settled_fraction of its peak after min_duration.
@@ -100,7 +100,7 @@ class Deposit final : public Stage {
     bool settled(System& s) {
       const double ke = s.energies().kinetic;
       peak_ = std::max(peak_, ke);
-      return s.time - t0_ >= d_.min_duration_ && ke <= d_.settled_ * peak_;
+      return s.scene().time - t0_ >= d_.min_duration_ && ke <= d_.settled_ * peak_;
     }
 
    private:

@@ -79,11 +79,11 @@ class Generate final : public Stage {
   }
 
   void check(const System& scene) const override {
-    check_sheet_box(scene.domain);
+    check_sheet_box(scene.scene().domain);
     for (size_t k = 0; k < materials_.size(); ++k)
       if (material_id(scene, k) < 0) {
         std::vector<std::string> names;
-        for (const Material& m : scene.materials) names.push_back(fmt::format("\"{}\"", m.name));
+        for (const Material& m : scene.scene().materials) names.push_back(fmt::format("\"{}\"", m.name));
         throw Error(fmt::format("[[stages.furnish]] {} (line {}) names material \"{}\", which "
                                 "the case does not define; its materials: {}",
                                 k, material_lines_[k], excerpt(materials_[k]),
@@ -96,10 +96,10 @@ class Generate final : public Stage {
     built_ = true;
     for (size_t k = 0; k < spec_.furnishes.size(); ++k)
       spec_.furnishes[k].material = material_id(s, k);
-    spec_.size_x = s.domain.length().x();
-    spec_.size_y = s.domain.length().y();
-    const Vec3 shift(s.domain.lo.x(), s.domain.lo.y(), 0);
-    std::vector<GeneratedFibre> fibres = generate_network(spec_, s.materials);
+    spec_.size_x = s.scene().domain.length().x();
+    spec_.size_y = s.scene().domain.length().y();
+    const Vec3 shift(s.scene().domain.lo.x(), s.scene().domain.lo.y(), 0);
+    std::vector<GeneratedFibre> fibres = generate_network(spec_, s.scene().materials);
     for (GeneratedFibre& f : fibres)
       for (Vec3& c : f.centres) c += shift;
     add_to_system(s, fibres);
@@ -126,8 +126,8 @@ class Generate final : public Stage {
  private:
   // The id of furnish k's material in the scene, or −1.
   int material_id(const System& s, size_t k) const {
-    for (size_t m = 0; m < s.materials.size(); ++m)
-      if (s.materials[m].name == materials_[k]) return static_cast<int>(m);
+    for (size_t m = 0; m < s.scene().materials.size(); ++m)
+      if (s.scene().materials[m].name == materials_[k]) return static_cast<int>(m);
     return -1;
   }
 

@@ -36,9 +36,9 @@ struct LoadingKeys {
 class Specimen {
  public:
   Specimen(System& s, bool restore) : s_(s), restore_(restore), saved_(s) {
-    for (size_t i = 0; i < s.beads.size(); ++i) {
-      s.beads.v[i].setZero();
-      s.beads.w[i].setZero();
+    for (size_t i = 0; i < s.scene().beads.size(); ++i) {
+      s.edit().beads.v[i].setZero();
+      s.edit().beads.w[i].setZero();
     }
   }
   bool put_back() {

@@ -48,7 +48,7 @@ class Press final : public Stage {
   }
 
   void check(const System& scene) const override {
-    check_sheet_box(scene.domain);
+    check_sheet_box(scene.scene().domain);
     check_floor(scene);
     if (thickness_ == 0 && pressure_ == 0 && top_platen(scene) < 0)
       throw Error("give target_thickness or target_pressure (only a press that releases a platen "
@@ -57,7 +57,7 @@ class Press final : public Stage {
   // Released, the platen is gone; else it stays, held for the next press.
   void leave(System& scene) const override {
     const int top = top_platen(scene);
-    if (release_ && top >= 0) scene.walls.erase(scene.walls.begin() + top);
+    if (release_ && top >= 0) scene.edit().walls.erase(scene.edit().walls.begin() + top);
     if (!release_ && top < 0) add_top_platen(scene, 0, 0, floor_wall(scene));
   }
 
@@ -65,42 +65,42 @@ class Press final : public Stage {
     System& s = run.system();
     const int floor = floor_wall(s);
     const SampleGeometry g = sample_geometry(s);
-    const double z0 = s.walls[floor].point.z();
+    const double z0 = s.scene().walls[floor].point.z();
     int top = top_platen(s);  // held by an earlier press (release = false): pressed on as it is
     if (top < 0) {
       if (thickness_ > 0 && thickness_ >= g.top - z0)
         throw Error(fmt::format("press: target_thickness {:.4g} m is not below the network's "
                                 "thickness {:.4g} m", thickness_, g.top - z0));
       top = add_top_platen(s, g.top + pattern_.height, -speed_, floor);
-      s.walls[top].pattern = pattern_;
+      s.edit().walls[top].pattern = pattern_;
     } else {
-      s.walls[top].velocity = Vec3(0, 0, -speed_);
+      s.edit().walls[top].velocity = Vec3(0, 0, -speed_);
     }
-    const double tip = s.walls[top].pattern.height;
+    const double tip = s.scene().walls[top].pattern.height;
     s.set_up();
     // Steps per recorded point: the platen moves 0.2 % of the sheet's thickness.
     auto chunk = [&](double v) { return std::max<int64_t>(1, std::llround(2e-3 * (g.top - z0) / v / s.dt())); };
     int64_t budget = run.planned_steps();
-    auto gap = [&] { return s.walls[top].point.z() - tip - z0; };  // at the tips
-    auto pressure = [&] { return s.walls[top].force.z() / g.area; };
+    auto gap = [&] { return s.scene().walls[top].point.z() - tip - z0; };  // at the tips
+    auto pressure = [&] { return s.scene().walls[top].force.z() / g.area; };
     auto advance = [&](int64_t n) {
       n = std::min(n, budget);
       run.advance(n);
       budget -= n;
-      curve_.add_row({{"time", s.time}, {"gap", gap()}, {"stress", pressure()}});
+      curve_.add_row({{"time", s.scene().time}, {"gap", gap()}, {"stress", pressure()}});
       return budget > 0;
     };
     auto pressing = [&] { return thickness_ > 0 ? gap() > thickness_ : pressure() < pressure_; };
     while (pressing() && advance(chunk(speed_))) {}
-    s.walls[top].velocity.setZero();
+    s.edit().walls[top].velocity.setZero();
     const double pressed = gap();
     advance(std::llround(hold_ / s.dt()));
     const double peak = pressure();
     const double released = set_shape_ ? s.set_bond_shapes() : 0;
     if (release_) {
-      s.walls[top].velocity = Vec3(0, 0, release_speed_);
-      while (s.walls[top].force.z() > 0 && advance(chunk(release_speed_))) {}
-      s.walls.erase(s.walls.begin() + top);
+      s.edit().walls[top].velocity = Vec3(0, 0, release_speed_);
+      while (s.scene().walls[top].force.z() > 0 && advance(chunk(release_speed_))) {}
+      s.edit().walls.erase(s.edit().walls.begin() + top);
       s.set_up();
       advance(std::llround(relax_ / s.dt()));
     }

@@ -31,8 +31,8 @@ class Tensile final : public Stage {
         relax_(k.quantity("relax")) {}
 
   void check(const System& scene) const override {
-    check_sheet_box(scene.domain);
-    const double L = scene.domain.length().x();
+    check_sheet_box(scene.scene().domain);
+    const double L = scene.scene().domain.length().x();
     if (2 * grip_ >= L)
       throw Error(fmt::format("grip_length {} leaves no gauge in a sample {} long",
                               format_quantity(grip_, dim::length), format_quantity(L, dim::length)));
@@ -40,8 +40,8 @@ class Tensile final : public Stage {
   // Not restored, the sheet stays cut open in x and free of walls.
   void leave(System& scene) const override {
     if (load_.restore) return;
-    scene.domain.periodic[0] = false;
-    scene.walls.clear();
+    scene.edit().domain.periodic[0] = false;
+    scene.edit().walls.clear();
   }
   double mass_scaling() const override { return load_.mass_scaling; }
 
@@ -49,41 +49,41 @@ class Tensile final : public Stage {
     System& s = run.system();
     Specimen specimen(s, load_.restore);
     const SampleGeometry g = sample_geometry(s);  // area and basis weight
-    const Domain box = s.domain;  // the sheet's periodic box, before the cut and the room to stretch
-    const double L = s.domain.length().x(), width = s.domain.length().y();
+    const Domain box = s.scene().domain;  // the sheet's periodic box, before the cut and the room to stretch
+    const double L = s.scene().domain.length().x(), width = s.scene().domain.length().y();
     const double grip = grip_ > 0 ? grip_ : 0.1 * L;
     cut_open_in_x(s);
     // Grips: beads within grip_length of either end. The gauge is the distance between the
     // innermost gripped beads (the grip faces).
     std::vector<int> right;
-    double left_face = s.domain.lo.x(), right_face = s.domain.hi.x();
-    for (size_t i = 0; i < s.beads.size(); ++i) {
-      const double x = s.beads.x[i].x();
-      if (x < s.domain.lo.x() + grip) left_face = std::max(left_face, x);
-      if (x > s.domain.hi.x() - grip) right_face = std::min(right_face, x);
+    double left_face = s.scene().domain.lo.x(), right_face = s.scene().domain.hi.x();
+    for (size_t i = 0; i < s.scene().beads.size(); ++i) {
+      const double x = s.scene().beads.x[i].x();
+      if (x < s.scene().domain.lo.x() + grip) left_face = std::max(left_face, x);
+      if (x > s.scene().domain.hi.x() - grip) right_face = std::min(right_face, x);
     }
     const double gauge = right_face - left_face, speed = load_.strain_rate * gauge;
-    for (size_t i = 0; i < s.beads.size(); ++i) {
-      const double x = s.beads.x[i].x();
-      if (x < s.domain.lo.x() + grip || x > s.domain.hi.x() - grip) s.beads.make_kinematic(static_cast<int>(i));
-      if (x > s.domain.hi.x() - grip) right.push_back(static_cast<int>(i));
+    for (size_t i = 0; i < s.scene().beads.size(); ++i) {
+      const double x = s.scene().beads.x[i].x();
+      if (x < s.edit().domain.lo.x() + grip || x > s.edit().domain.hi.x() - grip) s.edit().beads.make_kinematic(static_cast<int>(i));
+      if (x > s.scene().domain.hi.x() - grip) right.push_back(static_cast<int>(i));
     }
     // Room for the sample to stretch beyond the box end.
-    s.domain.hi.x() += 2 * load_.max_strain * gauge + 4 * grip;
-    s.walls.clear();
-    s.gravity = Vec3::Zero();
-    s.integration.sort_every = 0;  // keep the grip indices
-    s.scale_mass(load_.mass_scaling);
+    s.edit().domain.hi.x() += 2 * load_.max_strain * gauge + 4 * grip;
+    s.edit().walls.clear();
+    s.edit().gravity = Vec3::Zero();
+    s.edit_integration().sort_every = 0;  // keep the grip indices
+    s.edit().scale_mass(load_.mass_scaling);
     s.set_up();
     int64_t budget = run.planned_steps();
     const int64_t rest = std::min(budget, static_cast<int64_t>(std::llround(relax_ / s.dt())));
     run.advance(rest);
     budget -= rest;
-    for (size_t i = 0; i < s.beads.size(); ++i)
-      s.beads.v[i] = Vec3(speed * std::clamp((s.beads.x[i].x() - left_face) / gauge, 0.0, 1.0), 0, 0);
+    for (size_t i = 0; i < s.scene().beads.size(); ++i)
+      s.edit().beads.v[i] = Vec3(speed * std::clamp((s.edit().beads.x[i].x() - left_face) / gauge, 0.0, 1.0), 0, 0);
 
     double scale = 1;  // the fibre–fibre bonds' strength factor (thesis τ_b), for sweeps
-    for (const BondType& t : s.bond_types)
+    for (const BondType& t : s.scene().bond_types)
       if (!t.fibre_bond) scale = t.strength_scale;
     const double thickness = thickness_from_height_profile(s, box);  // as the network report's
     const double area = width * thickness;
@@ -93,12 +93,12 @@ class Tensile final : public Stage {
                          {"bond_strength_scale", scale}};
     const int64_t chunk = std::max<int64_t>(1, std::llround(load_.record_strain * gauge / speed / s.dt()));
     double peak = 0;
-    const double t0 = s.time;
+    const double t0 = s.scene().time;
     load_keeping_the_curve(run, curve_, [&] {
       for (;;) {
-        const double strain = speed * (s.time - t0) / gauge;
+        const double strain = speed * (s.scene().time - t0) / gauge;
         double force = 0;  // the sample pulls the right grip back: −Σ f_x on its beads
-        for (int i : right) force -= s.beads.f[i].x();
+        for (int i : right) force -= s.scene().beads.f[i].x();
         const double stress = force / area;
         record(s, strain, stress);
         if (strain > 0) peak = std::max(peak, stress);  // not a residual stress of the sheet at rest
@@ -110,30 +110,30 @@ class Tensile final : public Stage {
     });
     summarise();
     run.output().write_curve(curve_);
-    if (!specimen.put_back()) s.scale_mass(1 / load_.mass_scaling);
+    if (!specimen.put_back()) s.edit().scale_mass(1 / load_.mass_scaling);
   }
 
   std::string figure(System& s) const override {
     if (curve_.rows() == 0) return "";
     return fmt::format("strain {:.4f}, stress {:.4g} Pa, broken {}", curve_.column("strain").back(),
-                       curve_.column("stress").back(), s.broken_bonds.size());
+                       curve_.column("stress").back(), s.scene().broken_bonds.size());
   }
 
  private:
   // Removes every bond that crosses the periodic x boundary and makes x non-periodic.
   static void cut_open_in_x(System& s) {
-    const double L = s.domain.length().x();
-    for (size_t k = s.bonds.size(); k-- > 0;)
-      if (std::fabs(s.beads.x[s.bonds.j[k]].x() - s.beads.x[s.bonds.i[k]].x()) > 0.5 * L)
-        s.remove_bond(k);
-    s.domain.periodic[0] = false;
+    const double L = s.scene().domain.length().x();
+    for (size_t k = s.scene().bonds.size(); k-- > 0;)
+      if (std::fabs(s.scene().beads.x[s.scene().bonds.j[k]].x() - s.scene().beads.x[s.scene().bonds.i[k]].x()) > 0.5 * L)
+        s.edit().remove_bond(k);
+    s.edit().domain.periodic[0] = false;
   }
 
   void record(System& s, double strain, double stress) {
     const Energies E = s.energies();
     double fibre = 0, joint = 0;
-    for (const BrokenBond& b : s.broken_bonds) (s.bond_types[b.type].fibre_bond ? fibre : joint) += 1;
-    curve_.add_row({{"time", s.time},
+    for (const BrokenBond& b : s.scene().broken_bonds) (s.scene().bond_types[b.type].fibre_bond ? fibre : joint) += 1;
+    curve_.add_row({{"time", s.scene().time},
                     {"strain", strain},
                     {"stress", stress},
                     {"broken_bonds", joint},

@@ -22,7 +22,7 @@ class ZdCompression final : public Stage {
   explicit ZdCompression(Section& k) : load_(k), unload_(k.boolean("unload")) {}
 
   void check(const System& scene) const override {
-    check_sheet_box(scene.domain);
+    check_sheet_box(scene.scene().domain);
     check_floor(scene);
   }
   double mass_scaling() const override { return load_.mass_scaling; }
@@ -32,20 +32,20 @@ class ZdCompression final : public Stage {
     Specimen specimen(s, load_.restore);
     const int floor = floor_wall(s);
     const SampleGeometry g = sample_geometry(s);
-    const double z0 = s.walls[floor].point.z();
+    const double z0 = s.scene().walls[floor].point.z();
     const double h0 = g.top - z0;
     const int top = add_top_platen(s, g.top, -load_.strain_rate * h0, floor);
-    s.scale_mass(load_.mass_scaling);
+    s.edit().scale_mass(load_.mass_scaling);
     s.set_up();
 
-    const double fibre_density = s.materials[s.beads.material[0]].density;
+    const double fibre_density = s.scene().materials[s.scene().beads.material[0]].density;
     curve_.attributes = {{"basis_weight", g.basis_weight}, {"area", g.area},
                          {"initial_thickness", h0}, {"fibre_density", fibre_density},
-                         {"transverse_modulus", s.materials[s.beads.material[0]].transverse_modulus},
+                         {"transverse_modulus", s.scene().materials[s.scene().beads.material[0]].transverse_modulus},
                          {"strain_rate", load_.strain_rate}, {"mass_scaling", load_.mass_scaling}};
     const double speed = load_.strain_rate * h0;
     const int64_t chunk = std::max<int64_t>(1, std::llround(load_.record_strain * h0 / speed / s.dt()));
-    auto strain = [&] { return 1 - (s.walls[top].point.z() - z0) / h0; };
+    auto strain = [&] { return 1 - (s.scene().walls[top].point.z() - z0) / h0; };
     int64_t budget = run.planned_steps();  // the duration bounds the stage
     auto step = [&] {
       const int64_t n = std::min(chunk, budget);  // not beyond the duration
@@ -58,14 +58,14 @@ class ZdCompression final : public Stage {
       record(s, g, z0, h0, top, floor);
       while (strain() < load_.max_strain && step()) {}
       if (unload_) {
-        s.walls[top].velocity = Vec3(0, 0, speed);
-        while (strain() > 0 && s.walls[top].force.z() > 0 && step()) {}
+        s.edit().walls[top].velocity = Vec3(0, 0, speed);
+        while (strain() > 0 && s.scene().walls[top].force.z() > 0 && step()) {}
       }
     });
     run.output().write_curve(curve_);
     if (!specimen.put_back()) {  // the tested network goes on: without the platen, real masses
-      s.walls.erase(s.walls.begin() + top);
-      s.scale_mass(1 / load_.mass_scaling);
+      s.edit().walls.erase(s.edit().walls.begin() + top);
+      s.edit().scale_mass(1 / load_.mass_scaling);
       s.set_up();
     }
   }
@@ -78,16 +78,16 @@ class ZdCompression final : public Stage {
 
  private:
   void record(System& s, const SampleGeometry& g, double z0, double h0, int top, int floor) {
-    const double h = s.walls[top].point.z() - z0;
+    const double h = s.scene().walls[top].point.z() - z0;
     const Energies E = s.energies();
     const ClusterStats c = contact_clusters(s, floor, top);
     const double strain_energy = E.strain();
-    curve_.add_row({{"time", s.time},
+    curve_.add_row({{"time", s.scene().time},
                     {"strain", 1 - h / h0},
                     {"thickness", h},
                     {"density", g.basis_weight / h},
-                    {"stress", s.walls[top].force.z() / g.area},
-                    {"floor_stress", -s.walls[floor].force.z() / g.area},
+                    {"stress", s.scene().walls[top].force.z() / g.area},
+                    {"floor_stress", -s.scene().walls[floor].force.z() / g.area},
                     {"energy_normal", E.bond_normal},
                     {"energy_shear", E.bond_shear},
                     {"energy_bending", E.bond_bending},
