@@ -25,6 +25,7 @@ class BenchRun final : public StageRun {
   int64_t planned_steps() const override { return stage_.steps_at(s_.dt()); }
   double stage_start() const override { return start_; }
   double& saved_value(const std::string& name) override { return values_[name]; }
+  void log(const std::string& line) override { std::printf("%s: %s\n", stage_.name.c_str(), line.c_str()); }
   bool advance(int64_t steps) override {
     if (!timed_) {  // the stage has set its scene up: report what the steps run
       std::printf("stepping: %zu beads, %zu bonds, dt %.4g s, kernels: %s\n", s_.beads.size(),

@@ -87,6 +87,10 @@ class Driver final : public StageRun {
   FluidSolver* fluid() override { return fluid_; }
   double stage_start() const override { return t0_; }
   double& saved_value(const std::string& name) override { return values_[name]; }
+  void log(const std::string& line) override {
+    fmt::print(progress_, "fibrenet: {}: {}\n", stage_.name, line);
+    std::fflush(progress_);
+  }
 
   bool advance(int64_t steps) override {
     requested_ += steps;

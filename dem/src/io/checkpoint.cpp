@@ -49,12 +49,15 @@ class Loader {
  public:
   explicit Loader(const h5::File& f) : f_(f) {}
   void enter(const std::string& group) { at_ = group; }
+  // The most items a list of structs may count (bond types, materials, walls, stage values: a
+  // scene has tens); a damaged count must not allocate without bound.
+  static constexpr int64_t kMaxItems = 1 << 20;
   template <class T>
   void count(const std::string& group, std::vector<T>& list) {
     enter(group);
     const int64_t n = f_.attribute<int64_t>(group, "count");
     // A damaged count must not allocate without bound.
-    if (n < 0 || n > (1 << 20)) f_.fail(fmt::format("'{}' has a bad count {}", group, n));
+    if (n < 0 || n > kMaxItems) f_.fail(fmt::format("'{}' has a bad count {}", group, n));
     list.resize(static_cast<size_t>(n));
   }
   void operator()(const char* name, std::vector<BrokenBond>& v) {

@@ -13,13 +13,16 @@ struct CellGrid {
   int n[3];
   Vec3 lo, size, length;
   bool periodic[3];
+  // The factor a cell grows by while there are too many: ≈ 2^(1/3), so that each growth halves
+  // the number of cells of a 3D grid (1.26³ = 2.0004).
+  static constexpr double kCellGrowth = 1.26;
   CellGrid(const Domain& d, double min_cell, size_t beads) {
     lo = d.lo;
     // Cap the number of cells at ~2 per bead so sparse scenes in big boxes stay cheap.
     const double max_cells = std::max<double>(27.0, 2.0 * static_cast<double>(beads));
     double cell = min_cell;
     const Vec3 L = length = d.length();
-    while ((L[0] / cell) * (L[1] / cell) * (L[2] / cell) > max_cells) cell *= 1.26;
+    while ((L[0] / cell) * (L[1] / cell) * (L[2] / cell) > max_cells) cell *= kCellGrowth;
     for (int k = 0; k < 3; ++k) {
       n[k] = std::max(1, static_cast<int>(std::floor(L[k] / cell)));
       size[k] = L[k] / n[k];

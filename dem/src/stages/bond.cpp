@@ -3,7 +3,6 @@
 // scale factor on all four strengths (thesis §6 varies bond strength this way).
 #include "fibredem/fibre_bonding.hpp"
 #include "fibredem/stage.hpp"
-#include <cstdio>
 #include <fmt/format.h>
 
 namespace fibredem {
@@ -12,6 +11,10 @@ namespace {
 
 using T = Parameter::Type;
 using B = Parameter::Bound;
+
+// The Poisson's ratio that gives a bond's default shear modulus G_b = E_b / (2 (1 + ν)): 0.3, the
+// materials' default (fibredem/material.hpp), for a bond of the fibres' own cellulose.
+constexpr double kBondPoissonRatio = 0.3;
 
 class Bond final : public Stage {
  public:
@@ -22,7 +25,8 @@ class Bond final : public Stage {
     c_.gap = k.quantity("gap");
     c_.seed = static_cast<uint64_t>(k.integer("seed"));
     spec_.youngs_modulus = k.quantity("youngs_modulus");
-    spec_.shear_modulus = k.quantity("shear_modulus", spec_.youngs_modulus / 2.6);
+    spec_.shear_modulus =
+        k.quantity("shear_modulus", spec_.youngs_modulus / (2 * (1 + kBondPoissonRatio)));
     spec_.radius = k.quantity("radius");
     spec_.Fr0 = k.quantity("normal_strength");
     spec_.Fs0 = k.quantity("shear_strength");
@@ -36,7 +40,7 @@ class Bond final : public Stage {
     System& s = run.system();
     const BondingResult r = create_fibre_bonds(s, c_, spec_);
     summary_ = fmt::format("{} fibre–fibre bonds from {} candidate contacts", r.created, r.candidates);
-    std::fprintf(stderr, "fibrenet: bond: %s\n", summary_.c_str());
+    run.log(summary_);
     run.advance(run.planned_steps());  // let the bonded network settle
     run.output().write_structure(s);
   }
@@ -69,7 +73,8 @@ StageType bond_stage() {
            {"gap", T::Quantity, dim::length, "0", "criterion = gap: largest surface gap", B::NonNegative},
            {"seed", T::Integer, dim::none, "1", "random seed (criterion = fraction)"},
            {"youngs_modulus", T::Quantity, dim::pressure, kRequired, "bond modulus E_b", B::Positive},
-           {"shear_modulus", T::Quantity, dim::pressure, "= youngs_modulus / 2.6", "bond shear modulus G_b", B::Positive},
+           {"shear_modulus", T::Quantity, dim::pressure, fmt::format("= youngs_modulus / (2 (1 + {}))", kBondPoissonRatio),
+            fmt::format("bond shear modulus G_b (isotropic, ν = {})", kBondPoissonRatio), B::Positive},
            {"radius", T::Quantity, dim::length, "0", "bonded radius r_b (area π r_b²); 0: the bead radius", B::NonNegative},
            {"normal_strength", T::Quantity, dim::force, "inf", "F_r0", B::Positive},
            {"shear_strength", T::Quantity, dim::force, "inf", "F_s0", B::Positive},

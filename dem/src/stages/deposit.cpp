@@ -23,6 +23,11 @@ const std::vector<std::string>& sphere_laws() {
   return names;
 }
 
+// How often the embedded flow's stage tests whether it has settled, over its planned steps: each
+// test sums the kinetic energy (a pass over the beads), so a few hundred cost little and still end
+// the stage within 0.25 % of its length after settling.
+constexpr int64_t kSettlingChecks = 400;
+
 class Deposit final : public Stage {
  public:
   explicit Deposit(Section& k) : coupled_(k.choice("fluid") == 1) {
@@ -56,7 +61,8 @@ class Deposit final : public Stage {
   void run_embedded(StageRun& run) {
     System& s = run.system();
     s.force_hooks.push_back(embedded_flow_hook(s, flow_));
-    const int64_t total = run.planned_steps(), chunk = std::max<int64_t>(1, total / 400);
+    const int64_t total = run.planned_steps(),
+                  chunk = std::max<int64_t>(1, total / kSettlingChecks);
     Settling settling(run, *this);
     for (int64_t done = 0; done < total; done += chunk)
       if (run.advance(std::min(chunk, total - done)) && settling.settled(s)) break;

@@ -5,7 +5,6 @@
 #include "fibredem/network_report.hpp"
 #include "fibredem/sample_geometry.hpp"
 #include "fibredem/stage.hpp"
-#include <cstdio>
 #include <fmt/format.h>
 
 namespace fibredem {
@@ -116,7 +115,7 @@ class Generate final : public Stage {
                            "basis weight {:.4g} g/m², orientation a_xx {:.3f}",
                            r.fibres, r.beads, r.length_mean, r.shape_factor_mean,
                            1e3 * r.basis_weight, r.a_xx);
-    std::fprintf(stderr, "fibrenet: generate: %s\n", summary_.c_str());
+    run.log(summary_);
     run.output().write_structure(s);
     run.advance(run.planned_steps());
   }

@@ -18,7 +18,6 @@
 #include "fibredem/sample_geometry.hpp"
 #include "fibredem/stage.hpp"
 #include <cmath>
-#include <cstdio>
 #include <fmt/format.h>
 
 namespace fibredem {
@@ -108,8 +107,8 @@ class Press final : public Stage {
     curve_.attributes = {{"pressed_thickness", pressed}, {"pressure_at_hold", peak},
                          {"thickness_after", r.thickness}, {"set_energy", released},
                          {"spring_back", release_ ? (r.thickness - pressed) / pressed : 0}};
-    std::fprintf(stderr, "fibrenet: press: pressed to %.4g m at %.4g Pa; thickness after %.4g m\n",
-                 pressed, peak, r.thickness);
+    run.log(fmt::format("pressed to {:.4g} m at {:.4g} Pa; thickness after {:.4g} m", pressed, peak,
+                        r.thickness));
     run.output().write_curve(curve_);
     run.output().write_structure(s);
   }

@@ -149,12 +149,17 @@ class Tensile final : public Stage {
   // Modulus: least-squares line σ_0 + E ε over the points up to a quarter of the strain at peak
   // stress (at least 3); strength: peak stress; strain at failure: the strain at the peak, split
   // into elastic (σ_c − σ_0)/E and inelastic (the rest). postprocess/ uses the same.
+  // The fit window: the initial, linear part of the curve is taken to end at a quarter of the
+  // strain at peak stress (postprocess/ fits the same window); at least 3 points, so that a curve
+  // with few points before the peak still gets a least-squares line rather than none.
+  static constexpr double kFitStrain = 0.25;
+  static constexpr size_t kFitPoints = 3;
   void summarise() {
     const auto& e = curve_.column("strain");
     const auto& sig = curve_.column("stress");
     const size_t ip = std::max_element(sig.begin(), sig.end()) - sig.begin();
     double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
-    for (size_t k = 0; k < e.size() && (k < 3 || e[k] <= 0.25 * e[ip]); ++k) {
+    for (size_t k = 0; k < e.size() && (k < kFitPoints || e[k] <= kFitStrain * e[ip]); ++k) {
       n += 1; sx += e[k]; sy += sig[k]; sxx += e[k] * e[k]; sxy += e[k] * sig[k];
     }
     const double det = n * sxx - sx * sx;
