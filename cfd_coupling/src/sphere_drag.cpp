@@ -26,22 +26,32 @@ SphereDrag make(double beta, const Vec3& w, double re) { return {beta * w, beta,
 
 }  // namespace
 
-std::string_view name(SphereDragLaw law) {
-  switch (law) {
-    case SphereDragLaw::Stokes: return "Stokes";
-    case SphereDragLaw::SchillerNaumann: return "SchillerNaumann";
-    case SphereDragLaw::DiFelice: return "DiFelice";
-    case SphereDragLaw::KochHill: return "KochHill";
-  }
-  return "unknown";
+const std::vector<SphereDragEntry>& sphere_drag_laws() {
+  static const std::vector<SphereDragEntry> all = {
+      {SphereDragLaw::SchillerNaumann, "SchillerNaumann", "dilute", false, schiller_naumann_drag},
+      {SphereDragLaw::DiFelice, "DiFelice", "dense, at the local void fraction", true,
+       di_felice_drag},
+      {SphereDragLaw::KochHill, "KochHill", "dense, at the local void fraction", true,
+       koch_hill_drag},
+      {SphereDragLaw::Stokes, "Stokes", "creeping flow", false, stokes_drag}};
+  return all;
 }
 
+const SphereDragEntry& sphere_drag_law(SphereDragLaw law) {
+  for (const SphereDragEntry& e : sphere_drag_laws())
+    if (e.law == law) return e;
+  throw std::invalid_argument("sphere drag: unknown law");
+}
+
+std::string_view name(SphereDragLaw law) { return sphere_drag_law(law).name; }
+
 SphereDragLaw sphere_drag_law_from_name(std::string_view n) {
-  for (auto law : {SphereDragLaw::Stokes, SphereDragLaw::SchillerNaumann, SphereDragLaw::DiFelice,
-                   SphereDragLaw::KochHill})
-    if (n == name(law)) return law;
-  throw std::invalid_argument("unknown sphere drag law '" + std::string(n) +
-                              "'; valid: Stokes, SchillerNaumann, DiFelice, KochHill");
+  std::string valid;
+  for (const SphereDragEntry& e : sphere_drag_laws()) {
+    if (n == e.name) return e.law;
+    valid += (valid.empty() ? "" : ", ") + e.name;
+  }
+  throw std::invalid_argument("unknown sphere drag law '" + std::string(n) + "'; valid: " + valid);
 }
 
 double schiller_naumann_cd(double re) {
@@ -116,13 +126,7 @@ SphereDrag koch_hill_drag(double a, const Vec3& w, double rho, double mu, double
 
 SphereDrag sphere_drag(SphereDragLaw law, double a, const Vec3& w, double rho, double mu,
                        double eps) {
-  switch (law) {
-    case SphereDragLaw::Stokes: return stokes_drag(a, w, rho, mu, eps);
-    case SphereDragLaw::SchillerNaumann: return schiller_naumann_drag(a, w, rho, mu, eps);
-    case SphereDragLaw::DiFelice: return di_felice_drag(a, w, rho, mu, eps);
-    case SphereDragLaw::KochHill: return koch_hill_drag(a, w, rho, mu, eps);
-  }
-  throw std::invalid_argument("sphere drag: unknown law");
+  return sphere_drag_law(law).drag(a, w, rho, mu, eps);
 }
 
 }  // namespace fibrecfd

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace fibrecfd {
 
@@ -21,7 +22,21 @@ struct SphereDrag {
 
 enum class SphereDragLaw { Stokes, SchillerNaumann, DiFelice, KochHill };
 
-// Names as written in case files: "Stokes", "SchillerNaumann", "DiFelice", "KochHill".
+// A law as registered: its name as written in case files, its meaning, whether it is a
+// dense-suspension law (a function of the void fraction, whose force the DEM divides by ε:
+// fibredem/fluid_drag.hpp) and its function (below).
+struct SphereDragEntry {
+  SphereDragLaw law;
+  std::string name, meaning;
+  bool dense;
+  SphereDrag (*drag)(double radius, const Vec3& w, double rho, double mu, double eps);
+};
+// Every law, the one list that their names, the dispatch of sphere_drag() and the DEM's choices
+// (the deposit stage's sphere_drag key) come from; the first is the DEM's default.
+const std::vector<SphereDragEntry>& sphere_drag_laws();
+const SphereDragEntry& sphere_drag_law(SphereDragLaw law);
+
+// Names as written in case files: "SchillerNaumann", "DiFelice", "KochHill", "Stokes".
 std::string_view name(SphereDragLaw law);
 // Throws std::invalid_argument listing the valid names when `name` is unknown.
 SphereDragLaw sphere_drag_law_from_name(std::string_view name);

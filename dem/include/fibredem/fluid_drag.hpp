@@ -12,7 +12,7 @@ namespace fibredem {
 class FluidDrag {
  public:
   // Fibres: slender segments, or per-bead spheres (Schiller–Naumann), or no drag; loose beads
-  // always take the sphere law unless None. In the order of the deposit stage's `drag` choices.
+  // always take the sphere law unless None. As a case names them: fibre_drag_laws().
   enum class Law { Segment, Sphere, None };
   // Fibre aspect ratios p = L / (2a) come from the fibres' contour lengths in `s` as it is now.
   // Sphere-law beads take `sphere_law`; the dense-suspension laws (Di Felice, Koch–Hill) are
@@ -67,6 +67,15 @@ class FluidDrag {
   std::vector<double> aspect_;                          // per fibre id
   std::vector<fibrecfd::SlenderResistance> low_re_;     // per fibre id
 };
+
+// The fibre drag laws as the deposit stage's key `drag` names them (the first is its default).
+inline const std::vector<Option<FluidDrag::Law>>& fibre_drag_laws() {
+  static const std::vector<Option<FluidDrag::Law>> all = {
+      {"segment", "anisotropic slender segments", FluidDrag::Law::Segment},
+      {"stokes", "per-bead Stokes/Schiller–Naumann", FluidDrag::Law::Sphere},
+      {"none", "", FluidDrag::Law::None}};
+  return all;
+}
 
 template <class F>
 void FluidDrag::for_each_site(const System& s, F&& f) const {

@@ -6,6 +6,13 @@
 namespace fibredem {
 
 enum class Scheme { SymplecticEuler, VelocityVerlet };
+// The schemes as the case key integration.scheme names them.
+inline const std::vector<Option<Scheme>>& schemes() {
+  static const std::vector<Option<Scheme>> all = {
+      {"symplectic_euler", "as ESyS", Scheme::SymplecticEuler},
+      {"velocity_verlet", "", Scheme::VelocityVerlet}};
+  return all;
+}
 
 struct IntegrationSettings {
   Scheme scheme = Scheme::SymplecticEuler;

@@ -55,6 +55,27 @@ const TableSchema& case_table(std::string_view path);
 // The reference of every declared parameter (case tables, then each stage type).
 std::string parameter_reference(bool markdown);
 
+// A family a Text key chooses from is one list of entries, each with its `name` (as written in a
+// case file) and `meaning`: StageType, LawEntry (contact.hpp), Option (types.hpp), ...
+template <class Entry>
+std::vector<std::string> names_of(const std::vector<Entry>& family) {
+  std::vector<std::string> names;
+  for (const Entry& e : family) names.push_back(e.name);
+  return names;
+}
+// The declaration of a Text key choosing an entry of `family`, by default its first, whose
+// meaning is "lead: name (meaning), name (meaning), …" (an entry without a meaning: its name).
+template <class Entry>
+Parameter choice_key(std::string key, const std::vector<Entry>& family, const std::string& lead) {
+  std::string meaning = lead + ": ";
+  for (size_t k = 0; k < family.size(); ++k)
+    meaning += (k == 0 ? "" : ", ") + family[k].name +
+               (family[k].meaning.empty() ? "" : " (" + family[k].meaning + ")");
+  return {std::move(key),          Parameter::Type::Text, dim::none,
+          "\"" + family.front().name + "\"", std::move(meaning),
+          Parameter::Bound::None,  names_of(family)};
+}
+
 // The nearest of `candidates` to a misspelt `word`, or "" when none is close.
 std::string nearest(std::string_view word, const std::vector<std::string>& candidates);
 
@@ -83,10 +104,14 @@ class Section {
   // Sub-tables and arrays of tables (empty when absent and optional). Not recorded.
   const toml::table& table(std::string_view key);
   const toml::array& tables(std::string_view key);
-  // The index of the text value of `key` among `options` (default: its declared choices), or an
-  // error listing them.
-  size_t choice(std::string_view key, const std::vector<std::string>& options);
-  size_t choice(std::string_view key);
+  // The entry of `family` (names_of) that the text value of `key` names, or an error listing them.
+  template <class Entry>
+  const Entry& choice(std::string_view key, const std::vector<Entry>& family) {
+    return family[index_in(key, text(key), names_of(family))];
+  }
+  // The position of the text value of `key` among `names` (a material's id), or an error listing
+  // them.
+  size_t position(std::string_view key, const std::vector<std::string>& names);
 
   // "case.toml:12: key 'fibres.radius'" (the key's line, else the table's).
   std::string where(std::string_view key) const;

@@ -73,7 +73,6 @@ struct StageType {
 };
 
 const std::vector<StageType>& stage_types();
-std::vector<std::string> stage_type_names();
 // The keys of a [[stages]] entry of this type: the common ones and its own.
 TableSchema stage_schema(const StageType& type);
 

@@ -23,4 +23,14 @@ class Error : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// One value a case-file key may name (a scheme, a bonding criterion, a wall pattern, ...): its
+// name as written, its meaning for docs/parameters.md, and the value it stands for. A family of
+// them is one list, which both the key's declaration and the reading of it take
+// (parameters.hpp: choice_key, Section::choice).
+template <class V>
+struct Option {
+  std::string name, meaning;
+  V value;
+};
+
 }  // namespace fibredem

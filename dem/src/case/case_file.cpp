@@ -1,5 +1,6 @@
 // TOML case file → System (the mapping of docs/case_files.md onto dem/include/fibredem/system.hpp).
 #include "fibredem/case_file.hpp"
+#include "fibredem/bead_spacing.hpp"
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -154,7 +155,7 @@ std::vector<Vec3> fibre_centres(Section& f, double a) {
            "give either points (a polyline) or beads (the bead centres), not both");
   if (f.has("points")) {
     const double spacing = f.quantity("bead_spacing", 2 * a);
-    if (spacing > 2 * a * (1 + 1e-12))
+    if (!within_bead_spacing(spacing, a))
       f.fail("bead_spacing", fmt::format("{} is more than 2 radius = {}: the beads would not touch",
                                          format_quantity(spacing, dim::length),
                                          format_quantity(2 * a, dim::length)));
@@ -169,7 +170,7 @@ std::vector<Vec3> fibre_centres(Section& f, double a) {
   const std::vector<Vec3> beads = f.points("beads");
   for (size_t k = 0; k + 1 < beads.size(); ++k) {
     const double d = (beads[k + 1] - beads[k]).norm();
-    if (!(d > 0 && d <= 2 * a * (1 + 1e-9)))
+    if (!within_bead_spacing(d, a))
       f.fail("beads",
              fmt::format("beads {} and {} are {} apart; the spacing must be in (0, 2 radius "
                          "= {}]",
@@ -205,7 +206,7 @@ void read_fibres(Section& top, System& s, const std::vector<std::string>& materi
   toml::array resolved;
   for (const toml::node& entry : top.tables("fibres")) {
     Section f(*entry.as_table(), case_table("fibres"), "fibres");
-    const int material = static_cast<int>(f.choice("material", materials));
+    const int material = static_cast<int>(f.position("material", materials));
     const double a = f.quantity("radius");
     const std::vector<Vec3> centres = fibre_centres(f, a);
     const Vec3 velocity = f.vector("velocity");
@@ -232,7 +233,7 @@ void read_spheres(Section& top, System& s, const std::vector<std::string>& mater
   toml::array resolved;
   for (const toml::node& entry : top.tables("spheres")) {
     Section g(*entry.as_table(), case_table("spheres"), "spheres");
-    const int material = static_cast<int>(g.choice("material", materials));
+    const int material = static_cast<int>(g.position("material", materials));
     const double a = g.quantity("radius");
     const Vec3 velocity = g.vector("velocity");
     const size_t first = s.beads.size();
@@ -261,7 +262,7 @@ void read_walls(Section& top, System& s, const std::vector<std::string>& materia
     wall.normal = w.vector("normal");
     if (wall.normal.norm() == 0) w.fail("normal", "the normal is zero");
     wall.velocity = w.vector("velocity");
-    wall.material = static_cast<int>(w.choice("material", materials));
+    wall.material = static_cast<int>(w.position("material", materials));
     s.walls.push_back(wall);
     resolved.push_back(std::move(w.resolved));
   }
@@ -270,11 +271,9 @@ void read_walls(Section& top, System& s, const std::vector<std::string>& materia
 
 void read_contact(Section& top, System& s, toml::table& out) {
   Section c(top.table("contact"), case_table("contact"), "contact");
-  const NormalLaw laws[] = {NormalLaw::Hertz, NormalLaw::Linear, NormalLaw::None};  // as declared
-  s.contact.normal = laws[c.choice("model")];
+  s.contact.normal = c.choice("model", normal_laws()).id;
   s.contact.friction = c.boolean("friction");
-  const TangentialLaw tangential[] = {TangentialLaw::Luding, TangentialLaw::Liggghts};  // as declared
-  s.contact.tangential = tangential[c.choice("tangential")];
+  s.contact.tangential = c.choice("tangential", tangential_laws()).id;
   s.contact.exclusion_bonds = c.small_integer("exclusion_bonds");
   s.contact.skin = c.quantity_or_auto("skin").value_or(-1);
   out.insert("contact", std::move(c.resolved));
@@ -282,9 +281,8 @@ void read_contact(Section& top, System& s, toml::table& out) {
 
 void read_integration(Section& top, System& s, toml::table& out) {
   Section i(top.table("integration"), case_table("integration"), "integration");
-  const Scheme schemes[] = {Scheme::SymplecticEuler, Scheme::VelocityVerlet};  // as declared
   IntegrationSettings& in = s.integration;
-  in.scheme = schemes[i.choice("scheme")];
+  in.scheme = i.choice("scheme", schemes()).value;
   const std::optional<double> dt = i.quantity_or_auto("dt");
   in.dt = dt.value_or(0);
   in.auto_dt = !dt;

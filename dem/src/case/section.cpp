@@ -230,11 +230,9 @@ std::string Section::text(std::string_view key, const std::string& derived) {
   return text(key);
 }
 
-size_t Section::choice(std::string_view key, const std::vector<std::string>& options) {
-  return index_in(key, text(key), options);
+size_t Section::position(std::string_view key, const std::vector<std::string>& names) {
+  return index_in(key, text(key), names);
 }
-
-size_t Section::choice(std::string_view key) { return choice(key, declared(key, T::Text).choices); }
 
 size_t Section::index_in(std::string_view key, const std::string& value,
                          const std::vector<std::string>& options) const {

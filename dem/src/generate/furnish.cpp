@@ -2,6 +2,7 @@
 // "Fibre generation"; thesis §4.1–4.2: curl, kinks and twist are the beads' relative positions
 // and orientations in the bonds' reference state).
 #include "fibredem/furnish.hpp"
+#include "fibredem/bead_spacing.hpp"
 #include "fibredem/system.hpp"
 #include <algorithm>
 #include <cmath>
@@ -48,7 +49,7 @@ void check(bool ok, const Furnish& f, const std::string& what) {
 void validate(const Furnish& f, double spacing) {
   const LengthDistribution& d = f.length;
   check(f.width > 0, f, fmt::format("width {:.4g} m must be > 0", f.width));
-  check(spacing > 0 && spacing <= f.width * (1 + 1e-12), f,
+  check(within_bead_spacing(spacing, f.width / 2), f,
         fmt::format("bead_spacing {:.4g} m must be in (0, width = 2a = {:.4g} m]", spacing, f.width));
   check(f.shape_factor >= 0.5 && f.shape_factor <= 1, f,
         fmt::format("shape_factor {:.4g} must be in [0.5, 1]", f.shape_factor));

@@ -1,4 +1,5 @@
 #include "fibredem/system.hpp"
+#include "fibredem/bead_spacing.hpp"
 #include "../interactions/force_kernels.hpp"
 #include <algorithm>
 #include <cmath>
@@ -49,7 +50,7 @@ int System::add_fibre(const std::vector<Vec3>& centres, double radius, int mater
   double mean = 0;
   for (size_t k = 0; k + 1 < n; ++k) {
     seg[k] = (centres[k + 1] - centres[k]).norm();
-    if (seg[k] > 2 * radius * (1 + 1e-9) || seg[k] <= 0)
+    if (!within_bead_spacing(seg[k], radius))
       throw Error(fmt::format("bead spacing {:.4g} m between beads {} and {} of a fibre must be in "
                               "(0, 2a = {:.4g} m]", seg[k], k, k + 1, 2 * radius));
     mean += seg[k] / static_cast<double>(n - 1);

@@ -40,36 +40,33 @@ TimeStepEstimate System::estimate_time_step() const {
       est.bead_gid = gid;
     }
   };
-  const bool linear = contact.normal == NormalLaw::Linear;
-  for (size_t i = 0; i < N; ++i) {
-    double wc = 0;
-    if (linear && beads.inv_mass[i] > 0) {
-      // Two contacts (an equal bead or a wall on each side), Gershgorin: ω² ≤ 4 k_n / m.
+  // The contact law's part (fibredem/contact.hpp): ω² on top of a bead's stretch mode, and a
+  // bound of its own.
+  detail::visit_law(NormalLaws{}, contact.normal, [&](auto law) {
+    using Law = decltype(law);
+    for (size_t i = 0; i < N; ++i) {
       const Material& m = materials[beads.material[i]];
-      const ContactPair p = ContactPair::of(m, m);
-      wc = 2 * kPi * p.Et_eff * beads.radius[i] * beads.inv_mass[i];
-    }
-    const std::string bead = fmt::format("bead {} (fibre {})", beads.gid[i], beads.fibre[i]);
-    if (mode_t[i] >= 0)
-      consider(wt[i] + wc, fmt::format("bond {} at {}, stretch/shear", bonds.gid[mode_t[i]], bead),
-               beads.gid[i]);
-    else
-      consider(wc, fmt::format("linear contact of {}", bead), beads.gid[i]);
-    if (mode_r[i] >= 0)
-      consider(wr[i], fmt::format("bond {} at {}, bending/twist", bonds.gid[mode_r[i]], bead),
-               beads.gid[i]);
-    if (contact.normal == NormalLaw::Hertz && beads.inv_mass[i] > 0) {
-      const Material& m = materials[beads.material[i]];
-      const double rho = beads.mass[i] / (4.0 / 3.0 * kPi * std::pow(beads.radius[i], 3));
-      const double G = m.transverse_modulus / (2 * (1 + m.poisson_ratio));
-      const double tr = kPi * beads.radius[i] * std::sqrt(rho / G) / (0.1631 * m.poisson_ratio + 0.8766);
-      if (tr < est.dt_critical) {
-        est.dt_critical = tr;
-        est.limited_by = fmt::format("Hertz contact (Rayleigh time) of {}", bead);
+      const bool moving = beads.inv_mass[i] > 0;
+      const double wc = moving ? Law::bead_omega2(m, beads.radius[i], beads.inv_mass[i]) : 0;
+      const std::string bead = fmt::format("bead {} (fibre {})", beads.gid[i], beads.fibre[i]);
+      if (mode_t[i] >= 0)
+        consider(wt[i] + wc,
+                 fmt::format("bond {} at {}, stretch/shear", bonds.gid[mode_t[i]], bead),
+                 beads.gid[i]);
+      else
+        consider(wc, fmt::format("{} contact of {}", Law::name, bead), beads.gid[i]);
+      if (mode_r[i] >= 0)
+        consider(wr[i], fmt::format("bond {} at {}, bending/twist", bonds.gid[mode_r[i]], bead),
+                 beads.gid[i]);
+      const double own = moving ? Law::bead_time_limit(m, beads.mass[i], beads.radius[i])
+                                : std::numeric_limits<double>::infinity();
+      if (own < est.dt_critical) {
+        est.dt_critical = own;
+        est.limited_by = fmt::format("{} of {}", Law::time_limit, bead);
         est.bead_gid = beads.gid[i];
       }
     }
-  }
+  });
   return est;
 }
 

@@ -10,13 +10,16 @@ ContactElastic contact_elastic(const System& s, int i, int j, double delta) {
   if (delta <= 0 || s.contact.normal == NormalLaw::None) return {};
   const ContactPair p = ContactPair::of(s.materials[s.beads.material[i]], s.materials[s.beads.material[j]]);
   const double reff = s.beads.radius[i] * s.beads.radius[j] / (s.beads.radius[i] + s.beads.radius[j]);
-  double kn, kt, d;
-  if (s.contact.normal == NormalLaw::Hertz) {
-    detail::HertzNormal::stiffness(p, reff, delta, 0, kn, kt, d);
-    return {kn * delta, detail::HertzNormal::energy_factor * kn * delta * delta};
-  }
-  detail::LinearNormal::stiffness(p, reff, delta, 0, kn, kt, d);
-  return {kn * delta, detail::LinearNormal::energy_factor * kn * delta * delta};
+  ContactElastic out;
+  detail::visit_law(NormalLaws{}, s.contact.normal, [&](auto law) {
+    using Law = decltype(law);
+    if constexpr (Law::contacts) {
+      double kn, kt, d;
+      Law::stiffness(p, reff, delta, 0, kn, kt, d);
+      out = {kn * delta, Law::energy_factor * kn * delta * delta};
+    }
+  });
+  return out;
 }
 
 BondingResult create_fibre_bonds(System& s, const BondingCriterion& c, const FibreBondSpec& spec) {

@@ -12,8 +12,7 @@ FluidDrag::FluidDrag(const System& s, Law law, double density, double viscosity,
       viscosity_(viscosity),
       buoyancy_(buoyancy),
       sphere_law_(sphere_law),
-      dense_(sphere_law == fibrecfd::SphereDragLaw::DiFelice ||
-             sphere_law == fibrecfd::SphereDragLaw::KochHill),
+      dense_(fibrecfd::sphere_drag_law(sphere_law).dense),
       rotation_(rotation) {
   // Slender-body theory needs the whole fibre's p = L / (2a), from its contour length; at least
   // 2, the law's range.

@@ -226,11 +226,15 @@ void choose_contacts(ForceKernels& k, bool walls) {
   }
 }
 
+// The loops of every registered pair of laws are instantiated (NormalLaws × TangentialLaws of
+// fibredem/contact.hpp, and each normal law without friction); the scene's pair is taken.
 template <class Normal>
 void choose_tangential(ForceKernels& k, TangentialLaw law, bool walls) {
   if (!k.friction) choose_contacts<Normal, detail::NoFriction>(k, walls);
-  else if (law == TangentialLaw::Liggghts) choose_contacts<Normal, detail::LiggghtsTangential>(k, walls);
-  else choose_contacts<Normal, detail::LudingTangential>(k, walls);
+  else
+    detail::visit_law(TangentialLaws{}, law, [&](auto tangential) {
+      choose_contacts<Normal, decltype(tangential)>(k, walls);
+    });
 }
 
 template <bool Failure, bool Damping>
@@ -300,17 +304,18 @@ std::unique_ptr<ForceKernels> ForceKernels::choose(const System& s) {
   for (const ContactPair& p : k->pairs) any_mu |= p.mu > 0;
   k->friction = s.contact.normal != NormalLaw::None && s.contact.friction && any_mu;
   const bool walls = !s.walls.empty();
-  const char* law = "no contacts";
-  if (s.contact.normal == NormalLaw::Hertz) {
-    law = "hertz";
-    choose_tangential<detail::HertzNormal>(*k, s.contact.tangential, walls);
-  } else if (s.contact.normal == NormalLaw::Linear) {
-    law = "linear";
-    choose_tangential<detail::LinearNormal>(*k, s.contact.tangential, walls);
-  }
-  const bool liggghts = s.contact.tangential == TangentialLaw::Liggghts;
-  k->description += fmt::format("{}{}{}{}", k->description.empty() ? "" : " + ", law,
-                                k->friction ? (liggghts ? "/friction(liggghts)" : "/friction") : "",
+  std::string law = "no contacts";
+  detail::visit_law(NormalLaws{}, s.contact.normal, [&](auto normal) {
+    using Normal = decltype(normal);
+    if constexpr (Normal::contacts) {
+      law = Normal::name;
+      choose_tangential<Normal>(*k, s.contact.tangential, walls);
+    }
+  });
+  if (k->friction)
+    detail::visit_law(TangentialLaws{}, s.contact.tangential,
+                      [&](auto tangential) { law += std::string("/") + tangential.tag; });
+  k->description += fmt::format("{}{}{}", k->description.empty() ? "" : " + ", law,
                                 walls ? " + walls" : "");
   return k;
 }

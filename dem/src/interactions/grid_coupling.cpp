@@ -73,14 +73,7 @@ GridCoupling::Site& GridCoupling::site(const FluidDrag::Site& x) {
 }
 
 FluidDrag::Local GridCoupling::fluid_at(const Vec3& x) const {
-  try {
-    return {grid_.interpolate(u_, x),
-            drag_.uses_void_fraction() ? grid_.interpolate(eps_, x) : 1.0};
-  } catch (const std::out_of_range&) {
-    throw Error(fmt::format("coupling: a bead or segment at [{:.6g}, {:.6g}, {:.6g}] m left the "
-                            "fluid mesh",
-                            x[0], x[1], x[2]));
-  }
+  return {grid_.interpolate(u_, x), drag_.uses_void_fraction() ? grid_.interpolate(eps_, x) : 1.0};
 }
 
 // Ω = ½ ∇×u by central differences (one-sided at closed boundaries).
@@ -123,12 +116,8 @@ void GridCoupling::apply(System& s) {
 void GridCoupling::fill_void_fraction(const System& s) {  // (C6)
   grid_.clear();
   const Beads& b = s.beads;
-  for (size_t i = 0; i < b.size(); ++i) try {
-      grid_.add_bead(b.x[i], b.mass[i] / s.materials[b.material[i]].density);
-    } catch (const std::out_of_range&) {
-      throw Error(fmt::format("coupling: bead {} at [{:.6g}, {:.6g}, {:.6g}] m left the fluid mesh",
-                              b.gid[i], b.x[i][0], b.x[i][1], b.x[i][2]));
-    }
+  for (size_t i = 0; i < b.size(); ++i)
+    grid_.add_bead(b.x[i], b.mass[i] / s.materials[b.material[i]].density);
 }
 
 ExchangeFields GridCoupling::exchange(const System& s, double interval, const Exchange& what) {

@@ -253,9 +253,8 @@ void validate(const h5::File& f, const System& s) {
   const auto one_of = [](auto v, std::initializer_list<decltype(v)> valid) {
     return std::find(valid.begin(), valid.end(), v) != valid.end();
   };
-  expect(one_of(s.contact.normal, {NormalLaw::None, NormalLaw::Linear, NormalLaw::Hertz}),
-         "/contact/normal is not a contact law");
-  expect(one_of(s.contact.tangential, {TangentialLaw::Luding, TangentialLaw::Liggghts}),
+  expect(detail::registered(NormalLaws{}, s.contact.normal), "/contact/normal is not a contact law");
+  expect(detail::registered(TangentialLaws{}, s.contact.tangential),
          "/contact/tangential is not a tangential law");
   expect(one_of(s.integration.scheme, {Scheme::SymplecticEuler, Scheme::VelocityVerlet}),
          "/integration/scheme is not a scheme");

@@ -16,10 +16,20 @@ using B = Parameter::Bound;
 // materials' default (fibredem/material.hpp), for a bond of the fibres' own cellulose.
 constexpr double kBondPoissonRatio = 0.3;
 
+// Which contacts bond (fibredem/fibre_bonding.hpp).
+const std::vector<Option<BondingCriterion::Kind>>& criteria() {
+  using K = BondingCriterion::Kind;
+  static const std::vector<Option<K>> all = {{"all", "all touching pairs", K::AllContacts},
+                                             {"fraction", "a random fraction", K::RandomFraction},
+                                             {"force", "those above min_force", K::MinimumForce},
+                                             {"gap", "those within gap", K::WithinGap}};
+  return all;
+}
+
 class Bond final : public Stage {
  public:
   explicit Bond(Section& k) {
-    c_.kind = static_cast<BondingCriterion::Kind>(k.choice("criterion", {"all", "fraction", "force", "gap"}));
+    c_.kind = k.choice("criterion", criteria()).value;
     c_.fraction = k.quantity("fraction");
     c_.min_force = k.quantity("min_force");
     c_.gap = k.quantity("gap");
@@ -65,9 +75,7 @@ StageType bond_stage() {
           "settles for the stage's duration.",
           {"fibres"},
           {"bonded network"},
-          {{"criterion", T::Text, dim::none, "\"all\"",
-            "which contacts bond: all touching pairs, a random fraction, those above min_force, or "
-            "those within gap", B::None, {"all", "fraction", "force", "gap"}},
+          {choice_key("criterion", criteria(), "which contacts bond"),
            {"fraction", T::Quantity, dim::none, "1", "criterion = fraction: share bonded", B::Fraction},
            {"min_force", T::Quantity, dim::force, "0", "criterion = force: least elastic contact force", B::NonNegative},
            {"gap", T::Quantity, dim::length, "0", "criterion = gap: largest surface gap", B::NonNegative},

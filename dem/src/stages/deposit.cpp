@@ -16,11 +16,12 @@ namespace {
 using T = Parameter::Type;
 using B = Parameter::Bound;
 
-// The sphere laws a loose bead may take (fibrecfd/sphere_drag.hpp); the dense ones need a CFD
-// void fraction (with the embedded flow ε = 1).
-const std::vector<std::string>& sphere_laws() {
-  static const std::vector<std::string> names{"SchillerNaumann", "DiFelice", "KochHill"};
-  return names;
+// The flows the stage may take: true for the CFD solver's.
+const std::vector<Option<bool>>& flows() {
+  static const std::vector<Option<bool>> all = {
+      {"embedded", "a uniform embedded flow, the fluid_* keys", false},
+      {"coupled", "the CFD flow of fibreFoam", true}};
+  return all;
 }
 
 // How often the embedded flow's stage tests whether it has settled, over its planned steps: each
@@ -30,7 +31,7 @@ constexpr int64_t kSettlingChecks = 400;
 
 class Deposit final : public Stage {
  public:
-  explicit Deposit(Section& k) : coupled_(k.choice("fluid") == 1) {
+  explicit Deposit(Section& k) : coupled_(k.choice("fluid", flows()).value) {
     if (coupled_)
       for (const char* key : {"fluid_velocity", "fluid_density", "fluid_viscosity"})
         if (k.has(key)) k.fail(key, "the coupled fluid's properties come from fibreFoam's case");
@@ -38,8 +39,8 @@ class Deposit final : public Stage {
     flow_.velocity = k.vector("fluid_velocity");
     flow_.density = k.quantity("fluid_density");
     flow_.viscosity = k.quantity("fluid_viscosity");
-    flow_.drag = static_cast<FluidDrag::Law>(k.choice("drag", {"segment", "stokes", "none"}));
-    flow_.sphere_law = fibrecfd::sphere_drag_law_from_name(sphere_laws()[k.choice("sphere_drag")]);
+    flow_.drag = k.choice("drag", fibre_drag_laws()).value;
+    flow_.sphere_law = k.choice("sphere_drag", fibrecfd::sphere_drag_laws()).law;
     flow_.buoyancy = k.boolean("buoyancy");
     flow_.rotation = k.boolean("rotational_drag");
     settled_ = k.quantity("settled_fraction");
@@ -49,11 +50,20 @@ class Deposit final : public Stage {
   bool needs_fluid() const override { return coupled_; }
   bool resumable() const override { return !coupled_; }  // the fluid's state is not saved
 
+  // fibrecfd (the drag laws, the void-fraction grid), which only this stage drives, refuses an
+  // input with std::invalid_argument and a position off a closed mesh with std::out_of_range;
+  // here, the one place, they become the DEM's Error (fibreFoam turns that into its FatalError).
   void run(StageRun& run) override {
-    if (coupled_)
-      run_coupled(run);
-    else
-      run_embedded(run);
+    try {
+      if (coupled_)
+        run_coupled(run);
+      else
+        run_embedded(run);
+    } catch (const std::invalid_argument& e) {
+      throw Error(fmt::format("deposit: the fluid coupling refused its input: {}", e.what()));
+    } catch (const std::out_of_range& e) {
+      throw Error(fmt::format("deposit: a bead or fibre segment left the fluid mesh: {}", e.what()));
+    }
     run.output().write_structure(run.system());
   }
 
@@ -134,9 +144,7 @@ StageType deposit_stage() {
           "duration.",
           {"beads"},
           {"network"},
-          {{"fluid", T::Text, dim::none, "\"embedded\"",
-            "the flow: a uniform embedded flow (fluid_* keys), or the CFD flow of fibreFoam",
-            B::None, {"embedded", "coupled"}},
+          {choice_key("fluid", flows(), "the flow"),
            {"kernel_width", T::Quantity, dim::none,
             fmt::format("{}", fibrecfd::VoidFractionGrid::kDefaultWidthFactor),
             "coupled: half-width of the void-fraction kernel in largest cell edges (> 0.5)",
@@ -145,13 +153,10 @@ StageType deposit_stage() {
            {"fluid_density", T::Quantity, dim::density, fmt::format("{}", f.density), "fluid density (air 1.2, water 998 kg/m³)", B::NonNegative},
            {"fluid_viscosity", T::Quantity, dim::pressure * dim::time, fmt::format("{}", f.viscosity),
             "dynamic viscosity (air 1.8e-5, water 1.0e-3 Pa s)", B::Positive},
-           {"drag", T::Text, dim::none, "\"segment\"",
-            "fibre drag law: anisotropic slender segments, per-bead Stokes/Schiller–Naumann, or none",
-            B::None, {"segment", "stokes", "none"}},
-           {"sphere_drag", T::Text, dim::none, "\"SchillerNaumann\"",
-            "the law of loose beads: dilute Schiller–Naumann, or the dense-suspension laws of Di "
-            "Felice or Koch–Hill at the local void fraction (coupled)",
-            B::None, sphere_laws()},
+           choice_key("drag", fibre_drag_laws(), "fibre drag law"),
+           choice_key("sphere_drag", fibrecfd::sphere_drag_laws(),
+                      "the law of loose beads (fibrecfd/sphere_drag.hpp; the dense ones see a void "
+                      "fraction below 1 only when coupled)"),
            {"buoyancy", T::Boolean, dim::none, "true", "buoyancy −ρ_f V g on each bead"},
            {"rotational_drag", T::Boolean, dim::none, "false",
             "each bead's rotational Stokes drag 8πμa³(Ω − ω), Ω half the fluid's vorticity"},

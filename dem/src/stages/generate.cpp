@@ -14,6 +14,17 @@ namespace {
 using T = Parameter::Type;
 using B = Parameter::Bound;
 
+// The length distributions a furnish may take (fibredem/furnish.hpp; a table of lengths is for
+// programs, not case files).
+const std::vector<Option<LengthDistribution::Kind>>& length_distributions() {
+  using K = LengthDistribution::Kind;
+  static const std::vector<Option<K>> all = {
+      {"fixed", "every fibre `length`", K::Fixed},
+      {"normal", "of mean `length` and standard deviation `length_sd`", K::Normal},
+      {"lognormal", "likewise", K::LogNormal}};
+  return all;
+}
+
 TableSchema furnish_schema() {
   const Furnish f;
   return {"stages.furnish", "[[stages.furnish]]", "One furnish of a generate stage.",
@@ -23,8 +34,7 @@ TableSchema furnish_schema() {
            {"width", T::Quantity, dim::length, fmt::format("{}", f.width), "fibre width (diameter)", B::Positive},
            {"length", T::Quantity, dim::length, kRequired, "mean fibre (contour) length", B::Positive},
            {"length_sd", T::Quantity, dim::length, "0", "standard deviation of the length", B::NonNegative},
-           {"length_distribution", T::Text, dim::none, "\"fixed\"", "fixed, normal or lognormal",
-            B::None, {"fixed", "normal", "lognormal"}},
+           choice_key("length_distribution", length_distributions(), "the length distribution"),
            {"length_min", T::Quantity, dim::length, "0", "shortest length kept", B::NonNegative},
            {"length_max", T::Quantity, dim::length, "inf", "longest length kept", B::Positive},
            {"shape_factor", T::Quantity, dim::none, "1", "curl: end-to-end / contour length, 0.5–1", B::Positive},
@@ -58,7 +68,7 @@ class Generate final : public Stage {
       material_lines_.push_back(entry.as_table()->get("material")->source().begin.line);
       fu.fraction = f.quantity("fraction");
       fu.width = f.quantity("width");
-      fu.length.kind = static_cast<LengthDistribution::Kind>(f.choice("length_distribution", {"fixed", "normal", "lognormal"}));
+      fu.length.kind = f.choice("length_distribution", length_distributions()).value;
       fu.length.mean = f.quantity("length");
       fu.length.sd = f.quantity("length_sd");
       fu.length.min = f.quantity("length_min");

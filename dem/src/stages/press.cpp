@@ -27,6 +27,14 @@ namespace {
 using T = Parameter::Type;
 using B = Parameter::Bound;
 
+// The emboss platen's patterns (fibredem/wall.hpp).
+const std::vector<Option<WallPattern::Kind>>& patterns() {
+  static const std::vector<Option<WallPattern::Kind>> all = {
+      {"bumps", "on a square lattice", WallPattern::Kind::Bumps},
+      {"ridges", "along y", WallPattern::Kind::Ridges}};
+  return all;
+}
+
 class Press final : public Stage {
  public:
   Press(Section& k, bool emboss)
@@ -37,7 +45,7 @@ class Press final : public Stage {
     if (thickness_ > 0 && pressure_ > 0)
       k.fail("target_thickness", "give either target_thickness or target_pressure, not both");
     if (emboss) {
-      pattern_.kind = static_cast<WallPattern::Kind>(1 + k.choice("pattern", {"bumps", "ridges"}));
+      pattern_.kind = k.choice("pattern", patterns()).value;
       pattern_.height = k.quantity("pattern_height");
       pattern_.radius = k.quantity("pattern_radius");
       pattern_.pitch = k.quantity("pattern_pitch");
@@ -149,7 +157,7 @@ StageType press_stage() {
 StageType emboss_stage() {
   std::vector<Parameter> keys = press_keys();
   keys.insert(keys.end(),
-              {{"pattern", T::Text, dim::none, "\"bumps\"", "bumps on a square lattice, or ridges along y", B::None, {"bumps", "ridges"}},
+              {choice_key("pattern", patterns(), "the pattern"),
                {"pattern_height", T::Quantity, dim::length, kRequired, "height H of the bumps or ridges", B::Positive},
                {"pattern_radius", T::Quantity, dim::length, kRequired, "radius R of a bump (half-width of a ridge)", B::Positive},
                {"pattern_pitch", T::Quantity, dim::length, kRequired, "lattice pitch", B::Positive}});

@@ -23,12 +23,6 @@ const std::vector<StageType>& stage_types() {
   return all;
 }
 
-std::vector<std::string> stage_type_names() {
-  std::vector<std::string> names;
-  for (const StageType& t : stage_types()) names.push_back(t.name);
-  return names;
-}
-
 TableSchema stage_schema(const StageType& type) {
   TableSchema schema = case_table("stages");
   schema.header = fmt::format("[[stages]] of type \"{}\"", type.name);
@@ -58,7 +52,7 @@ std::vector<PlannedStage> plan_stages(const toml::array& entries,
     const toml::table& table = *entry.as_table();
     // The type selects the keys the entry may have, so it is read first.
     Section head(table, case_table("stages"), "stages", false);
-    const StageType& type = stage_types()[head.choice("type")];
+    const StageType& type = head.choice("type", stage_types());
     Section s(table, stage_schema(type), "stages");
     s.text("type");
     PlannedStage p;
