@@ -65,16 +65,16 @@ TEST(Registry, EveryRegisteredContactLawSelectsItsKernels) {
                                                   normal.name, tangential.name),
                                       kOneStep),
                           "case.toml");
-      EXPECT_EQ(c.system.contact.normal, normal.id);
-      EXPECT_EQ(c.system.contact.tangential, tangential.id);
+      EXPECT_EQ(c.system.contact.normal, normal.value);
+      EXPECT_EQ(c.system.contact.tangential, tangential.value);
       c.set_up();
       const std::string kernels = c.system.kernel_description();
-      if (normal.id == NormalLaw::None) {
+      if (normal.value == NormalLaw::None) {
         EXPECT_TRUE(contains(kernels, "no contacts"));
         continue;
       }
       std::string tag;
-      detail::visit_law(TangentialLaws{}, tangential.id, [&](auto law) { tag = law.tag; });
+      detail::visit_law(TangentialLaws{}, tangential.value, [&](auto law) { tag = law.tag; });
       EXPECT_TRUE(contains(kernels, normal.name + "/" + tag)) << normal.name << " " << tangential.name;
       c.system.step_once();
       EXPECT_LT(c.system.beads.f[0].x(), 0) << normal.name << ": the touching pair repels";

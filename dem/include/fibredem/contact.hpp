@@ -202,22 +202,17 @@ bool registered(LawList<Law...>, Id id) {
 using NormalLaws = detail::LawList<detail::HertzNormal, detail::LinearNormal, detail::NoContact>;
 using TangentialLaws = detail::LawList<detail::LudingTangential, detail::LiggghtsTangential>;
 
-// A registered law as a case file chooses it.
-template <class Id>
-struct LawEntry {
-  std::string name, meaning;
-  Id id;
-};
+// The registered laws as a case file chooses them (their ids as the values).
 template <class Id, class... Law>
-const std::vector<LawEntry<Id>>& law_entries(detail::LawList<Law...>) {
-  static const std::vector<LawEntry<Id>> all = {{Law::name, Law::meaning, Law::id}...};
+const std::vector<Option<Id>>& law_options(detail::LawList<Law...>) {
+  static const std::vector<Option<Id>> all = {{Law::name, Law::meaning, Law::id}...};
   return all;
 }
-inline const std::vector<LawEntry<NormalLaw>>& normal_laws() {
-  return law_entries<NormalLaw>(NormalLaws{});
+inline const std::vector<Option<NormalLaw>>& normal_laws() {
+  return law_options<NormalLaw>(NormalLaws{});
 }
-inline const std::vector<LawEntry<TangentialLaw>>& tangential_laws() {
-  return law_entries<TangentialLaw>(TangentialLaws{});
+inline const std::vector<Option<TangentialLaw>>& tangential_laws() {
+  return law_options<TangentialLaw>(TangentialLaws{});
 }
 
 }  // namespace fibredem

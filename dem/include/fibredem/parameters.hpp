@@ -56,7 +56,7 @@ const TableSchema& case_table(std::string_view path);
 std::string parameter_reference(bool markdown);
 
 // A family a Text key chooses from is one list of entries, each with its `name` (as written in a
-// case file) and `meaning`: StageType, LawEntry (contact.hpp), Option (types.hpp), ...
+// case file) and `meaning`: StageType, Option (types.hpp), SphereDragEntry (fibrecfd), ...
 template <class Entry>
 std::vector<std::string> names_of(const std::vector<Entry>& family) {
   std::vector<std::string> names;

@@ -271,9 +271,9 @@ void read_walls(Section& top, System& s, const std::vector<std::string>& materia
 
 void read_contact(Section& top, System& s, toml::table& out) {
   Section c(top.table("contact"), case_table("contact"), "contact");
-  s.contact.normal = c.choice("model", normal_laws()).id;
+  s.contact.normal = c.choice("model", normal_laws()).value;
   s.contact.friction = c.boolean("friction");
-  s.contact.tangential = c.choice("tangential", tangential_laws()).id;
+  s.contact.tangential = c.choice("tangential", tangential_laws()).value;
   s.contact.exclusion_bonds = c.small_integer("exclusion_bonds");
   s.contact.skin = c.quantity_or_auto("skin").value_or(-1);
   out.insert("contact", std::move(c.resolved));
