@@ -48,3 +48,7 @@ if(FIBRENET_WITH_OPENFOAM)
                           DryFormingCase)
   set_tests_properties(coupling.ParallelRun PROPERTIES PROCESSORS 2)
 endif()
+# The files fibrenet writes: the declared layout (dem/src/io/output_layout.cpp) against
+# docs/output.md and against a tiny chain's files; that chain's XDMF files in ParaView's readers.
+add_python_test_classes(output tests.output.test_layout Reference RealFiles)
+add_python_test_classes(paraview tests.output.test_paraview ParaView)

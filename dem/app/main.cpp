@@ -1,5 +1,7 @@
-// The `fibrenet` command: run a case's stage chain, check a case, list the declared parameters.
+// The `fibrenet` command: run a case's stage chain, check a case, list the declared parameters
+// and the output layout.
 #include "fibredem/case_file.hpp"
+#include "fibredem/output_layout.hpp"
 #include "openfoam_case.hpp"
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -80,6 +82,9 @@ int main(int argc, char** argv) {
   chk->add_option("case", case_path, "case file (TOML)")->required();
   CLI::App* params = app.add_subcommand("params", "print every declared case-file parameter");
   params->add_flag("--markdown", markdown, "as Markdown (docs/parameters.md)");
+  CLI::App* layout = app.add_subcommand(
+      "layout", "print every group, dataset and attribute of the results, snapshot and checkpoint files");
+  layout->add_flag("--markdown", markdown, "as Markdown (the generated part of docs/output.md)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -109,6 +114,7 @@ int main(int argc, char** argv) {
     }
     if (*chk) check(case_path);
     if (*params) fmt::print("{}", parameter_reference(markdown));
+    if (*layout) fmt::print("{}", layout::reference(markdown));
   } catch (const Interrupted& e) {
     fmt::print(stderr, "fibrenet: {}\n", e.what());
     return 128 + e.signal;  // as a shell reports a process ended by the signal

@@ -20,12 +20,12 @@ STRUCTURE = [("basis_weight", "basis weight [g/m²]", 1e3), ("thickness", "thick
              ("length_sd", "fibre length s.d. [mm]", 1e3), ("shape_factor", "shape factor", 1.0),
              ("contacts_per_fibre", "contacts per fibre", 1.0), ("bonds_per_fibre", "bonds per fibre", 1.0)]
 ANISOTROPY = ("anisotropy", "anisotropy (major/minor eigenvalue)", 1.0)
-# (TensileResult field, /curve attribute of the C++ value, label, display scale)
-TENSILE = [("modulus", "modulus", "modulus E [MPa]", 1e-6),
-           ("strength", "strength", "strength σ_c [kPa]", 1e-3),
-           ("strain_at_failure", "strain_at_failure", "strain at failure ε_c", 1.0),
-           ("elastic_strain", "elastic_strain_at_failure", "elastic part σ_c/E", 1.0),
-           ("inelastic_strain", "inelastic_strain_at_failure", "inelastic part", 1.0)]
+# (TensileResult field, label, display scale)
+TENSILE = [("modulus", "modulus E [MPa]", 1e-6),
+           ("strength", "strength σ_c [kPa]", 1e-3),
+           ("strain_at_failure", "strain at failure ε_c", 1.0),
+           ("elastic_strain", "elastic part (σ_c − σ_0)/E", 1.0),
+           ("inelastic_strain", "inelastic part", 1.0)]
 
 
 def _scalar_row(stage: Stage, key: str, label: str, scale: float) -> list[list[str]]:
@@ -103,19 +103,13 @@ def _compression(stage: Stage, out: Path) -> Section:
 
 
 def _tensile(stage: Stage, out: Path) -> Section:
-    """Modulus, strength, strain at failure (Python against the stage's own values), Figure 10's
-    energy split over strain, and broken bonds."""
+    """Modulus, strength, strain at failure (the stage's own figures), Figure 10's energy split
+    over strain, and broken bonds."""
     c, attrs = stage.curve, stage.curve_attrs
-    r = tensile.analyse(c["strain"], c["stress"])
+    r = tensile.result(c, attrs)
     s = Section(f"{stage.name}: tension")
-    rows = []
-    for name, theirs, label, scale in TENSILE:
-        ours = getattr(r, name) * scale
-        theirs = attrs.get(theirs)
-        theirs = theirs * scale if isinstance(theirs, (int, float)) else None
-        diff = abs(ours - theirs) / abs(theirs) if theirs else None
-        rows.append([label, number(ours), number(theirs), number(diff, digits=2)])
-    s.tables.append((["quantity", "Python", "fibrenet", "relative difference"], rows))
+    s.tables.append((["quantity", "value"],
+                     [[label, number(getattr(r, name) * scale)] for name, label, scale in TENSILE]))
     s.paragraphs.append(f"Modulus: straight-line fit over strain ≤ {r.fit_strain:.4g} (a quarter of ε_c); "
                         "ε_c is the strain at peak stress. Density "
                         f"{number(attrs.get('density'))} kg/m³, bond strength factor "

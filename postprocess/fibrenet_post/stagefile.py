@@ -3,7 +3,8 @@
 Layout (docs/output.md): /parameters (the resolved case TOML), /snapshots/NNNNNN (attributes
 time, step; datasets position, velocity, radius, fibre, global_id, bonds/...; each an external
 link to <stage>.snapshots/NNNNNN.h5, which h5py follows), /timeseries/<name> (1-D), /curve (1-D
-datasets of equal length plus attributes, mechanical stages) and /structure (scalar attributes
+datasets of equal length plus attributes, mechanical stages; the tensile stage's figures among
+the attributes) and /structure (scalar attributes
 and the 4 values of the orientation tensor; forming stages). What the reader finds but cannot
 use is listed in Stage.problems (and warned about), never silently dropped.
 """
@@ -19,8 +20,10 @@ import h5py
 import numpy as np
 
 
-# The /curve columns each analysis needs; everything else is optional.
+# The /curve columns, and attributes, each analysis needs; everything else is optional.
 REQUIRED = {"zd_compression": ("strain", "density", "stress"), "tensile": ("strain", "stress")}
+REQUIRED_ATTRIBUTES = {"tensile": ("modulus", "intercept", "fit_strain", "strength", "strain_at_failure",
+                                   "elastic_strain_at_failure", "inelastic_strain_at_failure")}
 
 
 def _plain(value: Any) -> Any:
@@ -92,17 +95,20 @@ class Stage:
 
     @property
     def kind(self) -> str | None:
-        """'zd_compression' or 'tensile' for a stage with a /curve, else None."""
+        """'zd_compression' or 'tensile' for a test stage with a /curve (by its type, or without
+        one by the curve's columns), else None."""
         if not self.curve:
             return None
-        if self.type in ("zd_compression", "tensile"):
-            return self.type
+        if self.type is not None:  # a press's /curve is no test
+            return self.type if self.type in ("zd_compression", "tensile") else None
         return "zd_compression" if "density" in self.curve else "tensile"
 
     @property
     def missing(self) -> list[str]:
-        """The required /curve columns (REQUIRED) this stage's curve lacks."""
-        return [k for k in REQUIRED.get(self.kind, ()) if k not in self.curve]
+        """The required /curve columns (REQUIRED) and attributes (REQUIRED_ATTRIBUTES, as
+        'attribute <name>') this stage's curve lacks."""
+        return ([k for k in REQUIRED.get(self.kind, ()) if k not in self.curve] +
+                [f"attribute {k}" for k in REQUIRED_ATTRIBUTES.get(self.kind, ()) if k not in self.curve_attrs])
 
     def box(self) -> Box | None:
         domain = self.parameters.get("domain", {})

@@ -167,15 +167,12 @@ def analyse(run: Run, stage: Stage) -> Result:
                    bridging_fraction=cs.bridging_fraction, bridging_energy_share=cs.bridging_energy_share,
                    bridging_onset=cs.bridging_onset)
         return Result(run, stage, row, fit=fit)
-    r = tensile.analyse(c["strain"], c["stress"])
+    r = tensile.result(c, a)
     row.update(density=a.get("density", np.nan), bond_strength_scale=a.get("bond_strength_scale", 1.0),
                modulus=r.modulus, strength=r.strength, strain_at_failure=r.strain_at_failure,
                elastic_strain=r.elastic_strain, inelastic_strain=r.inelastic_strain,
                kinetic_ratio=energy.quasi_static_ratio(c, end=r.peak),
                kinetic_ratio_at_peak=energy.kinetic_ratio_at(c, r.peak))
-    row.update({f"fibrenet_{k}": a.get(k) for k in ("modulus", "strength", "strain_at_failure",
-                                                   "elastic_strain_at_failure",
-                                                   "inelastic_strain_at_failure")})
     row.update({f"share_{m}_at_peak": s[r.peak] for m, s in energy.energy_shares(c).items()})
     return Result(run, stage, row, tension=r)
 

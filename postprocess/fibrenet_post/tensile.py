@@ -1,9 +1,11 @@
 """In-plane tension: modulus, strength and strain to failure (thesis §6, Figures 9, 11, 12, 15).
 
-Definitions (docs/postprocess.md):
-- modulus E: slope of a straight line σ_0 + E ε fitted to stress against strain from the
-  start up to `fit_strain`, by default a quarter of the strain at peak stress: early enough that
-  the curve is still linear and few bonds have broken, long enough to average the dynamic noise;
+The tensile stage fits them and writes them to its /curve (dem/src/analysis/tensile_fit.cpp,
+attributes in docs/output.md); this module reads them and draws them. Definitions
+(docs/postprocess.md):
+- modulus E: slope of a straight line σ_0 + E ε fitted to stress against strain from the start
+  up to a quarter of the strain at peak stress (at least 3 points): early enough that the curve
+  is still linear and few bonds have broken, long enough to average the dynamic noise;
 - strength σ_c: the largest stress;
 - strain at failure ε_c: the strain at that largest stress (not where the stress later drops);
 - elastic part ε_c^e = (σ_c − σ_0) / E (the strain at which the modulus line reaches σ_c: a
@@ -14,12 +16,19 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import matplotlib.pyplot as plt
 import numpy as np
 
 from .plotting import save
 from .powerlaw import ModulusLaw, StrengthLaw
+
+# TensileResult's fields and the /curve attributes the tensile stage writes them to.
+ATTRIBUTES = {"modulus": "modulus", "intercept": "intercept", "fit_strain": "fit_strain",
+              "strength": "strength", "strain_at_failure": "strain_at_failure",
+              "elastic_strain": "elastic_strain_at_failure",
+              "inelastic_strain": "inelastic_strain_at_failure"}
 
 
 @dataclass(frozen=True)
@@ -34,21 +43,11 @@ class TensileResult:
     peak: int           # index of the peak stress
 
 
-def analyse(strain: np.ndarray, stress: np.ndarray, fit_strain: float | None = None,
-            fit_fraction: float = 0.25) -> TensileResult:
-    """Modulus, strength and strain at failure of one stress–strain curve (module docstring);
-    the modulus window is strain ≤ fit_strain, or ≤ fit_fraction × ε_c, and at least 3 points."""
-    strain, stress = np.asarray(strain, float), np.asarray(stress, float)
-    peak = int(np.nanargmax(stress))
-    strength, eps_c = float(stress[peak]), float(strain[peak])
-    upper = fit_fraction * eps_c if fit_strain is None else fit_strain
-    window = np.flatnonzero(strain <= upper)
-    if len(window) < 3:
-        window = np.arange(min(3, len(strain)))
-    slope, intercept = np.polyfit(strain[window], stress[window], 1)
-    elastic = (strength - intercept) / slope
-    return TensileResult(float(slope), strength, eps_c, float(elastic), eps_c - float(elastic),
-                         float(strain[window[-1]]), float(intercept), peak)
+def result(curve: dict[str, np.ndarray], attrs: dict[str, Any]) -> TensileResult:
+    """The figures the tensile stage wrote to its /curve (attrs: its attributes, every one of
+    ATTRIBUTES present), and the row of the peak stress in `curve`."""
+    peak = int(np.nanargmax(curve["stress"]))
+    return TensileResult(peak=peak, **{field: float(attrs[name]) for field, name in ATTRIBUTES.items()})
 
 
 def plot_curve(curve: dict[str, np.ndarray], r: TensileResult, path: Path, title: str = "Tension") -> Path:

@@ -116,7 +116,9 @@ def tensile_curve(E: float = 1e8, strength: float = 1.4e6, strain_at_failure: fl
                   yield_fraction: float = 0.7, density: float = 150.0, tau: float = 1.0,
                   points: int = 401) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
     """A bilinear tensile /curve: slope E up to yield_fraction × strength, then linear to the
-    strength at strain_at_failure, then a linear drop to zero over a third of that strain."""
+    strength at strain_at_failure, then a linear drop to zero over a third of that strain; its
+    attributes are the figures the tensile stage writes, exact for this curve (the fit window,
+    a quarter of the strain at failure, lies in the first, straight part)."""
     eps_y = yield_fraction * strength / E
     end = 4 / 3 * strain_at_failure
     eps = np.linspace(0, end, points)
@@ -128,7 +130,8 @@ def tensile_curve(E: float = 1e8, strength: float = 1.4e6, strain_at_failure: fl
             "energy_bending": 0.6 * U, "energy_twist": 0.01 * U, "energy_contact": 0.04 * U,
             "kinetic": 1e-3 * U}
     elastic = strength / E
-    return data, {"density": density, "bond_strength_scale": tau, "modulus": E, "strength": strength,
+    return data, {"density": density, "bond_strength_scale": tau, "modulus": E, "intercept": 0.0,
+                  "fit_strain": float(eps[eps <= 0.25 * strain_at_failure][-1]), "strength": strength,
                   "strain_at_failure": strain_at_failure, "elastic_strain_at_failure": elastic,
                   "inelastic_strain_at_failure": strain_at_failure - elastic}
 

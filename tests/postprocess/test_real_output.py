@@ -1,13 +1,11 @@
-"""report.py and sweep.py on what fibrenet really writes (issue 14, item 3): a tiny chain
-generate → deposit → bond → zd_compression → tensile run by the fibrenet program (FIBRENET, by
-default build/dem/fibrenet; skipped when it is not built), then the report of its output and a
-two-point sweep of a stage key restarted from its checkpoints. About 20 s on two cores."""
+"""report.py and sweep.py on what fibrenet really writes: the tiny chain of tests/output/tiny_chain.py
+(generate → deposit → emboss → bond → zd_compression → tensile), then the report of its output
+and a sweep of the bond strength factor restarted from its checkpoints, as cases/sweep_tensile
+does (skipped when fibrenet is not built). About a minute on two cores."""
 import csv
 import math
-import os
 import re
 import shlex
-import subprocess
 import tempfile
 import unittest
 from pathlib import Path
@@ -16,83 +14,9 @@ import h5py
 import numpy as np
 
 from fibrenet_post.page import number
+from tests.output.tiny_chain import FIBRENET, HAVE_FIBRENET, ROOT, STAGES, WHY_NOT, run, run_chain
 
-ROOT = Path(__file__).resolve().parents[2]
-FIBRENET = Path(os.environ.get("FIBRENET", ROOT / "build" / "dem" / "fibrenet"))
-FORMING = ("generate", "deposit", "bond")  # the stages that write /structure
-# Ten 0.4 mm fibres in a 0.6 mm box (210 beads), a short deposit, bonding, and mass-scaled tests.
-CASE = """
-[domain]
-lo = [0, 0, "-0.05 mm"]
-hi = ["0.6 mm", "0.6 mm", "0.4 mm"]
-periodic = ["x", "y"]
-
-[materials.pulp]
-youngs_modulus = "30 GPa"
-transverse_modulus = "1.1 GPa"
-friction = 0.3
-
-[[walls]]
-name = "wire"
-point = [0, 0, 0]
-normal = [0, 0, 1]
-material = "pulp"
-
-[contact]
-model = "linear"
-
-[integration]
-global_damping = "5000 1/s"
-
-[[stages]]
-type = "generate"
-steps = 1
-fibre_count = 10
-slab_bottom = "0.01 mm"
-slab_top = "0.08 mm"
-seed = 3
-[[stages.furnish]]
-material = "pulp"
-width = "20 um"
-length = "0.4 mm"
-shape_factor = 0.9
-
-[[stages]]
-type = "deposit"
-duration = "20 us"
-fluid_velocity = [0, 0, "-5 m/s"]
-
-[[stages]]
-type = "bond"
-steps = 500
-criterion = "gap"
-gap = "5 um"
-youngs_modulus = "10 GPa"
-
-[[stages]]
-type = "zd_compression"
-duration = "1 ms"
-strain_rate = "1000 1/s"
-max_strain = 0.5
-record_strain = 0.01
-mass_scaling = 100
-
-[[stages]]
-type = "tensile"
-duration = "1 ms"
-strain_rate = "100 1/s"
-max_strain = 0.01
-record_strain = 2e-4
-mass_scaling = 100
-"""
-
-
-def run(command: list[str], cwd: Path, what: str) -> subprocess.CompletedProcess:
-    done = subprocess.run(command, cwd=cwd, capture_output=True, text=True, timeout=300)
-    if done.returncode != 0:
-        raise AssertionError(f"{what} failed (exit {done.returncode}):\n{done.stdout[-3000:]}\n"
-                             f"{done.stderr[-3000:]}")
-    return done
+FORMING = ("generate", "deposit", "emboss", "bond")  # the stages that write /structure
 
 
 def sections(md: str) -> dict[str, str]:
@@ -101,18 +25,13 @@ def sections(md: str) -> dict[str, str]:
             for part in md.split("\n## ")[1:]}
 
 
-@unittest.skipUnless(FIBRENET.is_file() and os.access(FIBRENET, os.X_OK),
-                     f"no fibrenet program at {FIBRENET}: build it (make), or set FIBRENET")
+@unittest.skipUnless(HAVE_FIBRENET, WHY_NOT)
 class RealOutputTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.dir = tempfile.TemporaryDirectory()
         cls.root = Path(cls.dir.name)
-        cls.case = cls.root / "case.toml"
-        cls.case.write_text(CASE)
-        cls.run_dir = cls.root / "run"
-        cls.chain = run([str(FIBRENET), "run", str(cls.case), "--output", str(cls.run_dir)], cls.root,
-                        "fibrenet run")
+        cls.case, cls.run_dir, cls.chain = run_chain(cls.root)
         # the report from another directory: the snapshot links resolve beside the stage file
         cls.report = run(["/usr/bin/python3", str(ROOT / "postprocess" / "report.py"), str(cls.run_dir)],
                          cls.root, "report.py")
@@ -132,8 +51,7 @@ class RealOutputTest(unittest.TestCase):
             words = line.split()
             if len(words) > 2 and words[0] == "fibrenet:" and words[2] == "step":  # progress
                 last[words[1]] = line
-        self.assertEqual(sorted(last), sorted(["generate", "deposit", "bond", "zd_compression",
-                                               "tensile"]))
+        self.assertEqual(sorted(last), sorted(STAGES))
         for stage, line in last.items():
             self.assertIn("(100%)", line, stage)
             self.assertIn("done in", line, stage)
@@ -192,39 +110,55 @@ class RealOutputTest(unittest.TestCase):
         zd = self.sections["zd_compression: ZD compression"]
         self.assertTrue("| n |" in zd or "No power-law fit:" in zd, zd)
         self.assertIn("| contacts per fibre |", zd)
+        # the tension table shows the figures the stage wrote
+        with h5py.File(self.run_dir / "tensile.h5", "r") as f:
+            figures = dict(f["curve"].attrs)
         tension = self.sections["tensile: tension"]
-        modulus = re.search(r"\| modulus E \[MPa\] \| (\S+) \| (\S+) \|", tension).groups()
-        self.assertEqual(modulus[0], modulus[1])  # Python's fit and the stage's own value
+        self.assertIn(f"| modulus E [MPa] | {number(figures['modulus'] * 1e-6)} |", tension)
+        self.assertIn(f"| strength σ_c [kPa] | {number(figures['strength'] * 1e-3)} |", tension)
+        self.assertIn(f"over strain ≤ {figures['fit_strain']:.4g}", tension)
 
     def test_sweep_from_the_run(self):
+        # as cases/sweep_tensile: the bond strength factor τ_b swept from the bond stage on, the
+        # network formed once (the base run's emboss checkpoint)
         out = self.root / "sweep"
+        key = "stages.bond.strength_scale"
         done = run(["/usr/bin/python3", str(ROOT / "postprocess" / "sweep.py"), str(self.case),
-                    "--set", "stages.zd_compression.strain_rate=1000,2000", "--from", "zd_compression",
-                    "--base", str(self.run_dir), "--out", str(out), "--jobs", "1",
-                    "--fibrenet", shlex.quote(str(FIBRENET))], self.root, "sweep.py")
+                    "--set", f"{key}=0.5,1,2", "--from", "bond", "--base", str(self.run_dir),
+                    "--out", str(out), "--jobs", "2", "--fibrenet", shlex.quote(str(FIBRENET))],
+                   self.root, "sweep.py")
         self.assertEqual(done.stdout.strip().splitlines()[-1], str(out / "sweep.md"))
         with open(out / "sweep.csv") as f:
             rows = list(csv.DictReader(f))
-        key = "stages.zd_compression.strain_rate"
-        self.assertEqual([(r["run"], r[key], r["stage"], r["kind"]) for r in rows],
-                         [("1000", "1000", "zd_compression", "zd_compression"),
-                          ("1000", "1000", "tensile", "tensile"),
-                          ("2000", "2000", "zd_compression", "zd_compression"),
-                          ("2000", "2000", "tensile", "tensile")])
+        self.assertEqual([(r["run"], r[key], r["stage"]) for r in rows],
+                         [(t, t, s) for t in ("0.5", "1", "2") for s in ("zd_compression", "tensile")])
         for r in rows:
+            with h5py.File(out / r["run"] / f"{r['stage']}.h5", "r") as f:
+                figures, stress = dict(f["curve"].attrs), f["curve/stress"][()]
             if r["kind"] == "zd_compression":
+                self.assertEqual(float(r["max_stress"]), float(np.max(stress)))
                 self.assertGreater(float(r["max_stress"]), 0, r)
                 self.assertAlmostEqual(float(r["transverse_modulus"]), 1.1e9)
-            else:
-                self.assertTrue(math.isfinite(float(r["modulus"])), r)
-                self.assertAlmostEqual(float(r["modulus"]) / float(r["fibrenet_modulus"]), 1.0, places=9)
-                self.assertAlmostEqual(float(r["strength"]) / float(r["fibrenet_strength"]), 1.0, places=9)
-        # the run at 1000 1/s is the base run again, from its zd_compression checkpoint
+            else:  # the figures the stage wrote
+                self.assertEqual(float(r["bond_strength_scale"]), float(r[key]))
+                for column, attribute in (("modulus", "modulus"), ("strength", "strength"),
+                                          ("elastic_strain", "elastic_strain_at_failure")):
+                    self.assertEqual(float(r[column]), figures[attribute], (r["run"], column))
+                self.assertTrue(math.isfinite(float(r["modulus"])) and float(r["modulus"]) > 0, r)
+        # the run at τ_b = 1 is the base run again, from its emboss checkpoint
         with h5py.File(self.run_dir / "zd_compression.h5", "r") as f:
             base = float(np.max(f["curve/stress"][()]))
-        self.assertAlmostEqual(float(rows[0]["max_stress"]) / base, 1.0, places=9)
+        self.assertEqual(float(rows[2]["max_stress"]), base)
         md = (out / "sweep.md").read_text()
-        self.assertEqual(md.count("zd_compression: ok; tensile: ok"), 2, md)
+        self.assertEqual(md.count("zd_compression: ok; tensile: ok"), 3, md)
+        html = (out / "sweep.html").read_text()
+        images = re.findall(r"!\[[^]]*\]\(([^)]+)\)", md)
+        self.assertEqual(images, ["zd_compression_stress_density.png", "tensile_strain_parts.png",
+                                  "tensile_envelope.png", "tensile_energy_at_peak.png"])
+        for name in images:
+            self.assertGreater((out / name).stat().st_size, 1000, name)
+            self.assertIn(f'src="{name}"', html)
+        self.assertIn("σ_c ∝ τ_b^l at ρ = ", md)  # one network, three bond strengths
 
 
 if __name__ == "__main__":

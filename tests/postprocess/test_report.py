@@ -8,7 +8,7 @@ from pathlib import Path
 import h5py
 
 from fibrenet_post.report import report
-from fibrenet_post.stagefile import run_stages
+from fibrenet_post.stagefile import REQUIRED_ATTRIBUTES, run_stages
 from tests.postprocess import synthetic
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -55,18 +55,21 @@ class ReportTest(unittest.TestCase):
         n = float(re.search(r"\| n \| ([\d.]+) ± ([\d.]+) \|", md).group(1))
         self.assertAlmostEqual(n, 2.67, delta=0.05)
         self.assertIn("| bridging / clusters | 0.28 | 0.28 |", md)
-        self.assertIn("| modulus E [MPa] | 100 | 100 |", md)
+        self.assertIn("| modulus E [MPa] | 100 |", md)
 
     def test_minimal_files(self):
-        # /curve with only the required columns, no parameters, no snapshots; a curve that lacks
-        # stress; a file with nothing at all; a file that is not HDF5.
+        # /curve with only the required columns (and the tensile stage's figures), no parameters,
+        # no snapshots; a curve that lacks stress; a tensile curve without the stage's figures (a
+        # file of an earlier layout); a file with nothing at all; a file that is not HDF5.
         d = Path(self.dir.name) / "minimal"
         d.mkdir()
         zd, _ = synthetic.zd_curve()
-        tension, _ = synthetic.tensile_curve()
+        tension, figures = synthetic.tensile_curve()
+        figures = {k: figures[k] for k in REQUIRED_ATTRIBUTES["tensile"]}
         synthetic.write_stage(d / "a.h5", curve=({k: zd[k] for k in ("strain", "density", "stress")}, {}))
-        synthetic.write_stage(d / "b.h5", curve=({k: tension[k] for k in ("strain", "stress")}, {}))
-        synthetic.write_stage(d / "c.h5", curve=({"strain": tension["strain"]}, {}))
+        synthetic.write_stage(d / "b.h5", curve=({k: tension[k] for k in ("strain", "stress")}, figures))
+        synthetic.write_stage(d / "c.h5", curve=({"strain": tension["strain"]}, figures))
+        synthetic.write_stage(d / "f.h5", curve=({k: tension[k] for k in ("strain", "stress")}, {}))
         synthetic.write_stage(d / "d.h5")
         (d / "e.h5").write_bytes(b"not HDF5")
         with self.assertWarnsRegex(UserWarning, "e.h5: not readable"):
@@ -74,6 +77,7 @@ class ReportTest(unittest.TestCase):
         self.assertIn("a: ZD compression", md)
         self.assertIn("b: tension", md)
         self.assertIn("/curve lacks stress: not analysed", md)
+        self.assertIn("/curve lacks attribute modulus, attribute intercept, attribute fit_strain, ", md)
 
     def test_unknown_layout_is_reported(self):
         # an orientation of another shape, a non-scalar figure and a snapshot whose linked file

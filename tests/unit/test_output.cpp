@@ -1,5 +1,6 @@
 // The HDF5 results file and its XDMF index (docs/output.md), read back with the HDF5 C API.
 #include "fibredem/output.hpp"
+#include "fibredem/output_layout.hpp"
 #include <gtest/gtest.h>
 #include <hdf5/serial/hdf5.h>
 #include <cstring>
@@ -260,4 +261,36 @@ TEST(OutputFile, NonFiniteRowIsRefusedAndNotWritten) {
   const Reader r(path);
   EXPECT_EQ(r.dims("/timeseries/total"), (std::vector<hsize_t>{1}));
   EXPECT_EQ(r.dims("/timeseries/step"), (std::vector<hsize_t>{1}));
+}
+
+// The writers follow the declared layout (output_layout.hpp): a column, attribute or group it
+// does not declare is an Error naming it, and the file keeps what it had.
+TEST(OutputFile, UndeclaredObjectIsRefused) {
+  const std::string path = path_in_temp("fibrenet_test_undeclared.h5");
+  OutputFile out(path, "");
+  Curve declared;
+  declared.add_row({{"strain", 0.0}, {"stress", 1.0}});
+  out.write_curve(declared);
+  const std::pair<Curve, std::string> undeclared[] = {
+      {Curve{{{"strain", {0.0}}, {"stess", {1.0}}}, {}}, "'/curve/stess'"},
+      {Curve{{{"strain", {0.0}}}, {{"modulos", 1.0}}}, "attribute 'modulos' of '/curve'"}};
+  for (const auto& [c, what] : undeclared) {
+    try {
+      out.write_curve(c);
+      FAIL() << what << " was written";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(what + " is not in the output layout"), std::string::npos)
+          << e.what();
+    }
+  }
+  try {
+    out.write_curve(declared, "curves");
+    FAIL() << "/curves was written";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'/curves' is not in the output layout"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_TRUE(layout::declared(layout::File::Results, "/timeseries/walls/platen/force"));
+  EXPECT_TRUE(layout::declared(layout::File::Checkpoint, "/walls/3", "pattern_pitch"));
+  EXPECT_FALSE(layout::declared(layout::File::Snapshot, "/timeseries/time"));
 }

@@ -1,6 +1,7 @@
 // Checkpoint and restart (docs/output.md): every field of System, so that load() and running on
 // reproduces the uninterrupted run bit for bit.
 #include "fibredem/output.hpp"
+#include "fibredem/output_layout.hpp"
 #include "io/hdf5_file.hpp"
 #include <algorithm>
 #include <cmath>
@@ -67,6 +68,66 @@ class Loader {
 
  private:
   const h5::File& f_;
+  std::string at_;
+};
+
+// Records what save() writes as layout items (layout::checkpoint_items): walked over a system
+// with one item in each list, whose index becomes <k>.
+class Describer {
+ public:
+  using Item = layout::Item;
+  using Kind = layout::Kind;
+  void enter(const std::string& group) {
+    at_ = group;
+    for (size_t k; (k = at_.find("/0")) != std::string::npos && (k + 2 == at_.size() || at_[k + 2] == '/');)
+      at_.replace(k + 1, 1, "<k>");
+    if (at_ == "/" || known(at_, "")) return;
+    const bool listed = at_.find("<k>") != std::string::npos;
+    items_.push_back({kFile, Kind::Group, at_, "", "", "", "", "", {}, listed ? kListed : ""});
+  }
+  template <class T>
+  void count(const std::string& group, std::vector<T>& list) {
+    enter(group);
+    attribute("count", "int64", "scalar");
+    list.resize(1);
+  }
+  void operator()(const char* name, std::vector<BrokenBond>&) {
+    for (Item& i : layout::broken_bond_items(kFile, join(at_, name))) items_.push_back(std::move(i));
+  }
+  template <class T>
+  void operator()(const char* name, std::vector<T>&) {
+    using R = h5::Row<T>;
+    items_.push_back({kFile, Kind::Dataset, join(at_, name), "", scalar<typename R::Scalar>(),
+                      R::n == 1 ? "rows" : fmt::format("rows × {}", R::n), "", "", {}, when()});
+  }
+  template <class T>
+  void operator()(const char* name, T&) {
+    if constexpr (std::is_same_v<T, Vec3>) attribute(name, "double", "3");
+    else if constexpr (std::is_same_v<T, std::string>) attribute(name, "string", "scalar");
+    else if constexpr (std::is_enum_v<T> || std::is_same_v<T, bool>) attribute(name, "int32", "scalar");
+    else attribute(name, scalar<T>(), "scalar");
+  }
+  std::vector<Item> items() && { return std::move(items_); }
+
+ private:
+  static constexpr layout::File kFile = layout::File::Checkpoint;
+  static constexpr const char* kListed = "the list has items";
+  template <class S>
+  static std::string scalar() {
+    if constexpr (std::is_same_v<S, double>) return "double";
+    else if constexpr (std::is_same_v<S, int32_t>) return "int32";
+    else return "int64";
+  }
+  std::string when() const { return at_.find("<k>") != std::string::npos ? kListed : ""; }
+  bool known(const std::string& path, const std::string& name) const {
+    for (const Item& i : items_)
+      if (i.path == path && i.attribute == name) return true;
+    return false;
+  }
+  void attribute(const std::string& name, const std::string& type, const std::string& shape) {
+    items_.push_back({kFile, Kind::Attribute, at_, name, type, shape, "", "", {}, when()});
+  }
+  std::vector<Item> items_;
   std::string at_;
 };
 
@@ -289,6 +350,18 @@ void visit_provenance(Io& io, P& p) {
 
 }  // namespace
 
+std::vector<layout::Item> layout::checkpoint_items() {
+  System s;
+  checkpoint::Provenance p;
+  Describer io;
+  int32_t format = kFormat;
+  io.enter("/");
+  io(kTag, format);
+  visit(io, s);
+  visit_provenance(io, p);
+  return std::move(io).items();
+}
+
 void checkpoint::save(const std::string& path, const System& s, const Provenance& provenance) {
   if (!s.set_up_done())
     throw Error(fmt::format("checkpoint '{}': the system must be set up before saving", path));
@@ -296,6 +369,7 @@ void checkpoint::save(const std::string& path, const System& s, const Provenance
   // Built in memory and committed whole (written beside, synced, renamed), so a failure never
   // destroys the previous checkpoint and a stopped process never leaves half a file.
   h5::File f = h5::File::create(path);
+  f.follow(layout::File::Checkpoint);
   f.set_attribute("/", kTag, kFormat);
   Saver io(f);
   visit(io, s);

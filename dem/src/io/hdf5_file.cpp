@@ -80,6 +80,14 @@ hid_t File::check(hid_t id, const std::string& what) const {
   return id;
 }
 
+void File::check_declared(const std::string& object, const std::string& attribute) const {
+  if (layout_ && !layout::declared(*layout_, object, attribute))
+    fail(attribute.empty()
+             ? fmt::format("'{}' is not in the output layout (dem/src/io/output_layout.cpp): not written", object)
+             : fmt::format("attribute '{}' of '{}' is not in the output layout "
+                           "(dem/src/io/output_layout.cpp): not written", attribute, object));
+}
+
 bool File::exists(const std::string& object) const {
   // H5Lexists needs every parent to exist, so walk the path one component at a time.
   for (size_t end = object.find('/', 1); ; end = object.find('/', end + 1)) {
@@ -97,6 +105,7 @@ Handle File::with_parents() const {
 
 void File::group(const std::string& path) {
   if (exists(path)) return;
+  check_declared(path);
   const Handle lcpl = with_parents();
   const Handle g(check(H5Gcreate2(file_.get(), path.c_str(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT),
                       "cannot create group '" + path + "'"), H5Gclose);
@@ -172,6 +181,7 @@ void File::commit(bool sync) {
 }
 
 void File::link_external(const std::string& link, const std::string& file) {
+  check_declared(link);
   const Handle lcpl = with_parents();
   check(H5Lcreate_external(file.c_str(), "/", file_.get(), link.c_str(), lcpl.get(), H5P_DEFAULT),
         "cannot link '" + link + "' to '" + file + "'");
@@ -261,6 +271,7 @@ void File::read_dataset(const Handle& dataset, const std::string& path, hid_t ty
 
 Handle File::create_dataset(const std::string& path, hid_t type, size_t rows, int cols,
                            bool extendible) {
+  check_declared(path);
   const std::string what = "cannot create dataset '" + path + "'";
   const int rank = cols == 1 ? 1 : 2;
   const hsize_t dims[2] = {rows, static_cast<hsize_t>(cols)};
@@ -312,6 +323,7 @@ hid_t string_type(size_t size) {
 }  // namespace
 
 void File::write_text(const std::string& path, const std::string& text) {
+  check_declared(path);
   const std::string what = "cannot write dataset '" + path + "'";
   const Handle type(check(string_type(text.size() + 1), what), H5Tclose);
   const Handle space(check(H5Screate(H5S_SCALAR), what), H5Sclose);
@@ -327,6 +339,7 @@ bool File::has_attribute(const std::string& object, const std::string& name) con
 
 void File::put_attribute(const std::string& object, const std::string& name, hid_t type,
                          const void* buf, size_t count) {
+  check_declared(object, name);
   const std::string what = fmt::format("cannot write attribute '{}' of '{}'", name, object);
   const Handle obj(check(H5Oopen(file_.get(), object.c_str(), H5P_DEFAULT), what), H5Oclose);
   if (H5Aexists(obj.get(), name.c_str()) > 0) check(H5Adelete(obj.get(), name.c_str()), what);

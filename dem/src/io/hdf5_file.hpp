@@ -6,7 +6,9 @@
 // file on disk is always a complete, closed HDF5 file, whatever happens to the process.
 #pragma once
 #include "fibredem/bonds.hpp"
+#include "fibredem/output_layout.hpp"
 #include <chrono>
+#include <optional>
 #include <hdf5.h>
 #include <type_traits>
 #include <utility>
@@ -81,6 +83,9 @@ class File {
   static File edit(const std::string& path);    // read into memory to change; commit() writes it
 
   const std::string& path() const { return path_; }
+  // From now on every group, dataset, link and attribute written must be declared for files of
+  // this kind (output_layout.hpp); one that is not is an Error, and is not written.
+  void follow(layout::File kind) { layout_ = kind; }
   [[noreturn]] void fail(const std::string& what) const;
   bool exists(const std::string& object) const;  // every component of the path exists
   void group(const std::string& path);           // creates it (and its parents) if absent
@@ -164,6 +169,7 @@ class File {
     else return v;
   }
   hid_t check(hid_t id, const std::string& what) const;
+  void check_declared(const std::string& object, const std::string& attribute = "") const;
   Handle with_parents() const;  // link creation properties: create missing parent groups
   Handle open_dataset(const std::string& path) const;
   Handle create_dataset(const std::string& path, hid_t type, size_t rows, int cols,
@@ -185,6 +191,7 @@ class File {
 
   std::string path_;
   Handle file_;
+  std::optional<layout::File> layout_;
   std::chrono::steady_clock::time_point synced_ = std::chrono::steady_clock::now();
 };
 

@@ -46,6 +46,7 @@ OutputFile::OutputFile(const std::string& path, const std::string& resolved_para
   impl_.reset(new Impl{h5::File::create(path), stem_with(path, ".xdmf"),
                        stem_with(path, ".snapshots"), {}, 0});
   h5::File& f = impl_->file;
+  f.follow(layout::File::Results);
   unsigned major = 0, minor = 0, release = 0;
   H5get_libversion(&major, &minor, &release);
   f.set_attribute("/", "fibrenet_output_format", kOutputFormat);
@@ -58,6 +59,7 @@ OutputFile::OutputFile(const std::string& path, const System& s, Continue) : pat
   impl_.reset(new Impl{h5::File::edit(path), stem_with(path, ".xdmf"),
                        stem_with(path, ".snapshots"), {}, 0});
   h5::File& f = impl_->file;
+  f.follow(layout::File::Results);
   if (!f.has_attribute("/", "fibrenet_output_format"))
     f.fail("not a FibreNet results file (no attribute 'fibrenet_output_format')");
   // What was written after the state `s` goes: later time-series rows, snapshots, log entries.
@@ -103,6 +105,7 @@ void OutputFile::write_snapshot(const System& s) {
   if (ec) throw Error(fmt::format("cannot create {}: {}", dir.string(), ec.message()));
   // The snapshot's own file is complete on disk before the results file links it.
   h5::File f = h5::File::create((dir / (name + ".h5")).string());
+  f.follow(layout::File::Snapshot);
   const Beads& b = s.beads;
   f.set_attribute("/", "time", s.time);
   f.set_attribute("/", "step", s.step);
@@ -113,6 +116,11 @@ void OutputFile::write_snapshot(const System& s) {
   f.write("/radius", b.radius);
   f.write("/fibre", b.fibre);
   f.write("/global_id", b.gid);
+  if (s.bonds.size() == 0) {  // the XDMF file's vertex cells: ParaView's Xdmf3 reader needs them
+    std::vector<int32_t> vertices(b.size());
+    for (size_t i = 0; i < vertices.size(); ++i) vertices[i] = static_cast<int32_t>(i);
+    f.write("/vertices", vertices);
+  }
 
   std::vector<IndexPair> ends(s.bonds.size());
   for (size_t k = 0; k < ends.size(); ++k) ends[k] = {s.bonds.i[k], s.bonds.j[k]};

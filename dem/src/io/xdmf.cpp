@@ -1,4 +1,5 @@
 #include "io/xdmf.hpp"
+#include "fibredem/output_layout.hpp"
 #include "fibredem/types.hpp"
 #include <cstdio>
 #include <fmt/format.h>
@@ -10,6 +11,8 @@ namespace {
 
 std::string data_item(const std::string& h5, const std::string& path, size_t rows, int cols,
                       bool integer) {
+  if (!layout::declared(layout::File::Snapshot, path))
+    throw Error(fmt::format("XDMF: '{}' is not a dataset of the snapshot layout", path));
   const std::string dims = cols == 1 ? fmt::format("{}", rows) : fmt::format("{} {}", rows, cols);
   return fmt::format(
       R"(<DataItem Dimensions="{}" NumberType="{}" Precision="{}" Format="HDF">{}:{}</DataItem>)",
@@ -29,7 +32,8 @@ void write(const std::string& xdmf_path, const std::vector<Snapshot>& snapshots)
                           "NumberOfElements=\"{}\">\n     {}\n    </Topology>",
                           s.bonds, data_item(s.file, "/bonds/pairs", s.bonds, 2, true))
             : fmt::format("<Topology TopologyType=\"Polyvertex\" NodesPerElement=\"1\" "
-                          "NumberOfElements=\"{}\"/>", s.beads);
+                          "NumberOfElements=\"{}\">\n     {}\n    </Topology>",
+                          s.beads, data_item(s.file, "/vertices", s.beads, 1, true));
     xml += fmt::format(
         "   <Grid Name=\"{}\" GridType=\"Uniform\">\n    <Time Value=\"{:.17g}\"/>\n    {}\n"
         "    <Geometry GeometryType=\"XYZ\">\n     {}\n    </Geometry>\n",

@@ -14,7 +14,7 @@ struct Snapshot {
 
 // (Re)writes `xdmf_path` as a temporal collection, one grid per snapshot: Polyline topology over
 // the bonds, Geometry XYZ from position, node attributes radius, fibre and velocity. A snapshot
-// without bonds is shown as points (Polyvertex).
+// without bonds is shown as points (Polyvertex over its /vertices).
 void write(const std::string& xdmf_path, const std::vector<Snapshot>& snapshots);
 
 }  // namespace fibredem::xdmf

@@ -53,17 +53,22 @@ class Specimen {
 };
 
 // Runs a test's loading. If it stops with an Error (an instability at a large strain, say), the
-// points recorded so far are still written, marked by the attribute stopped_by_error = 1, and the
-// error goes on to the caller.
-template <class Loading>
-void load_keeping_the_curve(StageRun& run, Curve& curve, Loading&& loading) {
+// points recorded so far are still written, marked by the attribute stopped_by_error = 1, with
+// the figures `summarise` adds to the curve's attributes, and the error goes on to the caller.
+template <class Loading, class Summary>
+void load_keeping_the_curve(StageRun& run, Curve& curve, Loading&& loading, Summary&& summarise) {
   try {
     loading();
   } catch (const Error&) {
     curve.attributes.emplace_back("stopped_by_error", 1.0);
+    if (curve.rows() > 0) summarise();
     run.output().write_curve(curve);
     throw;
   }
+}
+template <class Loading>
+void load_keeping_the_curve(StageRun& run, Curve& curve, Loading&& loading) {
+  load_keeping_the_curve(run, curve, loading, [] {});
 }
 
 }  // namespace fibredem

@@ -6,12 +6,11 @@
 // its thickness is measured after that, from the height profile as in the network report. The beads between the grips then start with the affine
 // velocity of the stretch, so that the test begins in steady loading instead of with a shock
 // from the grip. Records stress = grip force / (width × thickness) against strain, broken bonds
-// and energies by mode; derives the modulus from the initial slope, the strength, and the strain
-// at failure split into elastic (σ_c − σ_0)/E (σ_0 the modulus line's intercept: a residual
-// stress of the formed sheet is no strain) and inelastic.
+// and energies by mode, and the curve's modulus, strength and strain at failure (tensile_fit.hpp).
 #include "fibredem/curve.hpp"
 #include "fibredem/network_report.hpp"
 #include "fibredem/sample_geometry.hpp"
+#include "fibredem/tensile_fit.hpp"
 #include "mechanical_test.hpp"
 #include <algorithm>
 #include <cmath>
@@ -107,7 +106,7 @@ class Tensile final : public Stage {
         run.advance(n);
         budget -= n;
       }
-    });
+    }, [this] { summarise(); });
     summarise();
     run.output().write_curve(curve_);
     if (!specimen.put_back()) s.scale_mass(1 / load_.mass_scaling);
@@ -146,25 +145,15 @@ class Tensile final : public Stage {
                     {"kinetic", E.kinetic + E.rotational}});
   }
 
-  // Modulus: least-squares line σ_0 + E ε over the points up to a quarter of the strain at peak
-  // stress (at least 3); strength: peak stress; strain at failure: the strain at the peak, split
-  // into elastic (σ_c − σ_0)/E and inelastic (the rest). postprocess/ uses the same.
+  // The modulus, strength and strain at failure (tensile_fit.hpp), for postprocess/ to read.
   void summarise() {
-    const auto& e = curve_.column("strain");
-    const auto& sig = curve_.column("stress");
-    const size_t ip = std::max_element(sig.begin(), sig.end()) - sig.begin();
-    double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
-    for (size_t k = 0; k < e.size() && (k < 3 || e[k] <= 0.25 * e[ip]); ++k) {
-      n += 1; sx += e[k]; sy += sig[k]; sxx += e[k] * e[k]; sxy += e[k] * sig[k];
-    }
-    const double det = n * sxx - sx * sx;
-    const double E = det > 0 ? (n * sxy - sx * sy) / det : 0;
-    const double sigma0 = n > 0 ? (sy - E * sx) / n : 0;
-    const double elastic = E > 0 ? (sig[ip] - sigma0) / E : 0;
+    const TensileFit r = fit_tensile(curve_.column("strain"), curve_.column("stress"));
     curve_.attributes.insert(curve_.attributes.end(),
-                             {{"modulus", E}, {"strength", sig[ip]}, {"strain_at_failure", e[ip]},
-                              {"elastic_strain_at_failure", std::min(elastic, e[ip])},
-                              {"inelastic_strain_at_failure", std::max(0.0, e[ip] - elastic)}});
+                             {{"modulus", r.modulus}, {"intercept", r.intercept},
+                              {"fit_strain", r.fit_strain}, {"strength", r.strength},
+                              {"strain_at_failure", r.strain_at_failure},
+                              {"elastic_strain_at_failure", r.elastic_strain},
+                              {"inelastic_strain_at_failure", r.inelastic_strain}});
   }
 
   LoadingKeys load_;

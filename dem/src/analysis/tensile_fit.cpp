@@ -1,0 +1,25 @@
+#include "fibredem/tensile_fit.hpp"
+#include <algorithm>
+
+namespace fibredem {
+
+TensileFit fit_tensile(const std::vector<double>& e, const std::vector<double>& sig) {
+  TensileFit r;
+  const size_t ip = std::max_element(sig.begin(), sig.end()) - sig.begin();
+  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  size_t k = 0;
+  for (; k < e.size() && (k < 3 || e[k] <= 0.25 * e[ip]); ++k) {
+    n += 1; sx += e[k]; sy += sig[k]; sxx += e[k] * e[k]; sxy += e[k] * sig[k];
+  }
+  const double det = n * sxx - sx * sx;
+  r.modulus = det > 0 ? (n * sxy - sx * sy) / det : 0;
+  r.intercept = n > 0 ? (sy - r.modulus * sx) / n : 0;
+  r.fit_strain = k > 0 ? e[k - 1] : 0;
+  r.strength = sig[ip];
+  r.strain_at_failure = e[ip];
+  r.elastic_strain = r.modulus > 0 ? (r.strength - r.intercept) / r.modulus : 0;
+  r.inelastic_strain = r.strain_at_failure - r.elastic_strain;
+  return r;
+}
+
+}  // namespace fibredem

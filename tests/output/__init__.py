@@ -1,0 +1,1 @@
+"""Tests of the files fibrenet writes: their declared layout, ParaView's readers."""
