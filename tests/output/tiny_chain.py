@@ -7,7 +7,7 @@ import subprocess
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
-FIBRENET = Path(os.environ.get("FIBRENET", ROOT / "build" / "dem" / "fibrenet"))
+FIBRENET = Path(os.environ.get("FIBRENET", ROOT / "build" / "dem" / "fibrenet")).absolute()
 HAVE_FIBRENET = FIBRENET.is_file() and os.access(FIBRENET, os.X_OK)
 WHY_NOT = f"no fibrenet program at {FIBRENET}: build it (make), or set FIBRENET"
 STAGES = ("generate", "deposit", "emboss", "bond", "zd_compression", "tensile")

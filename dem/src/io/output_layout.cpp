@@ -41,7 +41,7 @@ void results(std::vector<Item>& v) {
                "group of `<stage>.snapshots/NNNNNN.h5` (h5py, h5dump and ParaView follow it; keep "
                "the folder beside the file)", kAll, ""});
 
-  v.push_back(group(R, "/timeseries", "one row per `append_timeseries`, every series of equal length"));
+  v.push_back(group(R, "/timeseries", "one row per `append_timeseries`; every series but a wall's of equal length"));
   const std::pair<const char*, const char*> energies[] = {
       {"kinetic", "translational kinetic energy"}, {"rotational", "rotational kinetic energy"},
       {"bond_normal", "bond stretching energy"}, {"bond_shear", "bond shear energy"},
