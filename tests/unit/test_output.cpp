@@ -233,6 +233,34 @@ TEST(OutputFile, XdmfNamesTheSnapshotDatasets) {
   EXPECT_EQ(grids, 2u);
 }
 
+// Beads without bonds are vertex cells over the snapshot's /vertices (0, 1, …, N − 1): ParaView's
+// Xdmf3 reader shows no cells without that connectivity.
+TEST(OutputFile, XdmfOfBeadsWithoutBondsNamesTheirVertices) {
+  const std::string path = path_in_temp("fibrenet_test_vertices.h5");
+  System s;
+  Material m;
+  m.density = 2500;
+  m.youngs_modulus = 63e9;
+  s.add_material(m);
+  s.domain.hi = Vec3(1e-3, 1e-3, 1e-3);
+  for (int k = 0; k < 3; ++k) s.add_fibre({Vec3(2e-4 + 3e-4 * k, 5e-4, 5e-4)}, 1e-4, 0);
+  s.set_up();
+  {
+    OutputFile out(path, "");
+    out.write_snapshot(s);
+  }
+  const Reader r(path_in_temp("fibrenet_test_vertices.snapshots/000000.h5"));
+  EXPECT_EQ(r.read<int32_t>("/vertices", H5T_NATIVE_INT32), (std::vector<int32_t>{0, 1, 2}));
+  std::ifstream in(path_in_temp("fibrenet_test_vertices.xdmf"));
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_NE(text.str().find("<Topology TopologyType=\"Polyvertex\" NodesPerElement=\"1\" "
+                            "NumberOfElements=\"3\">\n     <DataItem Dimensions=\"3\" NumberType=\"Int\" "
+                            "Precision=\"4\" Format=\"HDF\">fibrenet_test_vertices.snapshots/000000.h5:/vertices"),
+            std::string::npos)
+      << text.str();
+}
+
 TEST(OutputFile, UnwritablePathIsAnErrorNamingIt) {
   const std::string path = path_in_temp("no_such_folder/fibrenet.h5");
   try {
