@@ -154,6 +154,16 @@ class Reference(unittest.TestCase):
                 cells = [c.strip() for c in re.split(r"(?<!\\)\|", line)[1:-1]]
                 self.assertTrue(cells[1] and cells[2], line)  # type and shape
 
+    @unittest.skipUnless(HAVE_FIBRENET, WHY_NOT)
+    def test_no_item_is_declared_twice_for_a_stage(self):
+        # the same path may mean different things in different stages' files, never in one's
+        items = declared_items()
+        for k, a in enumerate(items):
+            for b in items[k + 1:]:
+                same = (a.file, a.kind, a.path, a.attribute) == (b.file, b.kind, b.path, b.attribute)
+                shared = not a.stages or not b.stages or set(a.stages) & set(b.stages)
+                self.assertFalse(same and shared, f"{a.file} {a.kind} {a.path} {a.attribute}")
+
 
 @unittest.skipUnless(HAVE_FIBRENET, WHY_NOT)
 class RealFiles(unittest.TestCase):
