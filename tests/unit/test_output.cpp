@@ -1,5 +1,6 @@
 // The HDF5 results file and its XDMF index (docs/output.md), read back with the HDF5 C API.
 #include "fibredem/output.hpp"
+#include "fibredem/output_layout.hpp"
 #include <gtest/gtest.h>
 #include <hdf5/serial/hdf5.h>
 #include <cstring>
@@ -232,6 +233,34 @@ TEST(OutputFile, XdmfNamesTheSnapshotDatasets) {
   EXPECT_EQ(grids, 2u);
 }
 
+// Beads without bonds are vertex cells over the snapshot's /vertices (0, 1, …, N − 1): ParaView's
+// Xdmf3 reader shows no cells without that connectivity.
+TEST(OutputFile, XdmfOfBeadsWithoutBondsNamesTheirVertices) {
+  const std::string path = path_in_temp("fibrenet_test_vertices.h5");
+  System s;
+  Material m;
+  m.density = 2500;
+  m.youngs_modulus = 63e9;
+  s.add_material(m);
+  s.domain.hi = Vec3(1e-3, 1e-3, 1e-3);
+  for (int k = 0; k < 3; ++k) s.add_fibre({Vec3(2e-4 + 3e-4 * k, 5e-4, 5e-4)}, 1e-4, 0);
+  s.set_up();
+  {
+    OutputFile out(path, "");
+    out.write_snapshot(s);
+  }
+  const Reader r(path_in_temp("fibrenet_test_vertices.snapshots/000000.h5"));
+  EXPECT_EQ(r.read<int32_t>("/vertices", H5T_NATIVE_INT32), (std::vector<int32_t>{0, 1, 2}));
+  std::ifstream in(path_in_temp("fibrenet_test_vertices.xdmf"));
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_NE(text.str().find("<Topology TopologyType=\"Polyvertex\" NodesPerElement=\"1\" "
+                            "NumberOfElements=\"3\">\n     <DataItem Dimensions=\"3\" NumberType=\"Int\" "
+                            "Precision=\"4\" Format=\"HDF\">fibrenet_test_vertices.snapshots/000000.h5:/vertices"),
+            std::string::npos)
+      << text.str();
+}
+
 TEST(OutputFile, UnwritablePathIsAnErrorNamingIt) {
   const std::string path = path_in_temp("no_such_folder/fibrenet.h5");
   try {
@@ -260,4 +289,36 @@ TEST(OutputFile, NonFiniteRowIsRefusedAndNotWritten) {
   const Reader r(path);
   EXPECT_EQ(r.dims("/timeseries/total"), (std::vector<hsize_t>{1}));
   EXPECT_EQ(r.dims("/timeseries/step"), (std::vector<hsize_t>{1}));
+}
+
+// The writers follow the declared layout (output_layout.hpp): a column, attribute or group it
+// does not declare is an Error naming it, and the file keeps what it had.
+TEST(OutputFile, UndeclaredObjectIsRefused) {
+  const std::string path = path_in_temp("fibrenet_test_undeclared.h5");
+  OutputFile out(path, "");
+  Curve declared;
+  declared.add_row({{"strain", 0.0}, {"stress", 1.0}});
+  out.write_curve(declared);
+  const std::pair<Curve, std::string> undeclared[] = {
+      {Curve{{{"strain", {0.0}}, {"stess", {1.0}}}, {}}, "'/curve/stess'"},
+      {Curve{{{"strain", {0.0}}}, {{"modulos", 1.0}}}, "attribute 'modulos' of '/curve'"}};
+  for (const auto& [c, what] : undeclared) {
+    try {
+      out.write_curve(c);
+      FAIL() << what << " was written";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(what + " is not in the output layout"), std::string::npos)
+          << e.what();
+    }
+  }
+  try {
+    out.write_curve(declared, "curves");
+    FAIL() << "/curves was written";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'/curves' is not in the output layout"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_TRUE(layout::declared(layout::File::Results, "/timeseries/walls/platen/force"));
+  EXPECT_TRUE(layout::declared(layout::File::Checkpoint, "/walls/3", "pattern_pitch"));
+  EXPECT_FALSE(layout::declared(layout::File::Snapshot, "/timeseries/time"));
 }
