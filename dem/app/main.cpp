@@ -1,4 +1,5 @@
-// The `fibrenet` command: run a case's stage chain, check a case, list the declared parameters.
+// The `fibrenet` command: run a case's stage chain, check or resolve a case, list the declared
+// parameters.
 #include "fibredem/case_file.hpp"
 #include "openfoam_case.hpp"
 #include <CLI/CLI.hpp>
@@ -78,6 +79,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   CLI::App* chk = app.add_subcommand("check", "build and set up a case without stepping");
   chk->add_option("case", case_path, "case file (TOML)")->required();
+  CLI::App* resolve = app.add_subcommand(
+      "resolve", "print the resolved case (bases merged, every default filled in, SI), as "
+                 "DIR/resolved.toml holds it");
+  resolve->add_option("case", case_path, "case file (TOML)")->required();
   CLI::App* params = app.add_subcommand("params", "print every declared case-file parameter");
   params->add_flag("--markdown", markdown, "as Markdown (docs/parameters.md)");
   try {
@@ -108,6 +113,7 @@ int main(int argc, char** argv) {
       run_case(read_case(case_path), run_options);
     }
     if (*chk) check(case_path);
+    if (*resolve) fmt::print("{}", read_case(case_path).resolved_toml());
     if (*params) fmt::print("{}", parameter_reference(markdown));
   } catch (const Interrupted& e) {
     fmt::print(stderr, "fibrenet: {}\n", e.what());

@@ -86,7 +86,7 @@ class Stage:
     def type(self) -> str | None:
         """The stage type from the resolved case (entry named like the file), if recorded."""
         for entry in self.parameters.get("stages", []):
-            if entry.get("name", entry.get("type")) == self.name:
+            if entry.get("name") == self.name:
                 return entry.get("type")
         return None
 
@@ -198,10 +198,9 @@ def run_stages(run_dir: str | Path) -> list[Stage]:
             stages.append(read_stage(p))
         except OSError as error:
             warnings.warn(f"{p}: not readable, skipped ({error})")
-    order: list[str] = []
+    order: list[str] = []  # the names fibrenet gave the stages (/parameters: the resolved case)
     for s in stages:
         for entry in s.parameters.get("stages", []):
-            name = entry.get("name", entry.get("type"))
-            if name not in order:
-                order.append(name)
+            if entry["name"] not in order:
+                order.append(entry["name"])
     return sorted(stages, key=lambda s: order.index(s.name) if s.name in order else len(order))

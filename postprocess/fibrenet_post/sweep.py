@@ -12,7 +12,6 @@ import re
 import shlex
 import shutil
 import subprocess
-import tomllib
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
@@ -31,7 +30,8 @@ DEFAULT_FIBRENET = Path(__file__).resolve().parents[2] / "build" / "dem" / "fibr
 
 @dataclass
 class Run:
-    """One point of the sweep: DIR/<label>/ holds its case.toml, stage files and fibrenet.log."""
+    """One point of the sweep: DIR/<label>/ holds its case.toml (the case extended with the
+    point's values), stage files and fibrenet.log."""
     label: str
     values: dict[str, str]  # the command-line text of each set key's value
     directory: Path
@@ -51,15 +51,14 @@ class Restart:
     stage: str
     base: Path | None = None
 
-    def check(self, case_path: Path, keys: list[str]) -> None:
-        """Raises ValueError unless the stage exists, the base has checkpoints and every key is
-        of that stage or a later one (a run from the base's checkpoint would silently ignore the
-        others)."""
-        with open(case_path, "rb") as f:
-            names = casefile.stage_names(tomllib.load(f))
+    def check(self, case_path: Path, keys: list[str], fibrenet: Sequence[str]) -> None:
+        """Raises ValueError unless the stage exists (among the stages fibrenet names in the
+        case), the base has checkpoints and every key is of that stage or a later one (a run
+        from the base's checkpoint would silently ignore the others)."""
+        names = casefile.stage_names(casefile.resolve(case_path, fibrenet))
         if self.stage not in names:
             raise ValueError(f"--from {self.stage}: the case has no such stage; its stages: "
-                             + ", ".join(n for n in names if n))
+                             + ", ".join(names))
         if self.base is None:
             return
         if not any(self.base.glob("*.checkpoint.h5")):
@@ -101,25 +100,23 @@ def split_values(text: str) -> list[str]:
 
 
 def prepare(case_path: Path, settings: list[tuple[str, list[str]]], out: Path,
-            write: bool = True) -> list[Run]:
+            fibrenet: Sequence[str] | None = None) -> list[Run]:
     """Write OUT/<label>/case.toml for every combination of the settings' values (command-line
-    text, parsed by casefile.parse_value), each the case with exactly those keys changed; the
-    label joins the values' text. With write=False only the runs are named (nothing written)."""
-    with open(case_path, "rb") as f:
-        doc = tomllib.load(f)
+    text, parsed by casefile.parse_value), each a case file that extends the case with exactly
+    those keys set, and checked by `fibrenet resolve` (ValueError with its message); the label
+    joins the values' text. Without fibrenet only the runs are named (nothing written)."""
     runs: list[Run] = []
     for combo in itertools.product(*(values for _, values in settings)):
         values = {key: text for (key, _), text in zip(settings, combo)}
-        case = doc
-        for key, text in values.items():
-            case = casefile.set_value(case, key, casefile.parse_value(text))
         label = re.sub(r"[^A-Za-z0-9.+-]+", "_", "_".join(combo)).strip("_") or "run"
         if any(r.label == label for r in runs):
             label = f"{label}_{len(runs)}"
         run = Run(label, values, out / label)
-        if write:
+        if fibrenet is not None:
             run.directory.mkdir(parents=True, exist_ok=True)
-            run.case.write_text(casefile.dumps(case))
+            run.case.write_text(casefile.extending(
+                case_path, {k: casefile.parse_value(t) for k, t in values.items()}, run.directory))
+            casefile.resolve(run.case, fibrenet)
         runs.append(run)
     return runs
 
@@ -345,17 +342,18 @@ def main(argv: Sequence[str] | None = None) -> int:
             parser.error(f"--set {item}: expected KEY=v1,v2,...")
         settings.append((key.strip(), split_values(values)))
     restart = Restart(args.start, args.base) if args.start else None
+    fibrenet = shlex.split(args.fibrenet)
     try:
-        if restart:
-            restart.check(args.case, [key for key, _ in settings])
-        runs = prepare(args.case, settings, args.out, write=not args.no_run)
-    except (KeyError, ValueError, OSError, tomllib.TOMLDecodeError) as error:
-        parser.error(str(error).strip('"'))
+        if restart and not args.no_run:
+            restart.check(args.case, [key for key, _ in settings], fibrenet)
+        runs = prepare(args.case, settings, args.out, None if args.no_run else fibrenet)
+    except (ValueError, OSError) as error:
+        parser.error(str(error))
     if args.no_run:
         for run in runs:  # a finished run has its log; its stages say whether it got through
             run.returncode = 0 if (run.directory / "fibrenet.log").exists() else None
     else:
-        execute(runs, shlex.split(args.fibrenet), args.jobs, restart)
+        execute(runs, fibrenet, args.jobs, restart)
     results, status = collect(runs, args.stage)
     write_csv(results, args.out / "sweep.csv")
     print(write_summary(results, status, args.out, args.rho_th))

@@ -29,25 +29,24 @@ echo "== B3 ZD compression (cases/demo, from the bond stage's checkpoint)"
 echo "== B4 tension (cases/demo, from the zd_compression stage's checkpoint)"
 "$stage_bench" "$root/cases/demo/case.toml" "$work/demo" tensile
 
-# B5. to_deposit FILE: the chain up to the deposit, which lasts $duration.
+# B5. to_deposit BASE FILE: FILE extends the case file BASE with its chain cut after the deposit,
+# which lasts $duration.
 to_deposit() {
-  /usr/bin/python3 - "$1" "$duration" <<'PY'
-import re, sys
-path, duration = sys.argv[1], sys.argv[2]
-text = open(path).read()
-text = text[:text.index('[[stages]]\ntype = "press"')]
-head, deposit = text.split('[[stages]]\ntype = "deposit"')
-deposit = re.sub(r'\nduration = "[^"]*"', '\nduration = "%s"' % duration, deposit, count=1)
-open(path, "w").write(head + '[[stages]]\ntype = "deposit"' + deposit)
-PY
+  cat > "$2" <<EOF
+base = "$1"
+remove = ["stages.press", "stages.bond", "stages.zd_compression", "stages.tensile"]
+
+[stages.deposit]
+duration = "$duration"
+EOF
 }
+
 b5=$work/b5
 rm -rf "$b5"
 mkdir -p "$b5/embedded"
-cp "$root/cases/demo/case.toml" "$b5/embedded/case.toml"
-to_deposit "$b5/embedded/case.toml"
+to_deposit "$root/cases/demo/case.toml" "$b5/embedded/case.toml"
 cp -r "$root/cases/dry_forming" "$b5/dry_forming"
-to_deposit "$b5/dry_forming/dem.toml"
+to_deposit "$root/cases/dry_forming/dem.toml" "$b5/dry_forming/dem.toml"
 echo "== B5 forming, $duration of deposit: embedded flow (cases/demo), load $(cut -d' ' -f1 /proc/loadavg)"
 "$fibrenet" run "$b5/embedded/case.toml" --output "$b5/embedded/out" 2>&1 | finished | tee "$b5/embedded.log"
 echo "== B5 forming, $duration of deposit: coupled, fibreFoam (cases/dry_forming), load $(cut -d' ' -f1 /proc/loadavg)"

@@ -306,7 +306,9 @@ class Exchange(unittest.TestCase):
 class DryFormingCase(unittest.TestCase):
     """cases/dry_forming runs its whole chain (coupled deposit, then press, bond, ZD compression,
     tension), forms a mat on the wire whose pressure drop grows as it forms, and its network
-    hands over to the DEM-only stages (`fibrenet run dem.toml --from press`)."""
+    hands over to the DEM-only stages (`fibrenet run dem.toml --from press`). The copy's dem.toml
+    extends the case's (which extends cases/demo by a path relative to it): fibreFoam reads the
+    chain of bases."""
 
     def test_chain_and_hand_off(self):
         src = Path(__file__).resolve().parents[2] / "cases" / "dry_forming"
@@ -314,6 +316,7 @@ class DryFormingCase(unittest.TestCase):
         subprocess.run(["rm", "-rf", str(d)], check=True)
         shutil.copytree(src, d, ignore=shutil.ignore_patterns("dem", "log.*", "[0-9].*", "0.*",
                                                               "postProcessing", "polyMesh"))
+        (d / "dem.toml").write_text(f'base = "{src / "dem.toml"}"\n')
         r = subprocess.run([FIBRENET, "run", str(d)], capture_output=True, text=True)
         self.assertEqual(r.returncode, 0, r.stderr)
         for stage in ("generate", "deposit", "press", "bond", "zd_compression", "tensile"):

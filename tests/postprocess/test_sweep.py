@@ -1,7 +1,9 @@
-"""Sweeps: modified case copies, the parallel runner (with a fake fibrenet) and the fits."""
+"""Sweeps: the runs' case files (each extends the case with its values), the parallel runner
+(with a fake fibrenet that reads the case through the real one) and the fits."""
 import contextlib
 import csv
 import io
+import os
 import re
 import subprocess
 import tempfile
@@ -14,28 +16,59 @@ from tests.postprocess import fake_fibrenet
 
 ROOT = Path(__file__).resolve().parents[2]
 FAKE = f"/usr/bin/python3 {Path(__file__).resolve().parent / 'fake_fibrenet.py'}"
+FIBRENET = Path(fake_fibrenet.FIBRENET)
+# A valid case (the fake reads it through `fibrenet resolve`); its stages are never run.
 CASE = """
 [domain]
-lo = [0.0, 0.0, 0.0]
+lo = [0.0, 0.0, -5e-5]
 hi = [1e-3, 1e-3, 1e-3]
+periodic = ["x", "y"]
 
 [materials.pulp]
-density = 1500.0
 transverse_modulus = 1.1e9
+
+[[walls]]
+point = [0, 0, 0]
+normal = [0, 0, 1]
+material = "pulp"
 
 [[stages]]
 type = "generate"
+steps = 1
 basis_weight = 0.02
+slab_bottom = 5e-5
+slab_top = 3e-4
+[[stages.furnish]]
+material = "pulp"
+width = 3e-5
+length = 1e-3
 
 [[stages]]
 type = "press"
-thickness = 1e-4
+steps = 1
+target_thickness = 1e-4
+
+[[stages]]
+type = "bond"
+steps = 1
+youngs_modulus = 1e10
+strength_scale = 1.0
 
 [[stages]]
 type = "{last}"
 name = "{name}"
-bond_strength_scale = 1.0
+steps = 1
 """
+
+
+def flatten(node, prefix=""):
+    """{dotted path: leaf value} of a document."""
+    items = node.items() if isinstance(node, dict) else enumerate(node)
+    out = {}
+    for k, v in items:
+        path = f"{prefix}.{k}" if prefix else str(k)
+        out.update(flatten(v, path) if isinstance(v, (dict, list)) and v else {path: v})
+    return out
 
 
 def quiet_main(argv: list[str]) -> int:
@@ -55,6 +88,8 @@ def fitted(md: str, label: str) -> tuple[float, float]:
     return float(value), float(err)
 
 
+@unittest.skipUnless(FIBRENET.is_file() and os.access(FIBRENET, os.X_OK),
+                     f"no fibrenet program at {FIBRENET}: build it (make), or set FIBRENET")
 class SweepTest(unittest.TestCase):
     def setUp(self):
         self.dir = tempfile.TemporaryDirectory()
@@ -74,27 +109,33 @@ class SweepTest(unittest.TestCase):
         self.assertEqual(sweep.split_values('"a,b",10 GPa'), ['"a,b"', "10 GPa"])
 
     def test_prepare_changes_only_the_key(self):
+        # each run's case extends the case (base = its relative path) with its values: resolved
+        # by fibrenet, it differs from the case's resolved case in exactly those keys
         case = self.case("tensile", "tensile")
-        runs = sweep.prepare(case, [("stages.press.thickness", ["1e-4", "2e-4"]),
-                                    ("stages.tensile.bond_strength_scale", ["0.5", "2"])], self.root / "s")
+        fibrenet = [str(FIBRENET)]
+        runs = sweep.prepare(case, [("stages.press.target_thickness", ["1e-4", "2e-4"]),
+                                    ("stages.bond.strength_scale", ["0.5", "2"])], self.root / "s", fibrenet)
         self.assertEqual([r.label for r in runs], ["1e-4_0.5", "1e-4_2", "2e-4_0.5", "2e-4_2"])
-        original = tomllib.loads(case.read_text())
+        original = flatten(casefile.resolve(case, fibrenet))
         for r in runs:
-            doc = tomllib.loads(r.case.read_text())
-            self.assertEqual(doc["stages"][1]["thickness"], float(r.values["stages.press.thickness"]))
-            self.assertEqual(doc["stages"][2]["bond_strength_scale"],
-                             casefile.parse_value(r.values["stages.tensile.bond_strength_scale"]))
-            doc["stages"][1]["thickness"] = original["stages"][1]["thickness"]
-            doc["stages"][2]["bond_strength_scale"] = 1.0
-            self.assertEqual(doc, original)
+            self.assertTrue(r.case.read_text().startswith('base = "../../tensile.toml"\n'))
+            resolved = flatten(casefile.resolve(r.case, fibrenet))
+            set_now = {"stages.1.target_thickness": float(r.values["stages.press.target_thickness"]),
+                       "stages.2.strength_scale": float(r.values["stages.bond.strength_scale"])}
+            self.assertEqual({k for k in original.keys() | resolved.keys() if original.get(k) != resolved.get(k)},
+                             {k for k, v in set_now.items() if original[k] != v})
+            for k, v in set_now.items():
+                self.assertEqual(resolved[k], v)
+        with self.assertRaisesRegex(ValueError, "key 'stages.zd': the base's stages has no entry 'zd'"):
+            sweep.prepare(case, [("stages.zd.strain_rate", ["1"])], self.root / "t", fibrenet)
 
     def test_tensile_sweep_recovers_exponents(self):
         # 5 densities × 3 bond strengths through the fake fibrenet (E ∝ (ρ − 63.3)^2,
         # σ_c ∝ (ρ − 63.3)^1.88 τ_b^1.08, ±1 % scatter), two at a time
         out = self.root / "tensile_sweep"
         code = quiet_main([str(self.case("tensile", "tensile")), "--set",
-                           "stages.press.thickness=8e-5,1e-4,1.3e-4,1.8e-4,2.5e-4",
-                           "--set", "stages.tensile.bond_strength_scale=0.5,1,2",
+                           "stages.press.target_thickness=8e-5,1e-4,1.3e-4,1.8e-4,2.5e-4",
+                           "--set", "stages.bond.strength_scale=0.5,1,2",
                            "--out", str(out), "--jobs", "2", "--fibrenet", FAKE])
         self.assertEqual(code, 0)
         rows = read_csv(out / "sweep.csv")
@@ -140,8 +181,8 @@ class SweepTest(unittest.TestCase):
         done = subprocess.run(["/usr/bin/python3", FAKE.split()[1], "run", str(case), "--output", str(base)])
         self.assertEqual(done.returncode, 0)
         out = self.root / "restart"
-        code = quiet_main([str(case), "--set", "stages.tensile.bond_strength_scale=0.5,2",
-                           "--from", "tensile", "--base", str(base), "--out", str(out), "--fibrenet", FAKE])
+        code = quiet_main([str(case), "--set", "stages.bond.strength_scale=0.5,2",
+                           "--from", "bond", "--base", str(base), "--out", str(out), "--fibrenet", FAKE])
         self.assertEqual(code, 0)
         self.assertEqual([float(r["bond_strength_scale"]) for r in read_csv(out / "sweep.csv")], [0.5, 2.0])
         for label in ("0.5", "2"):
@@ -150,8 +191,8 @@ class SweepTest(unittest.TestCase):
             self.assertFalse((out / label / "generate.h5").exists())  # not rerun
         # without the base's checkpoints, fibrenet (here the fake) refuses --from
         (base / "press.checkpoint.h5").unlink()
-        code = quiet_main([str(case), "--set", "stages.tensile.bond_strength_scale=2",
-                           "--from", "tensile", "--base", str(base), "--out", str(self.root / "r2"),
+        code = quiet_main([str(case), "--set", "stages.bond.strength_scale=2",
+                           "--from", "bond", "--base", str(base), "--out", str(self.root / "r2"),
                            "--fibrenet", FAKE])
         self.assertEqual(code, 1)
 
@@ -159,18 +200,18 @@ class SweepTest(unittest.TestCase):
         case = self.case("tensile", "tensile")
         base = self.root / "base"
         subprocess.run(["/usr/bin/python3", FAKE.split()[1], "run", str(case), "--output", str(base)])
-        for key in ("stages.press.thickness=1e-4", "materials.pulp.density=1000", "stages.nothing.x=1"):
+        for key in ("stages.press.target_thickness=1e-4", "materials.pulp.density=1000", "stages.nothing.x=1"):
             with self.subTest(key), self.assertRaises(SystemExit):
                 quiet_main([str(case), "--set", key, "--from", "tensile", "--base", str(base),
                             "--out", str(self.root / "x"), "--fibrenet", FAKE])
         with self.assertRaises(SystemExit):  # --base without --from
-            quiet_main([str(case), "--set", "stages.tensile.bond_strength_scale=2", "--base", str(base),
+            quiet_main([str(case), "--set", "stages.bond.strength_scale=2", "--base", str(base),
                         "--out", str(self.root / "x"), "--fibrenet", FAKE])
 
     def test_restart_in_place_reruns_only_the_later_stages(self):
         case = self.case("tensile", "tensile")
         out = self.root / "grid"
-        grid = [str(case), "--set", "stages.press.thickness=1e-4,2e-4", "--out", str(out), "--fibrenet", FAKE]
+        grid = [str(case), "--set", "stages.press.target_thickness=1e-4,2e-4", "--out", str(out), "--fibrenet", FAKE]
         self.assertEqual(quiet_main(grid), 0)
         generated = {d: (out / d / "generate.h5").stat().st_mtime_ns for d in ("1e-4", "2e-4")}
         for d in generated:
@@ -181,17 +222,17 @@ class SweepTest(unittest.TestCase):
             self.assertEqual((out / d / "generate.h5").stat().st_mtime_ns, mtime)
         self.assertEqual(len(read_csv(out / "sweep.csv")), 2)
         # a fresh DIR has no checkpoints: the runs fail
-        self.assertEqual(quiet_main([str(case), "--set", "stages.press.thickness=1e-4", "--out",
+        self.assertEqual(quiet_main([str(case), "--set", "stages.press.target_thickness=1e-4", "--out",
                                      str(self.root / "fresh"), "--fibrenet", FAKE, "--from", "tensile"]), 1)
 
     def test_no_run_analyses_parts_of_a_grid_swept_separately(self):
         case = self.case("tensile", "tensile")
         out = self.root / "parts"
         for scale in ("0.5", "2"):  # two commands, one value each, into the same DIR
-            self.assertEqual(quiet_main([str(case), "--set", f"stages.tensile.bond_strength_scale={scale}",
+            self.assertEqual(quiet_main([str(case), "--set", f"stages.bond.strength_scale={scale}",
                                          "--out", str(out), "--fibrenet", FAKE]), 0)
         log = (out / "2" / "fibrenet.log").stat().st_mtime_ns
-        code = quiet_main([str(case), "--set", "stages.tensile.bond_strength_scale=0.5,1,2", "--no-run",
+        code = quiet_main([str(case), "--set", "stages.bond.strength_scale=0.5,1,2", "--no-run",
                            "--out", str(out), "--fibrenet", str(self.root / "no-such-fibrenet")])
         self.assertEqual(code, 1)  # the value 1 was never run
         self.assertEqual([float(r["bond_strength_scale"]) for r in read_csv(out / "sweep.csv")], [0.5, 2.0])
@@ -202,22 +243,21 @@ class SweepTest(unittest.TestCase):
     def test_a_test_stopped_by_an_instability_is_analysed_up_to_it(self):
         out = self.root / "unstable"
         code = quiet_main([str(self.case("zd_compression", "zd")), "--set",
-                           "materials.pulp.transverse_modulus=1.1e9", "--set", "stages.zd.unstable=true,false",
+                           "materials.pulp.transverse_modulus=1.1e9", "--set", "stages.zd.restore=false,true",
                            "--stage", "zd", "--out", str(out), "--fibrenet", FAKE])
         self.assertEqual(code, 1)
         rows = read_csv(out / "sweep.csv")
-        self.assertEqual([r["run"] for r in rows], ["1.1e9_true", "1.1e9_false"])
+        self.assertEqual([r["run"] for r in rows], ["1.1e9_false", "1.1e9_true"])
         for r in rows:  # the half curve still gives the exponent
             self.assertAlmostEqual(float(r["n"]), fake_fibrenet.zd_exponent(1.1e9), delta=0.1)
         self.assertIn("failed (exit 1); zd: the curve up to the error", (out / "sweep.md").read_text())
 
-    def test_failed_runs_are_reported(self):
+    def test_a_missing_fibrenet_is_refused_before_any_run(self):
         out = self.root / "failed"
-        code = quiet_main([str(self.case("tensile", "tensile")), "--set", "stages.press.thickness=1e-4",
-                           "--out", str(out), "--fibrenet", str(self.root / "no-such-fibrenet")])
-        self.assertEqual(code, 1)
-        self.assertIn("failed (exit 127)", (out / "sweep.md").read_text())
-        self.assertIn("cannot run", (out / "1e-4" / "fibrenet.log").read_text())
+        with self.assertRaises(SystemExit):
+            quiet_main([str(self.case("tensile", "tensile")), "--set", "stages.press.target_thickness=1e-4",
+                        "--out", str(out), "--fibrenet", str(self.root / "no-such-fibrenet")])
+        self.assertFalse((out / "1e-4" / "fibrenet.log").exists())
 
     def test_unknown_key_is_an_error(self):
         with self.assertRaises(SystemExit):

@@ -261,20 +261,31 @@ TEST(CaseFile, RunWritesEveryStageAndRestartsFromTheCheckpoint) {
   fs::remove_all(dir);
 }
 
-// Every shipped case parses, builds and sets up (the automatic step is accepted).
+// Every shipped case, and the DEM case of every OpenFOAM case, parses, builds and sets up (the
+// automatic step is accepted); those that extend another case (docs/case_files.md, "Bases") say
+// base = on their first key line.
 TEST(CaseFile, ShippedCasesAreValid) {
   namespace fs = std::filesystem;
-  int cases = 0;
-  for (const auto& entry : fs::directory_iterator(std::string(FIBRENET_SOURCE_DIR) + "/cases")) {
-    const fs::path file = entry.path() / "case.toml";
-    if (!fs::exists(file)) continue;
-    ++cases;
-    Case c = read_case(file.string());
-    c.set_up();
-    EXPECT_GT(c.system.beads.size(), 0u) << file;
-    EXPECT_FALSE(c.stages.empty()) << file;
-  }
-  EXPECT_GE(cases, 4);
+  int cases = 0, extended = 0;
+  for (const auto& entry : fs::directory_iterator(std::string(FIBRENET_SOURCE_DIR) + "/cases"))
+    for (const char* name : {"case.toml", "dem.toml"}) {
+      const fs::path file = entry.path() / name;
+      if (!fs::exists(file)) continue;
+      ++cases;
+      Case c = read_case(file.string());
+      c.set_up();
+      EXPECT_GT(c.system.beads.size(), 0u) << file;
+      EXPECT_FALSE(c.stages.empty()) << file;
+      EXPECT_FALSE(c.resolved.contains("base")) << file;
+      std::ifstream in(file);
+      for (std::string line; std::getline(in, line);)
+        if (!line.empty() && line[0] != '#') {
+          extended += line.rfind("base = ", 0) == 0;
+          break;
+        }
+    }
+  EXPECT_GE(cases, 11);
+  EXPECT_GE(extended, 5);
 }
 
 TEST(CaseFile, ParameterReferenceListsEveryDeclaredKey) {

@@ -26,15 +26,18 @@ std::string read_file(const fs::path& p) {
 }
 
 // "" when `text` parses (and its resolved case writes back), else the Error's
-// message, which must start with the file's name. Any other exception escapes
-// and fails the test.
-std::string outcome(const std::string& text, const std::string& name) {
+// message, which must start with the file's name (or with `base_dir`, the
+// directory of the files it extends). Any other exception escapes and fails the
+// test.
+std::string outcome(const std::string& text, const std::string& name,
+                    const std::string& base_dir = "") {
   try {
     parse_case(text, name).resolved_toml();
     return "";
   } catch (const Error& e) {
     const std::string what = e.what();
-    EXPECT_EQ(what.rfind(name + ":", 0), 0u)
+    EXPECT_TRUE(what.rfind(name + ":", 0) == 0 ||
+                (!base_dir.empty() && what.rfind(base_dir, 0) == 0))
         << "the message does not start with the file: " << what;
     return what;
   }
@@ -48,10 +51,12 @@ std::vector<fs::path> files_in(const fs::path& dir) {
   return v;
 }
 
+// The case files of cases/ and the DEM case files of its OpenFOAM cases.
 std::vector<fs::path> shipped_cases() {
   std::vector<fs::path> v;
   for (const auto& e : fs::directory_iterator(fs::path(FIBRENET_SOURCE_DIR) / "cases"))
-    if (fs::exists(e.path() / "case.toml")) v.push_back(e.path() / "case.toml");
+    for (const char* name : {"case.toml", "dem.toml"})
+      if (fs::exists(e.path() / name)) v.push_back(e.path() / name);
   std::sort(v.begin(), v.end());
   return v;
 }
@@ -96,13 +101,15 @@ TEST(CaseRobustness, TruncatedAndOverwrittenShippedCases) {
   std::mt19937 rng(6);
   for (const fs::path& p : shipped_cases()) {
     SCOPED_TRACE(p.string());
-    const std::string text = read_file(p), name = p.parent_path().filename().string() + ".toml";
+    // Named by its path: a case that extends another finds its base beside it.
+    const std::string text = read_file(p), name = p.string(),
+                      cases = (fs::path(FIBRENET_SOURCE_DIR) / "cases/").string();
     ASSERT_EQ(outcome(text, name), "");
-    for (size_t n = 0; n < text.size(); n += 5) outcome(text.substr(0, n), name);
+    for (size_t n = 0; n < text.size(); n += 5) outcome(text.substr(0, n), name, cases);
     for (int k = 0; k < 400; ++k) {  // one byte overwritten by a random one
       std::string t = text;
       t[rng() % t.size()] = static_cast<char>(rng());
-      outcome(t, name);
+      outcome(t, name, cases);
     }
   }
 }

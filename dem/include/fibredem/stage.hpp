@@ -85,6 +85,11 @@ struct PlannedStage {
   double dt_at(double dt, bool auto_dt) const;
 };
 
+// The name of each entry of an array of tables: its `name`, else (a stage's) its `type`, then
+// type_2, type_3, … for later entries of that type; "" for an entry with neither. The stages'
+// names (the files they write), and how a case file with a base addresses entries.
+std::vector<std::string> entry_names(const toml::array& entries);
+
 // Reads the [[stages]] entries (stage names unique, each stage's needs met by `scene_provides`
 // or an earlier stage) and appends their resolved tables to `resolved`.
 std::vector<PlannedStage> plan_stages(const toml::array& entries,

@@ -1,7 +1,7 @@
 // TOML case file → System (the mapping of docs/case_files.md onto dem/include/fibredem/system.hpp).
 #include "fibredem/case_file.hpp"
+#include "case/bases.hpp"
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
@@ -308,57 +308,12 @@ OutputSchedule read_output(Section& top, toml::table& out) {
   return sched;
 }
 
-// toml++ builds nested tables recursively, and a dotted key or header of ~10⁵ parts overflows
-// the stack (its own limit, 256, covers nested arrays and inline tables only). Dotted chains
-// outside strings and comments are counted here first: a case nests 3 deep, 64 is refused.
-void check_key_depth(std::string_view text, const std::string& file_name) {
-  constexpr int kMaxDepth = 64;
-  const auto bare = [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
-  };
-  int line = 1, dots = 0;
-  bool in_chain = false;  // after a key part or a dot of the current chain
-  for (size_t k = 0; k < text.size(); ++k) {
-    const char c = text[k];
-    if (c == '\n') ++line;
-    if (c == '#') {  // comment: to the end of the line
-      while (k + 1 < text.size() && text[k + 1] != '\n') ++k;
-    } else if (c == '"' || c == '\'') {  // a string, single- or multi-line, is one key part
-      const std::string_view quote = text.substr(k, text.substr(k, 3) == std::string(3, c) ? 3 : 1);
-      size_t end = k + quote.size();
-      while (end < text.size() && text.substr(end, quote.size()) != quote) {
-        if (text[end] == '\n') ++line;
-        end += (c == '"' && text[end] == '\\') ? 2 : 1;
-      }
-      k = std::min(text.size(), end + quote.size()) - 1;
-      in_chain = true;
-      continue;
-    } else if (c == '.' && in_chain) {
-      if (++dots > kMaxDepth)
-        throw Error(fmt::format("{}:{}: a dotted key nests deeper than {} tables", file_name,
-                                line, kMaxDepth));
-      continue;
-    } else if (bare(c) || ((c == ' ' || c == '\t') && in_chain)) {
-      in_chain = true;
-      continue;
-    }
-    in_chain = false;
-    dots = 0;
-  }
-}
-
 }  // namespace
 
 Case parse_case(std::string_view text, const std::string& file_name) {
-  check_key_depth(text, file_name);
   Case c;
   c.file = file_name;
-  try {
-    c.document = toml::parse(text, std::string_view(file_name));
-  } catch (const toml::parse_error& e) {
-    throw Error(fmt::format("{}:{}: TOML syntax error: {}", file_name, e.source().begin.line,
-                            e.description()));
-  }
+  c.document = compose_case(text, file_name);
   Section top(c.document, case_table(""), "");
   System& s = c.system;
   toml::table& out = c.resolved;

@@ -26,7 +26,12 @@ std::vector<TableSchema> declare() {
       {"",
        "top level",
        "Tables of the case and the body force.",
-       {{"gravity", T::Vector, dim::acceleration, "[0, 0, 0]", "body acceleration on every bead"},
+       {{"base", T::Text, dim::none, "\"\"",
+         "a case file this one extends, relative to this file: its keys, with this file's merged "
+         "in (docs/case_files.md, Bases)"},
+        {"remove", T::Names, dim::none, "[]",
+         "dotted paths of the base deleted before the merge (\"stages.deposit.fluid_velocity\")"},
+        {"gravity", T::Vector, dim::acceleration, "[0, 0, 0]", "body acceleration on every bead"},
         {"domain", T::Table, dim::none, kRequired, "the simulation box"},
         {"materials", T::Table, dim::none, kRequired, "materials by name, [materials.NAME]"},
         {"fibres", T::Tables, dim::none, "[]", "fibres: bead chains joined by beam bonds"},

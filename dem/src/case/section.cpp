@@ -78,7 +78,8 @@ Section::Section(const toml::table& table, TableSchema schema, std::string path,
 std::string Section::where(std::string_view key) const {
   const toml::node* n = table_.get(key);
   const toml::source_region& src = n ? n->source() : table_.source();
-  const toml::source_region& file = table_.source();
+  // The file of the key itself: with a base (compose_case), a table's keys come from several.
+  const toml::source_region& file = src.path ? src : table_.source();
   const std::string name = file.path ? *file.path : std::string("case");
   const std::string full =
       excerpt(path_.empty() ? std::string(key) : fmt::format("{}.{}", path_, key));

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <map>
 
 namespace fibredem {
 
@@ -49,11 +50,31 @@ double PlannedStage::dt_at(double dt, bool auto_dt) const {
   return auto_dt ? dt * std::sqrt(stage->mass_scaling()) : dt;
 }
 
+std::vector<std::string> entry_names(const toml::array& entries) {
+  std::vector<std::string> names;
+  std::map<std::string, int> seen;  // entries of each type so far
+  for (const toml::node& entry : entries) {
+    const toml::table* t = entry.as_table();
+    const toml::node* name = t ? t->get("name") : nullptr;
+    const toml::node* type = t ? t->get("type") : nullptr;
+    const std::string of = type && type->is_string() ? type->as_string()->get() : "";
+    const int repeats = seen[of]++;
+    if (name && name->is_string())
+      names.push_back(name->as_string()->get());
+    else if (!of.empty())
+      names.push_back(repeats == 0 ? of : fmt::format("{}_{}", of, repeats + 1));
+    else
+      names.push_back("");
+  }
+  return names;
+}
+
 std::vector<PlannedStage> plan_stages(const toml::array& entries,
                                       const std::vector<std::string>& scene_provides,
                                       toml::array& resolved) {
   std::vector<PlannedStage> plan;
   std::vector<std::string> provided = scene_provides;
+  const std::vector<std::string> names = entry_names(entries);
   for (const toml::node& entry : entries) {
     const toml::table& table = *entry.as_table();
     // The type selects the keys the entry may have, so it is read first.
@@ -63,10 +84,7 @@ std::vector<PlannedStage> plan_stages(const toml::array& entries,
     s.text("type");
     PlannedStage p;
     p.type = &type;
-    const auto repeats = std::count_if(plan.begin(), plan.end(),
-                                       [&](const PlannedStage& q) { return q.type == &type; });
-    p.name =
-        s.text("name", repeats == 0 ? type.name : fmt::format("{}_{}", type.name, repeats + 1));
+    p.name = s.text("name", names[plan.size()]);
     if (p.name.empty() || p.name.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstu"
                                                    "vwxyz0123456789_-") != std::string::npos)
       s.fail("name",
