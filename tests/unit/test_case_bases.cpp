@@ -135,6 +135,18 @@ duration = "5 us"
   EXPECT_EQ(c.stages[1].name, "later");
   // The base itself is what it says.
   EXPECT_DOUBLE_EQ(read_case(path("base.toml")).system.domain.hi[0], 1e-3);
+  // A checkpoint of the extending case is one of the full case (its provenance is the resolved
+  // case), and not one of the base.
+  std::FILE* progress = std::tmpfile();
+  run_case(read_case(path("sub/case.toml")), {path("out"), ""}, progress);
+  run_case(read_case(full), {path("out"), "later"}, progress);
+  std::fclose(progress);
+  try {
+    run_case(read_case(path("base.toml")), {path("out"), "dynamics_2"}, stderr);
+    ADD_FAILURE() << "the base's case ran from the extending case's checkpoint";
+  } catch (const Error& e) {
+    EXPECT_TRUE(contains(e.what(), "domain.hi was")) << e.what();
+  }
 }
 
 // An array of tables given again replaces the whole list; bases chain, each relative to the file
