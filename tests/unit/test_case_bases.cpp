@@ -183,6 +183,8 @@ TEST_F(CaseBases, ErrorsNameTheFileThatHoldsTheKey) {
                        a + ":1: key 'base': cannot read the base case file " + path("sub/none.toml")));
   write("a.toml", "base = \"sub\"\n");
   EXPECT_TRUE(contains(error_of("a.toml"), a + ":1: key 'base': cannot read the base case file"));
+  write("a.toml", "base = \"/dev/zero\"\n");  // not a file: reading it would never end
+  EXPECT_TRUE(contains(error_of("a.toml"), a + ":1: key 'base': cannot read the base case file /dev/zero"));
   write("a.toml", "base = 3\n");
   EXPECT_TRUE(contains(error_of("a.toml"), a + ":1: key 'base': expected a string"));
   write("a.toml", "base = \"base.toml\"\n[domain]\nhii = 1\n");
