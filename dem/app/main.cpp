@@ -1,5 +1,5 @@
-// The `fibrenet` command: run a case's stage chain, check a case, list the declared parameters
-// and the output layout.
+// The `fibrenet` command: run a case's stage chain, check or resolve a case, list the declared
+// parameters and the output layout.
 #include "fibredem/case_file.hpp"
 #include "fibredem/output_layout.hpp"
 #include "openfoam_case.hpp"
@@ -80,6 +80,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   CLI::App* chk = app.add_subcommand("check", "build and set up a case without stepping");
   chk->add_option("case", case_path, "case file (TOML)")->required();
+  CLI::App* resolve = app.add_subcommand(
+      "resolve", "print the resolved case (bases merged, every default filled in, SI), as "
+                 "DIR/resolved.toml holds it");
+  resolve->add_option("case", case_path, "case file (TOML)")->required();
   CLI::App* params = app.add_subcommand("params", "print every declared case-file parameter");
   params->add_flag("--markdown", markdown, "as Markdown (docs/parameters.md)");
   CLI::App* layout = app.add_subcommand(
@@ -113,6 +117,7 @@ int main(int argc, char** argv) {
       run_case(read_case(case_path), run_options);
     }
     if (*chk) check(case_path);
+    if (*resolve) fmt::print("{}", read_case(case_path).resolved_toml());
     if (*params) fmt::print("{}", parameter_reference(markdown));
     if (*layout) fmt::print("{}", layout::reference(markdown));
   } catch (const Interrupted& e) {
