@@ -6,7 +6,8 @@ JOBS  ?= $(shell nproc)
 PACKAGES := build-essential cmake pkg-config libeigen3-dev libhdf5-dev hdf5-tools \
             libtomlplusplus-dev libcli11-dev libfmt-dev libgtest-dev libbenchmark-dev \
             liggghts libliggghts-dev libopenmpi-dev python3-numpy python3-scipy python3-h5py python3-matplotlib \
-            openfoam libopenfoam openmpi-bin dpkg-dev clang-14 libclang-rt-14-dev llvm-14
+            openfoam libopenfoam openmpi-bin dpkg-dev clang-14 libclang-rt-14-dev llvm-14 \
+            clang-format
 PYTHON := /usr/bin/python3
 # OpenFOAM's headers: Debian's packages ship none; its source package has them (docs/coupling.md).
 OPENFOAM_SOURCE := .deps/openfoam-source.stamp

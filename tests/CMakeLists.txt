@@ -23,6 +23,9 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/reference/CMakeLists.txt)
   add_subdirectory(reference)
 endif()
+# The C++ sources against .clang-format (tests/format/check_format.sh, docs/development.md).
+add_test(NAME format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format/check_format.sh)
+set_tests_properties(format PROPERTIES LABELS format)
 add_test(NAME postprocess
          COMMAND /usr/bin/python3 -m unittest discover -s tests/postprocess -t .
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
