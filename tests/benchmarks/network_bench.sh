@@ -70,9 +70,9 @@ if command -v perf > /dev/null; then
   rm -rf "$b5/dry_forming/dem" "$b5/dry_forming"/[1-9]* "$b5/dry_forming"/0.*
   perf record -q -F 199 --call-graph dwarf,16384 -o "$b5/perf.data" -- "$fibrenet" run "$b5/dry_forming" > /dev/null 2>&1
   perf report -i "$b5/perf.data" --comm fibreFoam --children --sort sym --stdio -g none 2>/dev/null |
-    awk -v rate="$coupled" '/Deposit::run_coupled/ { all = $1 } /Driver::advance/ { dem = $1 } /GridCoupling::apply$/ { drag = $1 }
-         /FoamFluid::advance/ { fluid = $1 } /GridCoupling::exchange/ { ex = $1 }
-         /GridCoupling::set_fluid_velocity/ { sv = $1 } /FoamFluid::velocity/ { fv = $1 }
+    awk -v rate="$coupled" '/Deposit::run_coupled$/ { all = $1 } /Driver::advance$/ { dem = $1 } /GridCoupling::apply$/ { drag = $1 }
+         /FoamFluid::advance$/ { fluid = $1 } /GridCoupling::exchange$/ { ex = $1 }
+         /GridCoupling::set_fluid_velocity$/ { sv = $1 } /FoamFluid::velocity$/ { fv = $1 }
          END { a = all + 0
                printf "deposit stage %s of the samples: DEM stepping %.1f %% (of which drag on the beads %.1f %%), fluid solver (PISO) %.1f %%, exchange %.1f %% (void fraction and sources %.1f, fluid velocity to the DEM %.1f)\n",
                       all, 100 * dem / a, 100 * drag / a, 100 * fluid / a, 100 * (ex + sv + fv) / a, 100 * ex / a, 100 * (sv + fv) / a
