@@ -23,6 +23,11 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/reference/CMakeLists.txt)
   add_subdirectory(reference)
 endif()
+# The DEM library's folders include each other without a cycle (tests/architecture/folder_graph.py).
+add_test(NAME architecture.folder_graph
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/architecture/folder_graph.py)
+set_tests_properties(architecture.folder_graph PROPERTIES LABELS architecture)
+
 # The C++ sources against .clang-format (tests/format/check_format.sh, docs/development.md).
 add_test(NAME format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format/check_format.sh)
 set_tests_properties(format PROPERTIES LABELS format)

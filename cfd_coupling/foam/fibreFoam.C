@@ -13,12 +13,12 @@
     `demCase`) runs its stage chain, and the stages that ask for a coupled fluid sub-step each
     fluid step. Every rank runs the same DEM on the whole grid; the exchanged fields are gathered
     and scattered over the (uniform Cartesian) mesh. This file is the only one that includes
-    OpenFOAM; the DEM side is fibredem/fluid_solver.hpp.
+    OpenFOAM; the DEM side is fibredem/interactions/fluid_solver.hpp.
 */
 #include "fvCFD.H"
 #include "pisoControl.H"
 #include "cyclicPolyPatch.H"
-#include "fibredem/fluid_solver.hpp"
+#include "fibredem/interactions/fluid_solver.hpp"
 
 #include <cstdio>
 #include <stdexcept>

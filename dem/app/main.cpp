@@ -1,7 +1,7 @@
 // The `fibrenet` command: run a case's stage chain, check or resolve a case, list the declared
 // parameters and the output layout.
-#include "fibredem/case_file.hpp"
-#include "fibredem/output_layout.hpp"
+#include "fibredem/case/case_file.hpp"
+#include "fibredem/io/output_layout.hpp"
 #include "openfoam_case.hpp"
 #include <CLI/CLI.hpp>
 #include <algorithm>

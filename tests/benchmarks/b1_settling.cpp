@@ -19,8 +19,8 @@
 //     --final FILE       write the final positions (id x y z vx vy vz), ids from 1 as LIGGGHTS
 //     --checkpoint FILE  write the final state as a checkpoint (the settled bed of skips.sh)
 #include "bench_timing.hpp"
-#include "fibredem/output.hpp"
-#include "fibredem/system.hpp"
+#include "fibredem/io/output.hpp"
+#include "fibredem/integrate/system.hpp"
 #include <algorithm>
 #include <chrono>
 #include <cstdio>

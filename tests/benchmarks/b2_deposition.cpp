@@ -4,7 +4,7 @@
 // (bench_timing.hpp).
 //   usage: b2_deposition [steps=2000] [fibres=500] [threads=1]
 #include "bench_timing.hpp"
-#include "fibredem/system.hpp"
+#include "fibredem/integrate/system.hpp"
 #include <cstdio>
 #include <cstdlib>
 #include <random>

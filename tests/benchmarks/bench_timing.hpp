@@ -3,7 +3,7 @@
 // walls, force hooks (drag) and integration. The split is sampled on copies of the scene, so the
 // timed run itself is not disturbed.
 #pragma once
-#include "fibredem/system.hpp"
+#include "fibredem/integrate/system.hpp"
 #include <algorithm>
 #include <chrono>
 #include <cstdio>

@@ -9,8 +9,8 @@
 //     no-walls      the walls removed             no-contacts  contact law none (needs no-walls)
 //     unbreakable   every bond type unbreakable   drag         embedded air flow, 20 m/s toward −z
 #include "bench_timing.hpp"
-#include "fibredem/embedded_flow.hpp"
-#include "fibredem/output.hpp"
+#include "fibredem/interactions/embedded_flow.hpp"
+#include "fibredem/io/output.hpp"
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>

@@ -4,7 +4,7 @@
 // bench_timing.hpp does. The stage's own file goes to DIR/bench_<stage>.h5.
 //   usage: stage_bench CASE DIR STAGE [threads=1]
 #include "bench_timing.hpp"
-#include "fibredem/case_file.hpp"
+#include "fibredem/case/case_file.hpp"
 #include <cstdio>
 #include <cstdlib>
 #include <exception>

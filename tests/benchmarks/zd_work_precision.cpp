@@ -14,9 +14,9 @@
 // Usage: zd_work_precision [CHECKPOINT=results/demo/bond.checkpoint.h5] [all|dynamic|fire] > zd.csv
 // (dynamic or fire: only those runs; the fire runs end with the reference).
 //        tests/benchmarks/zd_work_precision_plot.py zd.csv docs/figures
-#include "fibredem/output.hpp"
-#include "fibredem/relaxation.hpp"
-#include "fibredem/sample_geometry.hpp"
+#include "fibredem/io/output.hpp"
+#include "fibredem/integrate/relaxation.hpp"
+#include "fibredem/analysis/sample_geometry.hpp"
 #include <cmath>
 #include <cstdio>
 #include <ctime>

@@ -2,7 +2,7 @@
 // byte string given to parse_case either parses, and its resolved case writes
 // back as TOML, or throws fibredem::Error. Anything else (a crash, a sanitizer
 // report, another exception) is a finding.
-#include "fibredem/case_file.hpp"
+#include "fibredem/case/case_file.hpp"
 #include <cstdint>
 #include <string_view>
 

@@ -11,7 +11,7 @@
 // FibreNet LIGGGHTS' tangential law (TangentialLaw::Liggghts; its default caps spring and dashpot
 // together, docs/model.md §4).
 // If LIGGGHTS or MPI was not found at configure time, each test skips and says why.
-#include "fibredem/system.hpp"
+#include "fibredem/integrate/system.hpp"
 #include <gtest/gtest.h>
 #include <algorithm>
 #include <array>

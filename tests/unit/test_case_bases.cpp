@@ -1,7 +1,7 @@
 // Case files with a base (docs/case_files.md, "Bases"): the merge rule, chains, paths relative to
 // the file that names them, and the errors (file:line of the file that holds the key, the key,
 // the reason).
-#include "fibredem/case_file.hpp"
+#include "fibredem/case/case_file.hpp"
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
@@ -130,11 +130,11 @@ duration = "5 us"
   EXPECT_EQ(c.resolved_toml(), read_case(full).resolved_toml());
   EXPECT_FALSE(c.resolved.contains("base"));
   EXPECT_FALSE(c.resolved.contains("remove"));
-  EXPECT_FALSE(c.system.domain.periodic[0]);
+  EXPECT_FALSE(c.system.scene().domain.periodic[0]);
   ASSERT_EQ(c.stages.size(), 2u);
   EXPECT_EQ(c.stages[1].name, "later");
   // The base itself is what it says.
-  EXPECT_DOUBLE_EQ(read_case(path("base.toml")).system.domain.hi[0], 1e-3);
+  EXPECT_DOUBLE_EQ(read_case(path("base.toml")).system.scene().domain.hi[0], 1e-3);
   // A checkpoint of the extending case is one of the full case (its provenance is the resolved
   // case), and not one of the base.
   std::FILE* progress = std::tmpfile();

@@ -1,7 +1,7 @@
-// Case files → System (dem/include/fibredem/case_file.hpp): the mapping, defaults, the resolved
+// Case files → System (dem/include/fibredem/case/case_file.hpp): the mapping, defaults, the resolved
 // case, and the messages of bad cases (file:line, key, reason).
-#include "fibredem/case_file.hpp"
-#include "fibredem/output.hpp"
+#include "fibredem/case/case_file.hpp"
+#include "fibredem/io/output.hpp"
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
@@ -274,7 +274,7 @@ TEST(CaseFile, ShippedCasesAreValid) {
       ++cases;
       Case c = read_case(file.string());
       c.set_up();
-      EXPECT_GT(c.system.beads.size(), 0u) << file;
+      EXPECT_GT(c.system.scene().beads.size(), 0u) << file;
       EXPECT_FALSE(c.stages.empty()) << file;
       EXPECT_FALSE(c.resolved.contains("base")) << file;
       std::ifstream in(file);

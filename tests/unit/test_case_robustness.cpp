@@ -3,7 +3,7 @@
 // a crash or another exception. Inputs: the fuzz corpus (tests/fuzz/corpus),
 // the shipped cases as they are, truncated and with bytes overwritten, and
 // hand-made malformed cases.
-#include "fibredem/case_file.hpp"
+#include "fibredem/case/case_file.hpp"
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>

@@ -1,6 +1,6 @@
 // Checkpoint and restart (docs/output.md): a restarted run equals the uninterrupted one bit for
 // bit, and a damaged or foreign file is an Error naming the file.
-#include "fibredem/output.hpp"
+#include "fibredem/io/output.hpp"
 #include <gtest/gtest.h>
 #include <hdf5/serial/hdf5.h>
 #include <cstring>

@@ -3,8 +3,8 @@
 // consistent System or is an Error naming the file; never a crash or another
 // exception. (test_checkpoint.cpp checks the messages of a half file, random
 // bytes, a foreign file and a missing dataset.)
-#include "fibredem/case_file.hpp"
-#include "fibredem/output.hpp"
+#include "fibredem/case/case_file.hpp"
+#include "fibredem/io/output.hpp"
 #include <cmath>
 #include <cstdio>
 #include <cstring>

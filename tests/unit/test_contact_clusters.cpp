@@ -1,6 +1,6 @@
 // The cluster finder on a hand-made contact graph (issue #4: "the cluster finder is right on a
 // hand-made contact graph").
-#include "fibredem/contact_clusters.hpp"
+#include "fibredem/analysis/contact_clusters.hpp"
 #include <gtest/gtest.h>
 
 using namespace fibredem;

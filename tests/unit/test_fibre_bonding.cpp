@@ -1,6 +1,6 @@
 // Bonding criteria on a hand-made contact set (issue #3: "the bonding criterion creates exactly
 // the bonds it should on a hand-made contact set").
-#include "fibredem/fibre_bonding.hpp"
+#include "fibredem/generate/fibre_bonding.hpp"
 #include <gtest/gtest.h>
 
 using namespace fibredem;

@@ -8,9 +8,9 @@
 #include <cmath>
 #include <iostream>
 
-#include "fibredem/furnish.hpp"
-#include "fibredem/network_report.hpp"
-#include "fibredem/system.hpp"
+#include "fibredem/generate/furnish.hpp"
+#include "fibredem/generate/network_report.hpp"
+#include "fibredem/integrate/system.hpp"
 
 using namespace fibredem;
 

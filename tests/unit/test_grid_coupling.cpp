@@ -1,7 +1,7 @@
 // The DEM side of the CFD exchange (grid_coupling.hpp): what the fluid receives balances what the
 // beads received, to round-off (issue #5: "drag on beads equals minus the fluid source each step").
-#include "fibredem/grid_coupling.hpp"
-#include "fibredem/system.hpp"
+#include "fibredem/interactions/grid_coupling.hpp"
+#include "fibredem/integrate/system.hpp"
 #include <gtest/gtest.h>
 #include <random>
 

@@ -1,6 +1,6 @@
 // The HDF5 results file and its XDMF index (docs/output.md), read back with the HDF5 C API.
-#include "fibredem/output.hpp"
-#include "fibredem/output_layout.hpp"
+#include "fibredem/io/output.hpp"
+#include "fibredem/io/output_layout.hpp"
 #include <gtest/gtest.h>
 #include <hdf5/serial/hdf5.h>
 #include <cstring>
@@ -241,9 +241,9 @@ TEST(OutputFile, XdmfOfBeadsWithoutBondsNamesTheirVertices) {
   Material m;
   m.density = 2500;
   m.youngs_modulus = 63e9;
-  s.add_material(m);
-  s.domain.hi = Vec3(1e-3, 1e-3, 1e-3);
-  for (int k = 0; k < 3; ++k) s.add_fibre({Vec3(2e-4 + 3e-4 * k, 5e-4, 5e-4)}, 1e-4, 0);
+  s.edit().add_material(m);
+  s.edit().domain.hi = Vec3(1e-3, 1e-3, 1e-3);
+  for (int k = 0; k < 3; ++k) s.edit().add_fibre({Vec3(2e-4 + 3e-4 * k, 5e-4, 5e-4)}, 1e-4, 0);
   s.set_up();
   {
     OutputFile out(path, "");

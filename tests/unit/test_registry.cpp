@@ -2,7 +2,7 @@
 // its reference text and the value read come from one list; every registered contact law reads
 // back and gets its kernels; the sphere drag laws are one list; stages print through the run;
 // fibrecfd's refusals reach the caller as an Error.
-#include "fibredem/case_file.hpp"
+#include "fibredem/case/case_file.hpp"
 #include "fibrecfd/sphere_drag.hpp"
 #include <filesystem>
 #include <fstream>
@@ -65,8 +65,8 @@ TEST(Registry, EveryRegisteredContactLawSelectsItsKernels) {
                                                   normal.name, tangential.name),
                                       kOneStep),
                           "case.toml");
-      EXPECT_EQ(c.system.contact.normal, normal.value);
-      EXPECT_EQ(c.system.contact.tangential, tangential.value);
+      EXPECT_EQ(c.system.contact().normal, normal.value);
+      EXPECT_EQ(c.system.contact().tangential, tangential.value);
       c.set_up();
       const std::string kernels = c.system.kernel_description();
       if (normal.value == NormalLaw::None) {
@@ -77,7 +77,7 @@ TEST(Registry, EveryRegisteredContactLawSelectsItsKernels) {
       detail::visit_law(TangentialLaws{}, tangential.value, [&](auto law) { tag = law.tag; });
       EXPECT_TRUE(contains(kernels, normal.name + "/" + tag)) << normal.name << " " << tangential.name;
       c.system.step_once();
-      EXPECT_LT(c.system.beads.f[0].x(), 0) << normal.name << ": the touching pair repels";
+      EXPECT_LT(c.system.scene().beads.f[0].x(), 0) << normal.name << ": the touching pair repels";
     }
 }
 

@@ -1,6 +1,6 @@
 // The tensile figures of a stress–strain curve (tensile_fit.hpp) on bilinear curves of known
 // modulus, strength and strain at failure.
-#include "fibredem/tensile_fit.hpp"
+#include "fibredem/analysis/tensile_fit.hpp"
 #include <gtest/gtest.h>
 #include <algorithm>
 

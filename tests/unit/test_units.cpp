@@ -1,6 +1,6 @@
-// Quantities with units in case files (dem/include/fibredem/units.hpp).
+// Quantities with units in case files (dem/include/fibredem/keys/units.hpp).
 #include "fibredem/types.hpp"
-#include "fibredem/units.hpp"
+#include "fibredem/keys/units.hpp"
 #include <gtest/gtest.h>
 
 using namespace fibredem;

@@ -1,6 +1,6 @@
 // A straight fibre along x clamped at bead 0 (kinematic), for the beam-theory validation tests.
 #pragma once
-#include "fibredem/system.hpp"
+#include "fibredem/integrate/system.hpp"
 
 namespace fibredem::testing {
 

@@ -2,7 +2,7 @@
 // A single bond between two kinematic beads is loaded by prescribed motion in one mode at a time
 // (tension, shear, bending by opposite rotations, twist); the load at failure must be within
 // 0.1 % of the strength (issue #2), and the break is logged with its mode ratios.
-#include "fibredem/system.hpp"
+#include "fibredem/integrate/system.hpp"
 #include <gtest/gtest.h>
 
 using namespace fibredem;

@@ -1,6 +1,6 @@
 // Finite-difference check that the bond forces and torques are −∇E: random
 // two-bead configurations with random orientations, central differences of System::energies().
-#include "fibredem/system.hpp"
+#include "fibredem/integrate/system.hpp"
 #include <gtest/gtest.h>
 #include <random>
 

@@ -4,7 +4,7 @@
 // against impulse theory, no friction under tension), the linear stiffness k_n = π E_t a/2,
 // and force = −∇energy for the normal contact laws. Each test states its tolerance and prints its
 // figure on a "[ figure ]" line; docs/validation.md quotes them.
-#include "fibredem/system.hpp"
+#include "fibredem/integrate/system.hpp"
 #include <gtest/gtest.h>
 #include <cmath>
 #include <cstdarg>

@@ -1,5 +1,5 @@
 // Periodic boundaries and energy conservation of undamped scenes.
-#include "fibredem/system.hpp"
+#include "fibredem/integrate/system.hpp"
 #include <gtest/gtest.h>
 #include <random>
 

@@ -4,7 +4,7 @@
 // kinematic beads and walls held; the Error when it does not converge. Each test prints its
 // figure on a "[ figure ]" line.
 #include "beam_fixture.hpp"
-#include "fibredem/relaxation.hpp"
+#include "fibredem/integrate/relaxation.hpp"
 #include <gtest/gtest.h>
 #include <cmath>
 #include <cstdio>

@@ -6,8 +6,8 @@
 // automatic step is run long and undamped, and on every shipped case; a forced
 // instability never writes NaN; and extreme but valid inputs run or are refused
 // with a reason.
-#include "fibredem/case_file.hpp"
-#include "fibredem/output.hpp"
+#include "fibredem/case/case_file.hpp"
+#include "fibredem/io/output.hpp"
 #include <filesystem>
 #include <gtest/gtest.h>
 #include <hdf5/serial/hdf5.h>

@@ -1,9 +1,9 @@
 // The process and testing stages, end to end through case files (issues #3 and #4): terminal
 // velocity of a fibre under the embedded drag, pressing to a thickness, restart from a stage,
 // determinism, a single fibre between grips (EA/L) and a bonded joint breaking at its strength.
-#include "fibredem/case_file.hpp"
-#include "fibredem/embedded_flow.hpp"
-#include "fibredem/output.hpp"
+#include "fibredem/case/case_file.hpp"
+#include "fibredem/interactions/embedded_flow.hpp"
+#include "fibredem/io/output.hpp"
 #include "fibrecfd/segment_drag.hpp"
 #include <cstring>
 #include <filesystem>

@@ -1,8 +1,8 @@
 // OpenMP threading (issue 6, dem/src/parallel/threads.hpp): a run is the same bit for bit at a
 // given thread count, 1 and 2 threads agree to round-off (docs/benchmarks.md, "Threads"), the
 // neighbour list does not depend on the threads, and integration.threads is a case key.
-#include "fibredem/case_file.hpp"
-#include "fibredem/system.hpp"
+#include "fibredem/case/case_file.hpp"
+#include "fibredem/integrate/system.hpp"
 #include <gtest/gtest.h>
 #include <random>
 

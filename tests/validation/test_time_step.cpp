@@ -1,6 +1,6 @@
 // Critical time step: the estimate (Gershgorin bound, dt_c = 2/ω_max) against the step at which
 // an undamped scene actually blows up, found by bisection; and the stability monitor's error.
-#include "fibredem/system.hpp"
+#include "fibredem/integrate/system.hpp"
 #include <gtest/gtest.h>
 #include <random>
 

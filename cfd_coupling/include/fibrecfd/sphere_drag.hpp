@@ -24,7 +24,7 @@ enum class SphereDragLaw { Stokes, SchillerNaumann, DiFelice, KochHill };
 
 // A law as registered: its name as written in case files, its meaning, whether it is a
 // dense-suspension law (a function of the void fraction, whose force the DEM divides by ε:
-// fibredem/fluid_drag.hpp) and its function (below).
+// fibredem/interactions/fluid_drag.hpp) and its function (below).
 struct SphereDragEntry {
   SphereDragLaw law;
   std::string name, meaning;

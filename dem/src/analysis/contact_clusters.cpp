@@ -1,5 +1,5 @@
-#include "fibredem/contact_clusters.hpp"
-#include "fibredem/fibre_bonding.hpp"
+#include "fibredem/analysis/contact_clusters.hpp"
+#include "fibredem/generate/fibre_bonding.hpp"
 #include <numeric>
 #include <set>
 

@@ -1,4 +1,4 @@
-#include "fibredem/sample_geometry.hpp"
+#include "fibredem/analysis/sample_geometry.hpp"
 #include <algorithm>
 #include <fmt/format.h>
 

@@ -1,4 +1,4 @@
-#include "fibredem/tensile_fit.hpp"
+#include "fibredem/analysis/tensile_fit.hpp"
 #include <algorithm>
 
 namespace fibredem {

@@ -1,7 +1,7 @@
 // Case files with bases: the chain of `base` files read and merged into one document, whose
 // nodes keep the file and line they were written at (docs/case_files.md, "Bases").
 #include "case/bases.hpp"
-#include "fibredem/stage.hpp"
+#include "fibredem/stages/stage.hpp"
 #include <algorithm>
 #include <cctype>
 #include <filesystem>

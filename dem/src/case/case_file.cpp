@@ -1,6 +1,6 @@
-// TOML case file → System (the mapping of docs/case_files.md onto dem/include/fibredem/system.hpp).
-#include "fibredem/case_file.hpp"
-#include "fibredem/bead_spacing.hpp"
+// TOML case file → System (the mapping of docs/case_files.md onto dem/include/fibredem/integrate/system.hpp).
+#include "fibredem/case/case_file.hpp"
+#include "fibredem/state/bead_spacing.hpp"
 #include "case/bases.hpp"
 #include <algorithm>
 #include <cmath>
@@ -263,7 +263,7 @@ void read_walls(Section& top, System& s, const std::vector<std::string>& materia
     if (wall.normal.norm() == 0) w.fail("normal", "the normal is zero");
     wall.velocity = w.vector("velocity");
     wall.material = static_cast<int>(w.position("material", materials));
-    s.walls.push_back(wall);
+    s.edit().walls.push_back(wall);
     resolved.push_back(std::move(w.resolved));
   }
   out.insert("walls", std::move(resolved));
@@ -271,17 +271,17 @@ void read_walls(Section& top, System& s, const std::vector<std::string>& materia
 
 void read_contact(Section& top, System& s, toml::table& out) {
   Section c(top.table("contact"), case_table("contact"), "contact");
-  s.contact.normal = c.choice("model", normal_laws()).value;
-  s.contact.friction = c.boolean("friction");
-  s.contact.tangential = c.choice("tangential", tangential_laws()).value;
-  s.contact.exclusion_bonds = c.small_integer("exclusion_bonds");
-  s.contact.skin = c.quantity_or_auto("skin").value_or(-1);
+  s.edit_contact().normal = c.choice("model", normal_laws()).value;
+  s.edit_contact().friction = c.boolean("friction");
+  s.edit_contact().tangential = c.choice("tangential", tangential_laws()).value;
+  s.edit_contact().exclusion_bonds = c.small_integer("exclusion_bonds");
+  s.edit_contact().skin = c.quantity_or_auto("skin").value_or(-1);
   out.insert("contact", std::move(c.resolved));
 }
 
 void read_integration(Section& top, System& s, toml::table& out) {
   Section i(top.table("integration"), case_table("integration"), "integration");
-  IntegrationSettings& in = s.integration;
+  IntegrationSettings& in = s.edit_integration();
   in.scheme = i.choice("scheme", schemes()).value;
   const std::optional<double> dt = i.quantity_or_auto("dt");
   in.dt = dt.value_or(0);

@@ -1,6 +1,6 @@
 // The parameter reference (docs/parameters.md) printed from the declarations.
-#include "fibredem/parameters.hpp"
-#include "fibredem/stage.hpp"
+#include "fibredem/case/case_file.hpp"
+#include "fibredem/stages/stage.hpp"
 #include <fmt/format.h>
 
 namespace fibredem {

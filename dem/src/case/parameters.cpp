@@ -1,9 +1,9 @@
 // The declarations of every case-file table (docs/parameters.md is generated from them). Defaults
 // come from the C++ structs they fill, so each has one source of truth.
-#include "fibredem/parameters.hpp"
-#include "fibredem/contact.hpp"
-#include "fibredem/integration.hpp"
-#include "fibredem/stage.hpp"
+#include "fibredem/case/case_file.hpp"
+#include "fibredem/interactions/contact.hpp"
+#include "fibredem/integrate/integration.hpp"
+#include "fibredem/stages/stage.hpp"
 #include <fmt/format.h>
 
 namespace fibredem {
@@ -168,16 +168,7 @@ std::vector<TableSchema> declare() {
          "time between checkpoints DIR/<stage>.partial.checkpoint.h5 within a stage (0: none); "
          "every stage ends with DIR/<stage>.checkpoint.h5",
          B::NonNegative}}},
-      {"stages",
-       "[[stages]]",
-       "One stage of the chain; the keys every stage type has.",
-       {{"type", T::Text, dim::none, kRequired, "the stage type", B::None, names_of(stage_types())},
-        {"name", T::Text, dim::none, "= type, or type_2, type_3, … when repeated",
-         "names the files DIR/<name>.h5, DIR/<name>.checkpoint.h5 and --from NAME"},
-        {"duration", T::Quantity, dim::time, "= one of duration, steps", "simulated time",
-         B::Positive},
-        {"steps", T::Integer, dim::none, "= one of duration, steps", "number of steps",
-         B::Positive}}},
+      stage_common_schema(),
   };
 }
 
@@ -192,18 +183,6 @@ const TableSchema& case_table(std::string_view path) {
   for (const TableSchema& t : case_schema())
     if (t.path == path) return t;
   throw std::logic_error(fmt::format("no case table '{}' is declared", path));
-}
-
-const Parameter* TableSchema::find(std::string_view key) const {
-  for (const Parameter& p : keys)
-    if (p.key == key) return &p;
-  return nullptr;
-}
-
-std::string TableSchema::key_list() const {
-  std::string out;
-  for (const Parameter& p : keys) out += (out.empty() ? "" : ", ") + p.key;
-  return out;
 }
 
 }  // namespace fibredem

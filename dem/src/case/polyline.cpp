@@ -1,4 +1,4 @@
-#include "fibredem/case_file.hpp"
+#include "fibredem/case/case_file.hpp"
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>

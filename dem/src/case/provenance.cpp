@@ -1,5 +1,5 @@
 #include "case/provenance.hpp"
-#include "fibredem/parameters.hpp"
+#include "fibredem/keys/parameters.hpp"
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <vector>

@@ -1,8 +1,8 @@
 // `fibrenet run`: the stage chain with its output (DIR/<stage>.h5, DIR/<stage>.checkpoint.h5), the
 // restart from a stage (--from), the continuation of an interrupted stage (--resume), the lock of
 // the output directory, stop requests (SIGINT, SIGTERM) and the progress line.
-#include "fibredem/case_file.hpp"
-#include "fibredem/output.hpp"
+#include "fibredem/case/case_file.hpp"
+#include "fibredem/io/output.hpp"
 #include "case/output_lock.hpp"
 #include "case/provenance.hpp"
 #include <atomic>

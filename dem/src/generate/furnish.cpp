@@ -1,9 +1,9 @@
 // Furnish → one fibre: length distributions, curl, kinks, twist, orientation (docs/forming.md,
 // "Fibre generation"; thesis §4.1–4.2: curl, kinks and twist are the beads' relative positions
 // and orientations in the bonds' reference state).
-#include "fibredem/furnish.hpp"
-#include "fibredem/bead_spacing.hpp"
-#include "fibredem/system.hpp"
+#include "fibredem/generate/furnish.hpp"
+#include "fibredem/state/bead_spacing.hpp"
+#include "fibredem/integrate/system.hpp"
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>

@@ -1,6 +1,6 @@
 // Structure figures of a network, from a scene or from generated fibres (docs/forming.md).
-#include "fibredem/network_report.hpp"
-#include "fibredem/system.hpp"
+#include "fibredem/generate/network_report.hpp"
+#include "fibredem/integrate/system.hpp"
 #include <algorithm>
 #include <cmath>
 #include <numeric>

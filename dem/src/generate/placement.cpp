@@ -1,7 +1,7 @@
 // Forming's `generate` stage: fibres drawn from the furnish mix until the basis weight (or count)
 // is met, then random sequential placement free of overlaps in the slab, periodic in x and y
 // (thesis §4.2: fibres placed at random in a 3D space whose height sets the consistency).
-#include "fibredem/furnish.hpp"
+#include "fibredem/generate/furnish.hpp"
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>

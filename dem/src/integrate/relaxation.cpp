@@ -1,6 +1,6 @@
 // FIRE (Bitzek et al., PRL 97, 170201 (2006)) on the free translations and rotations of a System;
 // the equations are in docs/model.md §7.
-#include "fibredem/relaxation.hpp"
+#include "fibredem/integrate/relaxation.hpp"
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>

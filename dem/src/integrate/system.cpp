@@ -1,4 +1,4 @@
-#include "fibredem/system.hpp"
+#include "fibredem/integrate/system.hpp"
 #include "../interactions/force_kernels.hpp"
 #include <algorithm>
 #include <cmath>
@@ -81,7 +81,7 @@ void System::set_up() {
         throw Error(fmt::format("the periodic box is {:.4g} m long in {}, less than twice the "
                                 "contact cut-off {:.4g} m", scene_.domain.length()[k], "xyz"[k],
                                 2 * amax + contact_.skin));
-  kernels_ = ForceKernels::choose(*this);
+  kernels_ = ForceKernels::choose(scene_, contact_, integration_.threads);
   for (PlaneWall& w : scene_.walls)
     if (kernels_->friction) w.shear.resize(scene_.beads.size(), Vec3::Zero());
 
@@ -108,7 +108,7 @@ void System::set_up() {
 
 void System::resume(NeighborList saved) {
   neighbors_ = std::move(saved);
-  kernels_ = ForceKernels::choose(*this);
+  kernels_ = ForceKernels::choose(scene_, contact_, integration_.threads);
 }
 
 std::string System::kernel_description() const {

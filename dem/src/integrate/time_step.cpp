@@ -2,7 +2,7 @@
 // dt_c = 2/ω_max (the stability limit of symplectic Euler and velocity Verlet). For a uniform
 // chain the bound is exact (ω_max = 2 sqrt(k/m)). Hertz contacts add the Rayleigh time
 // T_R = π a sqrt(ρ/G) / (0.1631 ν + 0.8766) (as LIGGGHTS checks).
-#include "fibredem/system.hpp"
+#include "fibredem/integrate/system.hpp"
 #include "../interactions/contact_force.hpp"
 #include <cmath>
 #include <fmt/format.h>
@@ -40,30 +40,30 @@ TimeStepEstimate System::estimate_time_step() const {
       est.bead_gid = gid;
     }
   };
-  // The contact law's part (fibredem/contact.hpp): ω² on top of a bead's stretch mode, and a
+  // The contact law's part (fibredem/interactions/contact.hpp): ω² on top of a bead's stretch mode, and a
   // bound of its own.
-  detail::visit_law(NormalLaws{}, contact.normal, [&](auto law) {
+  detail::visit_law(NormalLaws{}, contact_.normal, [&](auto law) {
     using Law = decltype(law);
     for (size_t i = 0; i < N; ++i) {
-      const Material& m = materials[beads.material[i]];
-      const bool moving = beads.inv_mass[i] > 0;
-      const double wc = moving ? Law::bead_omega2(m, beads.radius[i], beads.inv_mass[i]) : 0;
-      const std::string bead = fmt::format("bead {} (fibre {})", beads.gid[i], beads.fibre[i]);
+      const Material& m = scene_.materials[scene_.beads.material[i]];
+      const bool moving = scene_.beads.inv_mass[i] > 0;
+      const double wc = moving ? Law::bead_omega2(m, scene_.beads.radius[i], scene_.beads.inv_mass[i]) : 0;
+      const std::string bead = fmt::format("bead {} (fibre {})", scene_.beads.gid[i], scene_.beads.fibre[i]);
       if (mode_t[i] >= 0)
         consider(wt[i] + wc,
-                 fmt::format("bond {} at {}, stretch/shear", bonds.gid[mode_t[i]], bead),
-                 beads.gid[i]);
+                 fmt::format("bond {} at {}, stretch/shear", scene_.bonds.gid[mode_t[i]], bead),
+                 scene_.beads.gid[i]);
       else
-        consider(wc, fmt::format("{} contact of {}", Law::name, bead), beads.gid[i]);
+        consider(wc, fmt::format("{} contact of {}", Law::name, bead), scene_.beads.gid[i]);
       if (mode_r[i] >= 0)
-        consider(wr[i], fmt::format("bond {} at {}, bending/twist", bonds.gid[mode_r[i]], bead),
-                 beads.gid[i]);
-      const double own = moving ? Law::bead_time_limit(m, beads.mass[i], beads.radius[i])
+        consider(wr[i], fmt::format("bond {} at {}, bending/twist", scene_.bonds.gid[mode_r[i]], bead),
+                 scene_.beads.gid[i]);
+      const double own = moving ? Law::bead_time_limit(m, scene_.beads.mass[i], scene_.beads.radius[i])
                                 : std::numeric_limits<double>::infinity();
       if (own < est.dt_critical) {
         est.dt_critical = own;
         est.limited_by = fmt::format("{} of {}", Law::time_limit, bead);
-        est.bead_gid = beads.gid[i];
+        est.bead_gid = scene_.beads.gid[i];
       }
     }
   });

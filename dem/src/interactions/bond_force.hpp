@@ -10,8 +10,8 @@
 // the beam itself (not ESyS-Particle's half-k_b couple), and pure bending strains no shear.
 // Failure (thesis §4.1): max(f_r,0)/F_r0 + |f_s|/F_s0 + |τ_b|/Γ_b0 + |τ_t|/Γ_t0 ≥ 1.
 #pragma once
-#include "fibredem/bonds.hpp"
-#include "fibredem/energies.hpp"
+#include "fibredem/state/bonds.hpp"
+#include "fibredem/interactions/energies.hpp"
 #include <cmath>
 
 namespace fibredem::detail {

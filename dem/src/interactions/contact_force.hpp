@@ -1,11 +1,11 @@
 // One contact (bead–bead or bead–wall), shared by both loops, for a normal and a tangential law
-// of fibredem/contact.hpp (policies, so the compiler removes what a scene does not use, as
+// of fibredem/interactions/contact.hpp (policies, so the compiler removes what a scene does not use, as
 // LIGGGHTS' contact_models.h):
 //   Hertz: γ = −2 sqrt(5/6) β sqrt(S m*), S_n = 2 Y* sqrt(R* δ), S_t = k_t, β = ln e / sqrt(ln²e + π²).
 //   Linear: γ = −2 β sqrt(k m*).
 #pragma once
-#include "fibredem/contact.hpp"
-#include "fibredem/energies.hpp"
+#include "fibredem/interactions/contact.hpp"
+#include "fibredem/interactions/energies.hpp"
 #include <cmath>
 
 namespace fibredem::detail {

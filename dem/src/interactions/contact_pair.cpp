@@ -1,4 +1,4 @@
-#include "fibredem/contact.hpp"
+#include "fibredem/interactions/contact.hpp"
 #include <cmath>
 
 namespace fibredem {

@@ -1,4 +1,4 @@
-#include "fibredem/embedded_flow.hpp"
+#include "fibredem/interactions/embedded_flow.hpp"
 
 namespace fibredem {
 

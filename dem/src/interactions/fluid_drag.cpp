@@ -1,4 +1,4 @@
-#include "fibredem/fluid_drag.hpp"
+#include "fibredem/interactions/fluid_drag.hpp"
 #include <algorithm>
 #include <cmath>
 #include <limits>

@@ -235,7 +235,7 @@ void choose_contacts(ForceKernels& k, bool walls) {
 }
 
 // The loops of every registered pair of laws are instantiated (NormalLaws × TangentialLaws of
-// fibredem/contact.hpp, and each normal law without friction); the scene's pair is taken.
+// fibredem/interactions/contact.hpp, and each normal law without friction); the scene's pair is taken.
 template <class Normal>
 void choose_tangential(ForceKernels& k, TangentialLaw law, bool walls) {
   if (!k.friction) choose_contacts<Normal, detail::NoFriction>(k, walls);
@@ -283,10 +283,10 @@ void ForceKernels::combine_parts(Energies* E) {
   }
 }
 
-std::unique_ptr<ForceKernels> ForceKernels::choose(const System& s) {
+std::unique_ptr<ForceKernels> ForceKernels::choose(const Scene& sc, const ContactSettings& contact,
+                                                   int threads) {
   auto k = std::make_unique<ForceKernels>();
-  const Scene& sc = s.scene();
-  k->threads = parallel::thread_count(s.integration().threads);
+  k->threads = parallel::thread_count(threads);
   k->parts.resize(k->threads);
   k->materials = static_cast<int>(sc.materials.size());
   for (const Material& a : sc.materials)
@@ -311,18 +311,18 @@ std::unique_ptr<ForceKernels> ForceKernels::choose(const System& s) {
 
   bool any_mu = false;
   for (const ContactPair& p : k->pairs) any_mu |= p.mu > 0;
-  k->friction = s.contact.normal != NormalLaw::None && s.contact.friction && any_mu;
-  const bool walls = !s.walls.empty();
+  k->friction = contact.normal != NormalLaw::None && contact.friction && any_mu;
+  const bool walls = !sc.walls.empty();
   std::string law = "no contacts";
-  detail::visit_law(NormalLaws{}, s.contact.normal, [&](auto normal) {
+  detail::visit_law(NormalLaws{}, contact.normal, [&](auto normal) {
     using Normal = decltype(normal);
     if constexpr (Normal::contacts) {
       law = Normal::name;
-      choose_tangential<Normal>(*k, s.contact.tangential, walls);
+      choose_tangential<Normal>(*k, contact.tangential, walls);
     }
   });
   if (k->friction)
-    detail::visit_law(TangentialLaws{}, s.contact.tangential,
+    detail::visit_law(TangentialLaws{}, contact.tangential,
                       [&](auto tangential) { law += std::string("/") + tangential.tag; });
   k->description += fmt::format("{}{}{}", k->description.empty() ? "" : " + ", law,
                                 walls ? " + walls" : "");

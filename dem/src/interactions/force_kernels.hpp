@@ -3,7 +3,11 @@
 // and with or without friction; absent physics has no loop at all.
 // The loops run on `threads` threads (parallel/threads.hpp).
 #pragma once
-#include "fibredem/system.hpp"
+#include "fibredem/interactions/contact.hpp"
+#include "fibredem/interactions/energies.hpp"
+#include "fibredem/neighbor/neighbor_list.hpp"
+#include "fibredem/state/scene.hpp"
+#include <memory>
 #include "parallel/threads.hpp"
 
 namespace fibredem {
@@ -27,7 +31,9 @@ struct ForceOutput {
 class ForceKernels {
  public:
   using Loop = void (*)(const ForceInput&, const ForceOutput&, ForceKernels&, Energies*);
-  static std::unique_ptr<ForceKernels> choose(const System& s);
+  // `threads`: the integration setting (0: OMP_NUM_THREADS if set, else 1).
+  static std::unique_ptr<ForceKernels> choose(const Scene& s, const ContactSettings& contact,
+                                              int threads);
 
   // [0]: forces only, [1]: forces and energy tallies (the `eflag` of LAMMPS' pair styles).
   // Null when the scene has no such interaction.

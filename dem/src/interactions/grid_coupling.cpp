@@ -1,4 +1,4 @@
-#include "fibredem/grid_coupling.hpp"
+#include "fibredem/interactions/grid_coupling.hpp"
 #include <algorithm>
 #include <array>
 #include <fmt/format.h>

@@ -1,7 +1,7 @@
 // Checkpoint and restart (docs/output.md): every field of System, so that load() and running on
 // reproduces the uninterrupted run bit for bit.
-#include "fibredem/output.hpp"
-#include "fibredem/output_layout.hpp"
+#include "fibredem/io/output.hpp"
+#include "fibredem/io/output_layout.hpp"
 #include "io/hdf5_file.hpp"
 #include <algorithm>
 #include <cmath>
@@ -317,8 +317,8 @@ void validate(const h5::File& f, const Scene& scene, const ContactSettings& cont
   const auto one_of = [](auto v, std::initializer_list<decltype(v)> valid) {
     return std::find(valid.begin(), valid.end(), v) != valid.end();
   };
-  expect(detail::registered(NormalLaws{}, s.contact.normal), "/contact/normal is not a contact law");
-  expect(detail::registered(TangentialLaws{}, s.contact.tangential),
+  expect(detail::registered(NormalLaws{}, contact.normal), "/contact/normal is not a contact law");
+  expect(detail::registered(TangentialLaws{}, contact.tangential),
          "/contact/tangential is not a tangential law");
   expect(one_of(integration.scheme, {Scheme::SymplecticEuler, Scheme::VelocityVerlet}),
          "/integration/scheme is not a scheme");
@@ -356,13 +356,16 @@ void visit_provenance(Io& io, P& p) {
 }  // namespace
 
 std::vector<layout::Item> layout::checkpoint_items() {
-  System s;
+  Scene scene;
+  ContactSettings contact;
+  IntegrationSettings integration;
+  NeighborList neighbors;
   checkpoint::Provenance p;
   Describer io;
   int32_t format = kFormat;
   io.enter("/");
   io(kTag, format);
-  visit(io, s);
+  visit(io, scene, contact, integration, neighbors);
   visit_provenance(io, p);
   return std::move(io).items();
 }

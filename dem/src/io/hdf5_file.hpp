@@ -5,8 +5,8 @@
 // commit() writes its image beside (<path>.part), syncs it and renames it over <path>, so the
 // file on disk is always a complete, closed HDF5 file, whatever happens to the process.
 #pragma once
-#include "fibredem/bonds.hpp"
-#include "fibredem/output_layout.hpp"
+#include "fibredem/state/bonds.hpp"
+#include "fibredem/io/output_layout.hpp"
 #include <chrono>
 #include <optional>
 #include <hdf5.h>

@@ -1,6 +1,6 @@
 // The results file of a run (docs/output.md).
-#include "fibredem/output.hpp"
-#include "fibredem/network_report.hpp"
+#include "fibredem/io/output.hpp"
+#include "fibredem/generate/network_report.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/xdmf.hpp"
 #include <algorithm>
@@ -116,7 +116,7 @@ void OutputFile::write_snapshot(const System& s) {
   f.write("/radius", b.radius);
   f.write("/fibre", b.fibre);
   f.write("/global_id", b.gid);
-  if (s.bonds.size() == 0) {  // the XDMF file's vertex cells: ParaView's Xdmf3 reader needs them
+  if (s.scene().bonds.size() == 0) {  // the XDMF file's vertex cells: ParaView's Xdmf3 reader needs them
     std::vector<int32_t> vertices(b.size());
     for (size_t i = 0; i < vertices.size(); ++i) vertices[i] = static_cast<int32_t>(i);
     f.write("/vertices", vertices);

@@ -1,6 +1,6 @@
 // The HDF5 layout of the results, snapshot and checkpoint files (docs/output.md is printed from
 // it). Units are SI; "—" marks a dimensionless number.
-#include "fibredem/output_layout.hpp"
+#include "fibredem/io/output_layout.hpp"
 #include <fmt/format.h>
 
 namespace fibredem::layout {

@@ -1,5 +1,5 @@
 #include "io/xdmf.hpp"
-#include "fibredem/output_layout.hpp"
+#include "fibredem/io/output_layout.hpp"
 #include "fibredem/types.hpp"
 #include <cstdio>
 #include <fmt/format.h>

@@ -1,5 +1,5 @@
-#include "fibredem/neighbor_list.hpp"
-#include "fibredem/beads.hpp"
+#include "fibredem/neighbor/neighbor_list.hpp"
+#include "fibredem/state/beads.hpp"
 #include "parallel/threads.hpp"
 #include <algorithm>
 #include <cmath>

@@ -1,8 +1,8 @@
 // The bond stage (thesis §4.2): fibre–fibre bonds created at the contacts of the current network
 // by a criterion, with their own stiffness (a beam of the bonded radius) and strength, and one
 // scale factor on all four strengths (thesis §6 varies bond strength this way).
-#include "fibredem/fibre_bonding.hpp"
-#include "fibredem/stage.hpp"
+#include "fibredem/generate/fibre_bonding.hpp"
+#include "fibredem/stages/stage.hpp"
 #include <fmt/format.h>
 
 namespace fibredem {
@@ -13,10 +13,10 @@ using T = Parameter::Type;
 using B = Parameter::Bound;
 
 // The Poisson's ratio that gives a bond's default shear modulus G_b = E_b / (2 (1 + ν)): 0.3, the
-// materials' default (fibredem/material.hpp), for a bond of the fibres' own cellulose.
+// materials' default (fibredem/state/material.hpp), for a bond of the fibres' own cellulose.
 constexpr double kBondPoissonRatio = 0.3;
 
-// Which contacts bond (fibredem/fibre_bonding.hpp).
+// Which contacts bond (fibredem/generate/fibre_bonding.hpp).
 const std::vector<Option<BondingCriterion::Kind>>& criteria() {
   using K = BondingCriterion::Kind;
   static const std::vector<Option<K>> all = {{"all", "all touching pairs", K::AllContacts},

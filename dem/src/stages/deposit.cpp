@@ -3,9 +3,9 @@
 // a CFD solver (fibreFoam) that the DEM sub-steps (docs/coupling.md, "Exchange"). The stage ends
 // when the kinetic energy has fallen below `settled_fraction` of its peak (after
 // `min_duration`), or at its duration.
-#include "fibredem/embedded_flow.hpp"
-#include "fibredem/grid_coupling.hpp"
-#include "fibredem/stage.hpp"
+#include "fibredem/interactions/embedded_flow.hpp"
+#include "fibredem/interactions/grid_coupling.hpp"
+#include "fibredem/stages/stage.hpp"
 #include <cmath>
 #include <fmt/format.h>
 
@@ -70,7 +70,7 @@ class Deposit final : public Stage {
  private:
   void run_embedded(StageRun& run) {
     System& s = run.system();
-    s.force_hooks.push_back(embedded_flow_hook(s, flow_));
+    s.push_force_hook(embedded_flow_hook(s.scene(), flow_));
     const int64_t total = run.planned_steps(),
                   chunk = std::max<int64_t>(1, total / kSettlingChecks);
     Settling settling(run, *this);

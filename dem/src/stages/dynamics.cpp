@@ -1,6 +1,6 @@
 // The dynamics stage: the scene moves freely under its own forces (gravity, bonds, contacts,
 // walls with their prescribed motion) for the stage's duration.
-#include "fibredem/stage.hpp"
+#include "fibredem/stages/stage.hpp"
 
 namespace fibredem {
 

@@ -1,10 +1,10 @@
 // The generate stage (thesis §4.2): fibres of one or more furnishes placed at random, free of
 // overlaps, in a slab of the scene's box (periodic in x and y); the slab height sets the
 // consistency. Reports what it made (counts, lengths, curl, orientation tensor) in /structure.
-#include "fibredem/furnish.hpp"
-#include "fibredem/network_report.hpp"
-#include "fibredem/sample_geometry.hpp"
-#include "fibredem/stage.hpp"
+#include "fibredem/generate/furnish.hpp"
+#include "fibredem/generate/network_report.hpp"
+#include "fibredem/analysis/sample_geometry.hpp"
+#include "fibredem/stages/stage.hpp"
 #include <fmt/format.h>
 
 namespace fibredem {
@@ -14,7 +14,7 @@ namespace {
 using T = Parameter::Type;
 using B = Parameter::Bound;
 
-// The length distributions a furnish may take (fibredem/furnish.hpp; a table of lengths is for
+// The length distributions a furnish may take (fibredem/generate/furnish.hpp; a table of lengths is for
 // programs, not case files).
 const std::vector<Option<LengthDistribution::Kind>>& length_distributions() {
   using K = LengthDistribution::Kind;

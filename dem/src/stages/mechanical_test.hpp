@@ -2,8 +2,8 @@
 // specimen tested at rest, on a copy unless `restore` is false (the next stage then gets the
 // network as it was before the test, as from a fresh sample).
 #pragma once
-#include "fibredem/curve.hpp"
-#include "fibredem/stage.hpp"
+#include "fibredem/io/curve.hpp"
+#include "fibredem/stages/stage.hpp"
 
 namespace fibredem {
 

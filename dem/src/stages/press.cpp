@@ -13,10 +13,10 @@
 // - bonding in the pressed state: a press with `release = false` leaves its platen held, a bond
 //   stage bonds the network under it, and the next press stage presses on with that platen (or,
 //   with neither target, holds it where it is) and releases it.
-#include "fibredem/curve.hpp"
-#include "fibredem/network_report.hpp"
-#include "fibredem/sample_geometry.hpp"
-#include "fibredem/stage.hpp"
+#include "fibredem/io/curve.hpp"
+#include "fibredem/generate/network_report.hpp"
+#include "fibredem/analysis/sample_geometry.hpp"
+#include "fibredem/stages/stage.hpp"
 #include <cmath>
 #include <fmt/format.h>
 
@@ -27,7 +27,7 @@ namespace {
 using T = Parameter::Type;
 using B = Parameter::Bound;
 
-// The emboss platen's patterns (fibredem/wall.hpp).
+// The emboss platen's patterns (fibredem/state/wall.hpp).
 const std::vector<Option<WallPattern::Kind>>& patterns() {
   static const std::vector<Option<WallPattern::Kind>> all = {
       {"bumps", "on a square lattice", WallPattern::Kind::Bumps},

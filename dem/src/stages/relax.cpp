@@ -1,8 +1,8 @@
 // The relax stage: the scene brought to a force balance by FIRE (relaxation.hpp; Bitzek et al.,
 // PRL 97, 170201 (2006)) in pseudo-time: simulated time, walls and kinematic beads stay put, the
 // free beads end at rest. The stage's steps (or duration / dt) bound the force evaluations.
-#include "fibredem/relaxation.hpp"
-#include "fibredem/stage.hpp"
+#include "fibredem/integrate/relaxation.hpp"
+#include "fibredem/stages/stage.hpp"
 #include <fmt/format.h>
 
 namespace fibredem {

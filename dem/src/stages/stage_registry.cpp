@@ -1,5 +1,5 @@
 // The stage types, and the chain of a case checked before any work starts.
-#include "fibredem/stage.hpp"
+#include "fibredem/stages/stage.hpp"
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
@@ -24,8 +24,24 @@ const std::vector<StageType>& stage_types() {
   return all;
 }
 
+const TableSchema& stage_common_schema() {
+  using T = Parameter::Type;
+  using B = Parameter::Bound;
+  static const TableSchema schema = {"stages",
+       "[[stages]]",
+       "One stage of the chain; the keys every stage type has.",
+       {{"type", T::Text, dim::none, kRequired, "the stage type", B::None, names_of(stage_types())},
+        {"name", T::Text, dim::none, "= type, or type_2, type_3, … when repeated",
+         "names the files DIR/<name>.h5, DIR/<name>.checkpoint.h5 and --from NAME"},
+        {"duration", T::Quantity, dim::time, "= one of duration, steps", "simulated time",
+         B::Positive},
+        {"steps", T::Integer, dim::none, "= one of duration, steps", "number of steps",
+         B::Positive}}};
+  return schema;
+}
+
 TableSchema stage_schema(const StageType& type) {
-  TableSchema schema = case_table("stages");
+  TableSchema schema = stage_common_schema();
   schema.header = fmt::format("[[stages]] of type \"{}\"", type.name);
   schema.keys.insert(schema.keys.end(), type.keys.begin(), type.keys.end());
   return schema;
@@ -72,7 +88,7 @@ std::vector<PlannedStage> plan_stages(const toml::array& entries,
   for (const toml::node& entry : entries) {
     const toml::table& table = *entry.as_table();
     // The type selects the keys the entry may have, so it is read first.
-    Section head(table, case_table("stages"), "stages", false);
+    Section head(table, stage_common_schema(), "stages", false);
     const StageType& type = head.choice("type", stage_types());
     Section s(table, stage_schema(type), "stages");
     s.text("type");

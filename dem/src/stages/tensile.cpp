@@ -7,10 +7,10 @@
 // velocity of the stretch, so that the test begins in steady loading instead of with a shock
 // from the grip. Records stress = grip force / (width × thickness) against strain, broken bonds
 // and energies by mode, and the curve's modulus, strength and strain at failure (tensile_fit.hpp).
-#include "fibredem/curve.hpp"
-#include "fibredem/network_report.hpp"
-#include "fibredem/sample_geometry.hpp"
-#include "fibredem/tensile_fit.hpp"
+#include "fibredem/io/curve.hpp"
+#include "fibredem/generate/network_report.hpp"
+#include "fibredem/analysis/sample_geometry.hpp"
+#include "fibredem/analysis/tensile_fit.hpp"
 #include "mechanical_test.hpp"
 #include <algorithm>
 #include <cmath>

@@ -3,9 +3,9 @@
 // Records stress = platen force / area against density = basis weight / platen gap, the strain
 // energy by mode, contacts per fibre, contact clusters and the clusters bridging both platens,
 // and the kinetic/strain energy ratio that shows how quasi-static the run was.
-#include "fibredem/contact_clusters.hpp"
-#include "fibredem/curve.hpp"
-#include "fibredem/sample_geometry.hpp"
+#include "fibredem/analysis/contact_clusters.hpp"
+#include "fibredem/io/curve.hpp"
+#include "fibredem/analysis/sample_geometry.hpp"
 #include "mechanical_test.hpp"
 #include <cmath>
 #include <fmt/format.h>

@@ -1,4 +1,4 @@
-#include "fibredem/beads.hpp"
+#include "fibredem/state/beads.hpp"
 
 namespace fibredem {
 

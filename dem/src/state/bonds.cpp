@@ -1,4 +1,4 @@
-#include "fibredem/bonds.hpp"
+#include "fibredem/state/bonds.hpp"
 
 namespace fibredem {
 

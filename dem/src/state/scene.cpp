@@ -1,5 +1,5 @@
-#include "fibredem/scene.hpp"
-#include "fibredem/bead_spacing.hpp"
+#include "fibredem/state/scene.hpp"
+#include "fibredem/state/bead_spacing.hpp"
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>

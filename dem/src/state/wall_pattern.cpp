@@ -1,4 +1,4 @@
-#include "fibredem/wall.hpp"
+#include "fibredem/state/wall.hpp"
 #include <cmath>
 
 namespace fibredem {

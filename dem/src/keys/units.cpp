@@ -1,4 +1,4 @@
-#include "fibredem/units.hpp"
+#include "fibredem/keys/units.hpp"
 #include "fibredem/types.hpp"
 #include <algorithm>
 #include <cctype>

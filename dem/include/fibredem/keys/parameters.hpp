@@ -4,7 +4,7 @@
 // generated from these declarations (`fibrenet params --markdown`).
 #pragma once
 #include "fibredem/types.hpp"
-#include "fibredem/units.hpp"
+#include "fibredem/keys/units.hpp"
 #include <optional>
 #include <string_view>
 #include <toml++/toml.h>
@@ -47,13 +47,6 @@ struct TableSchema {
   const Parameter* find(std::string_view key) const;
   std::string key_list() const;  // "lo, hi, periodic"
 };
-
-// Every table of a case file, in document order; the [[stages]] keys common to all stage types.
-const std::vector<TableSchema>& case_schema();
-const TableSchema& case_table(std::string_view path);
-
-// The reference of every declared parameter (case tables, then each stage type).
-std::string parameter_reference(bool markdown);
 
 // A family a Text key chooses from is one list of entries, each with its `name` (as written in a
 // case file) and `meaning`: StageType, Option (types.hpp), SphereDragEntry (fibrecfd), ...

@@ -1,6 +1,6 @@
 // Reading one case-file table against its declarations: unknown keys, types, units, bounds,
 // defaults, and the resolved record of every value read.
-#include "fibredem/parameters.hpp"
+#include "fibredem/keys/parameters.hpp"
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>

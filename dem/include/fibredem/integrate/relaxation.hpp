@@ -3,7 +3,7 @@
 // rotations of the free beads. Kinematic beads and walls are held where they are. The equations
 // and parameters are in docs/model.md §7.
 #pragma once
-#include "fibredem/system.hpp"
+#include "fibredem/integrate/system.hpp"
 
 namespace fibredem {
 

@@ -3,7 +3,7 @@
 // buoyancy (docs/coupling.md, "Drag laws"). Indexed by fibre id and bead gid, so it holds
 // through spatial sorting and broken bonds.
 #pragma once
-#include "fibredem/scene.hpp"
+#include "fibredem/state/scene.hpp"
 #include "fibrecfd/segment_drag.hpp"
 #include "fibrecfd/sphere_drag.hpp"
 

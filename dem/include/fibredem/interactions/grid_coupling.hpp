@@ -5,8 +5,8 @@
 // reaction are spread back from the same sites with the same weights, so the momentum the fluid
 // receives is minus the beads' drag impulse to round-off.
 #pragma once
-#include "fibredem/fluid_drag.hpp"
-#include "fibredem/fluid_solver.hpp"
+#include "fibredem/interactions/fluid_drag.hpp"
+#include "fibredem/interactions/fluid_solver.hpp"
 #include "fibrecfd/void_fraction.hpp"
 
 namespace fibredem {

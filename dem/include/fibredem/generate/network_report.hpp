@@ -1,7 +1,7 @@
 // Structure figures of a fibre network (issue 3, item 5): counts, length, curl, orientation,
 // basis weight, thickness from the height profile, density. Definitions in docs/forming.md.
 #pragma once
-#include "fibredem/furnish.hpp"
+#include "fibredem/generate/furnish.hpp"
 
 namespace fibredem {
 

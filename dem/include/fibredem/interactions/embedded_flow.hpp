@@ -2,7 +2,7 @@
 // fluid velocity toward the wire. Fibres feel the anisotropic slender-segment drag of
 // cfd_coupling (per bond, half to each end bead); loose beads a sphere law (fluid_drag.hpp).
 #pragma once
-#include "fibredem/fluid_drag.hpp"
+#include "fibredem/interactions/fluid_drag.hpp"
 
 namespace fibredem {
 

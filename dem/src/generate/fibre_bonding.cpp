@@ -1,17 +1,16 @@
-#include "fibredem/fibre_bonding.hpp"
-#include "force_kernels.hpp"
-#include "contact_force.hpp"
+#include "fibredem/generate/fibre_bonding.hpp"
+#include "../interactions/contact_force.hpp"
 #include <algorithm>
 #include <random>
 
 namespace fibredem {
 
 ContactElastic contact_elastic(const System& s, int i, int j, double delta) {
-  if (delta <= 0 || s.contact.normal == NormalLaw::None) return {};
-  const ContactPair p = ContactPair::of(s.materials[s.beads.material[i]], s.materials[s.beads.material[j]]);
-  const double reff = s.beads.radius[i] * s.beads.radius[j] / (s.beads.radius[i] + s.beads.radius[j]);
+  if (delta <= 0 || s.contact().normal == NormalLaw::None) return {};
+  const ContactPair p = ContactPair::of(s.scene().materials[s.scene().beads.material[i]], s.scene().materials[s.scene().beads.material[j]]);
+  const double reff = s.scene().beads.radius[i] * s.scene().beads.radius[j] / (s.scene().beads.radius[i] + s.scene().beads.radius[j]);
   ContactElastic out;
-  detail::visit_law(NormalLaws{}, s.contact.normal, [&](auto law) {
+  detail::visit_law(NormalLaws{}, s.contact().normal, [&](auto law) {
     using Law = decltype(law);
     if constexpr (Law::contacts) {
       double kn, kt, d;

@@ -2,7 +2,7 @@
 // created at any point in the sequence by defining fibre–fibre bonds according to certain
 // criteria (percentage of contacts, contacts with a minimum contact force, etc.)").
 #pragma once
-#include "fibredem/system.hpp"
+#include "fibredem/integrate/system.hpp"
 
 namespace fibredem {
 

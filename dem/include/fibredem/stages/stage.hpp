@@ -3,10 +3,10 @@
 // runs; stage_registry.cpp lists them (an explicit list, since self-registration is dropped by
 // the linker from a static library). The chain is checked before any work.
 #pragma once
-#include "fibredem/fluid_solver.hpp"
-#include "fibredem/output.hpp"
-#include "fibredem/parameters.hpp"
-#include "fibredem/system.hpp"
+#include "fibredem/interactions/fluid_solver.hpp"
+#include "fibredem/io/output.hpp"
+#include "fibredem/keys/parameters.hpp"
+#include "fibredem/integrate/system.hpp"
 #include <memory>
 
 namespace fibredem {
@@ -74,6 +74,8 @@ struct StageType {
 
 const std::vector<StageType>& stage_types();
 // The keys of a [[stages]] entry of this type: the common ones and its own.
+// The [[stages]] keys every stage type has; a type's schema adds its own.
+const TableSchema& stage_common_schema();
 TableSchema stage_schema(const StageType& type);
 
 struct PlannedStage {

@@ -9,11 +9,11 @@
 // forces in a hook), which keep the engine as it is. Queries (energies, estimates, checks) are
 // const and change nothing.
 #pragma once
-#include "fibredem/contact.hpp"
-#include "fibredem/energies.hpp"
-#include "fibredem/integration.hpp"
-#include "fibredem/neighbor_list.hpp"
-#include "fibredem/scene.hpp"
+#include "fibredem/interactions/contact.hpp"
+#include "fibredem/interactions/energies.hpp"
+#include "fibredem/integrate/integration.hpp"
+#include "fibredem/neighbor/neighbor_list.hpp"
+#include "fibredem/state/scene.hpp"
 #include <functional>
 #include <memory>
 

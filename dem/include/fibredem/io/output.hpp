@@ -6,8 +6,8 @@
 // file on disk is always complete and readable, whatever stops the run. Every HDF5 or disk
 // failure is an Error naming the file and what failed.
 #pragma once
-#include "fibredem/curve.hpp"
-#include "fibredem/system.hpp"
+#include "fibredem/io/curve.hpp"
+#include "fibredem/integrate/system.hpp"
 #include <memory>
 
 namespace fibredem {

@@ -10,7 +10,7 @@
 // every pair of them (ForceKernels::choose), the time-step estimate and fibre bonding ask the
 // policy, and a checkpoint stores its id. Adding a law is this file (docs/extending.md).
 #pragma once
-#include "fibredem/material.hpp"
+#include "fibredem/state/material.hpp"
 #include <cmath>
 #include <limits>
 #include <stdexcept>

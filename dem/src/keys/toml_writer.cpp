@@ -1,6 +1,6 @@
 // Writes a TOML document with every float in its shortest exact form (toml++ prints 17 digits,
 // "0.10000000000000001"), for the resolved case.
-#include "fibredem/parameters.hpp"
+#include "fibredem/keys/parameters.hpp"
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>

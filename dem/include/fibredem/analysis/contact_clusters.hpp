@@ -1,7 +1,7 @@
 // Contact clusters (thesis §5, Paper II): connected sets of beads joined by fibre–fibre contacts,
 // and the clusters that bridge both platens, with their share of the contact energy.
 #pragma once
-#include "fibredem/system.hpp"
+#include "fibredem/integrate/system.hpp"
 
 namespace fibredem {
 

@@ -2,8 +2,8 @@
 // turned into fibre centre-lines placed without overlaps in a slab periodic in x and y.
 // Every parameter, unit, default and construction is in docs/forming.md, "Fibre generation".
 #pragma once
-#include "fibredem/domain.hpp"
-#include "fibredem/material.hpp"
+#include "fibredem/state/domain.hpp"
+#include "fibredem/state/material.hpp"
 #include <cstdint>
 #include <random>
 

@@ -2,8 +2,8 @@
 // closer than a_i + a_j + skin and is rebuilt when a bead has moved more than half the skin.
 // Tangential contact history lives with the pair and is carried over a rebuild by bead index.
 #pragma once
-#include "fibredem/beads.hpp"
-#include "fibredem/domain.hpp"
+#include "fibredem/state/beads.hpp"
+#include "fibredem/state/domain.hpp"
 #include <algorithm>
 
 namespace fibredem {

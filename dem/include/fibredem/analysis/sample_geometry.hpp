@@ -1,7 +1,7 @@
 // Geometry of a formed sheet that the mechanical stages need: its in-plane area (periodic box),
 // basis weight, the floor it rests on and the top of the network.
 #pragma once
-#include "fibredem/system.hpp"
+#include "fibredem/integrate/system.hpp"
 
 namespace fibredem {
 

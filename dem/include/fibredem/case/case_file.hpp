@@ -1,10 +1,16 @@
 // A case file (docs/case_files.md): TOML with units → the scene (a System), the output schedule
 // and the stage chain, with the resolved case (every key, in SI, defaults filled in) beside it.
 #pragma once
-#include "fibredem/stage.hpp"
+#include "fibredem/stages/stage.hpp"
 #include <cstdio>
 
 namespace fibredem {
+
+// Every table of a case file, in document order, the [[stages]] keys common to all stage types
+// among them; the reference of every declared parameter (case tables, then each stage type).
+const std::vector<TableSchema>& case_schema();
+const TableSchema& case_table(std::string_view path);
+std::string parameter_reference(bool markdown);
 
 struct OutputSchedule {
   double snapshot_every = 0;               // [s]; 0: at each stage's start and end only

@@ -3,11 +3,11 @@
 // saves. The engine that advances it (System) holds the settings, the neighbour list and the force
 // kernels; a Scene has no behaviour beyond keeping its own fields consistent.
 #pragma once
-#include "fibredem/beads.hpp"
-#include "fibredem/bonds.hpp"
-#include "fibredem/domain.hpp"
-#include "fibredem/material.hpp"
-#include "fibredem/wall.hpp"
+#include "fibredem/state/beads.hpp"
+#include "fibredem/state/bonds.hpp"
+#include "fibredem/state/domain.hpp"
+#include "fibredem/state/material.hpp"
+#include "fibredem/state/wall.hpp"
 
 namespace fibredem {
 
