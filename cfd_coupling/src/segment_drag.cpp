@@ -18,9 +18,11 @@ void require(bool ok, Message&& what) {
 }
 
 void check_aspect_ratio(double p) {
-  require(p >= 2.0 && std::isfinite(p), [&] { return "fibre aspect ratio p = L/(2a) must be >= 2 (range of the Tirado-Garcia de la Torre "
-          "end corrections), got " +
-              std::to_string(p); });
+  require(p >= 2.0 && std::isfinite(p), [&] {
+    return "fibre aspect ratio p = L/(2a) must be >= 2 (range of the Tirado-Garcia de la Torre "
+           "end corrections), got " +
+           std::to_string(p);
+  });
 }
 
 }  // namespace
@@ -31,7 +33,8 @@ double tirado_gamma_t(double p) { return -0.207 + 0.980 / p - 0.133 / (p * p); }
 double tirado_gamma_n(double p) { return 0.839 + 0.185 / p + 0.233 / (p * p); }
 
 SlenderResistance slender_body_resistance(double mu, double p) {
-  require(mu > 0.0 && std::isfinite(mu), [&] { return "viscosity must be > 0, got " + std::to_string(mu); });
+  require(mu > 0.0 && std::isfinite(mu),
+          [&] { return "viscosity must be > 0, got " + std::to_string(mu); });
   check_aspect_ratio(p);
   const double lp = std::log(p);
   return {2.0 * kPi * mu / (lp + tirado_gamma_t(p)),  // (G1) Batchelor (1970), Cox (1970)
@@ -40,7 +43,8 @@ SlenderResistance slender_body_resistance(double mu, double p) {
 
 double segment_normal_cd(double re_n, double p) {
   check_aspect_ratio(p);
-  require(re_n > 0.0, [&] { return "normal Reynolds number must be > 0, got " + std::to_string(re_n); });
+  require(re_n > 0.0,
+          [&] { return "normal Reynolds number must be > 0, got " + std::to_string(re_n); });
   const double stokes = 8.0 * kPi / (re_n * (std::log(p) + tirado_gamma_n(p)));
   const double white = 1.0 + 10.0 * std::pow(re_n, -2.0 / 3.0);  // White (1991), 1 < Re < 2e5
   return std::max(stokes, white);                                // (G4)
@@ -73,10 +77,14 @@ SegmentDrag segment_drag(const Vec3& axis, double length, double radius, double 
 SegmentDrag segment_drag(const Vec3& axis, double length, double radius, double fibre_aspect_ratio,
                          const SlenderResistance& sb, const Vec3& w, double rho, double mu) {
   const double axis_norm = axis.norm();
-  require(axis_norm > 0.0 && std::isfinite(axis_norm), [&] { return "segment axis must be a non-zero vector"; });
-  require(length > 0.0 && std::isfinite(length), [&] { return "length must be > 0, got " + std::to_string(length); });
-  require(radius > 0.0 && std::isfinite(radius), [&] { return "radius must be > 0, got " + std::to_string(radius); });
-  require(rho > 0.0 && std::isfinite(rho), [&] { return "density must be > 0, got " + std::to_string(rho); });
+  require(axis_norm > 0.0 && std::isfinite(axis_norm),
+          [&] { return "segment axis must be a non-zero vector"; });
+  require(length > 0.0 && std::isfinite(length),
+          [&] { return "length must be > 0, got " + std::to_string(length); });
+  require(radius > 0.0 && std::isfinite(radius),
+          [&] { return "radius must be > 0, got " + std::to_string(radius); });
+  require(rho > 0.0 && std::isfinite(rho),
+          [&] { return "density must be > 0, got " + std::to_string(rho); });
   require(w.allFinite(), [&] { return "relative velocity is not finite"; });
   const double p = fibre_aspect_ratio;
 
@@ -111,8 +119,10 @@ EndBeadForces split_to_end_beads(const Vec3& f) { return {0.5 * f, 0.5 * f}; }  
 
 Vec3 straight_fibre_drag(const Vec3& axis, int n_segments, double fibre_length, double radius,
                          const Vec3& w, double rho, double mu) {
-  require(n_segments > 0, [&] { return "a fibre needs at least one segment, got " + std::to_string(n_segments); });
-  require(fibre_length > 0.0, [&] { return "fibre length must be > 0, got " + std::to_string(fibre_length); });
+  require(n_segments > 0,
+          [&] { return "a fibre needs at least one segment, got " + std::to_string(n_segments); });
+  require(fibre_length > 0.0,
+          [&] { return "fibre length must be > 0, got " + std::to_string(fibre_length); });
   const double p = fibre_length / (2.0 * radius);
   const double l = fibre_length / n_segments;
   Vec3 total = Vec3::Zero();

@@ -27,7 +27,8 @@ void check(const std::string& path) {
   fmt::print("case        {}\n", c.file);
   fmt::print(
       "scene       {} beads, {} bonds, {} fibres, {} spheres, {} materials, {} walls; mass {}\n",
-      s.scene().beads.size(), s.scene().bonds.size(), fibres, singles - fibres, s.scene().materials.size(), s.scene().walls.size(),
+      s.scene().beads.size(), s.scene().bonds.size(), fibres, singles - fibres,
+      s.scene().materials.size(), s.scene().walls.size(),
       format_quantity(s.scene().mass_total(), dim::mass));
   fmt::print("kernels     {}\n", s.kernel_description());
   const bool stiff = std::isfinite(est.dt_critical), auto_dt = s.integration().auto_dt;
@@ -50,9 +51,10 @@ void check(const std::string& path) {
   const auto bond = std::find_if(c.stages.begin(), c.stages.end(),
                                  [](const PlannedStage& st) { return st.type->name == "bond"; });
   if (auto_dt && bond != c.stages.end() && bond + 1 != c.stages.end())
-    fmt::print("note        the bonds that stage \"{}\" adds may shorten the automatic dt of the "
-               "stages after it (more steps)\n",
-               bond->name);
+    fmt::print(
+        "note        the bonds that stage \"{}\" adds may shorten the automatic dt of the "
+        "stages after it (more steps)\n",
+        bond->name);
 }
 
 }  // namespace
@@ -80,14 +82,16 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   CLI::App* chk = app.add_subcommand("check", "build and set up a case without stepping");
   chk->add_option("case", case_path, "case file (TOML)")->required();
-  CLI::App* resolve = app.add_subcommand(
-      "resolve", "print the resolved case (bases merged, every default filled in, SI), as "
-                 "DIR/resolved.toml holds it");
+  CLI::App* resolve =
+      app.add_subcommand("resolve",
+                         "print the resolved case (bases merged, every default filled in, SI), as "
+                         "DIR/resolved.toml holds it");
   resolve->add_option("case", case_path, "case file (TOML)")->required();
   CLI::App* params = app.add_subcommand("params", "print every declared case-file parameter");
   params->add_flag("--markdown", markdown, "as Markdown (docs/parameters.md)");
   CLI::App* layout = app.add_subcommand(
-      "layout", "print every group, dataset and attribute of the results, snapshot and checkpoint files");
+      "layout",
+      "print every group, dataset and attribute of the results, snapshot and checkpoint files");
   layout->add_flag("--markdown", markdown, "as Markdown (the generated part of docs/output.md)");
   try {
     app.parse(argc, argv);
@@ -101,9 +105,10 @@ int main(int argc, char** argv) {
   try {
     if (*run && is_openfoam_case(case_path)) {
       if (run->count("--output") || run->count("--from") || run_options.resume)
-        throw Error(fmt::format("{} is an OpenFOAM case: its DEM output directory and first stage "
-                                "are demOutput and from in constant/couplingProperties",
-                                case_path));
+        throw Error(
+            fmt::format("{} is an OpenFOAM case: its DEM output directory and first stage "
+                        "are demOutput and from in constant/couplingProperties",
+                        case_path));
       run_openfoam_case(case_path, processes);
     } else if (*run) {
       // SIGINT, SIGTERM: the stage stops after its current step, its files complete; a second

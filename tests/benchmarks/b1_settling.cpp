@@ -82,16 +82,17 @@ void write_data(const System& s, const char* path) {
     std::perror(path);
     std::exit(2);
   }
-  std::fprintf(f, "LIGGGHTS data file: FibreNet benchmark B1 (tests/benchmarks/b1_settling.cpp)\n\n");
+  std::fprintf(f,
+               "LIGGGHTS data file: FibreNet benchmark B1 (tests/benchmarks/b1_settling.cpp)\n\n");
   std::fprintf(f, "%zu atoms\n1 atom types\n\n", s.scene().beads.size());
   std::fprintf(f, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\nAtoms\n\n",
-               s.scene().domain.lo.x(), s.scene().domain.hi.x(), s.scene().domain.lo.y(), s.scene().domain.hi.y(),
-               s.scene().domain.lo.z(), s.scene().domain.hi.z());
+               s.scene().domain.lo.x(), s.scene().domain.hi.x(), s.scene().domain.lo.y(),
+               s.scene().domain.hi.y(), s.scene().domain.lo.z(), s.scene().domain.hi.z());
   for (size_t k = 0; k < s.scene().beads.size(); ++k) {
     const Vec3& x = s.scene().beads.x[k];
     std::fprintf(f, "%lld 1 %.17g %.17g %.17g %.17g %.17g\n",
-                 static_cast<long long>(s.scene().beads.gid[k] + 1), 2 * s.scene().beads.radius[k], kRho, x.x(),
-                 x.y(), x.z());
+                 static_cast<long long>(s.scene().beads.gid[k] + 1), 2 * s.scene().beads.radius[k],
+                 kRho, x.x(), x.y(), x.z());
   }
   std::fclose(f);
 }
@@ -105,13 +106,21 @@ int main(int argc, char** argv) {
   const char* final_path = nullptr;
   const char* checkpoint_path = nullptr;
   for (int k = 1; k < argc; ++k) {
-    if (!std::strcmp(argv[k], "--steps") && k + 1 < argc) steps = std::atoll(argv[++k]);
-    else if (!std::strcmp(argv[k], "--threads") && k + 1 < argc) threads = std::atoi(argv[++k]);
-    else if (!std::strcmp(argv[k], "--write-data") && k + 1 < argc) data = argv[++k];
-    else if (!std::strcmp(argv[k], "--final") && k + 1 < argc) final_path = argv[++k];
-    else if (!std::strcmp(argv[k], "--checkpoint") && k + 1 < argc) checkpoint_path = argv[++k];
+    if (!std::strcmp(argv[k], "--steps") && k + 1 < argc)
+      steps = std::atoll(argv[++k]);
+    else if (!std::strcmp(argv[k], "--threads") && k + 1 < argc)
+      threads = std::atoi(argv[++k]);
+    else if (!std::strcmp(argv[k], "--write-data") && k + 1 < argc)
+      data = argv[++k];
+    else if (!std::strcmp(argv[k], "--final") && k + 1 < argc)
+      final_path = argv[++k];
+    else if (!std::strcmp(argv[k], "--checkpoint") && k + 1 < argc)
+      checkpoint_path = argv[++k];
     else {
-      std::fprintf(stderr, "usage: %s [--steps N] [--threads N] [--write-data FILE] [--final FILE] [--checkpoint FILE]\n", argv[0]);
+      std::fprintf(stderr,
+                   "usage: %s [--steps N] [--threads N] [--write-data FILE] [--final FILE] "
+                   "[--checkpoint FILE]\n",
+                   argv[0]);
       return 2;
     }
   }
@@ -144,27 +153,35 @@ int main(int argc, char** argv) {
   const double mass = s.scene().beads.mass[0], inertia = s.scene().beads.inertia[0];
   for (size_t k = 0; k < N; ++k) {
     z[k] = s.scene().beads.x[k].z();
-    ke += 0.5 * mass * s.scene().beads.v[k].squaredNorm() + 0.5 * inertia * s.scene().beads.w[k].squaredNorm();
+    ke += 0.5 * mass * s.scene().beads.v[k].squaredNorm() +
+          0.5 * inertia * s.scene().beads.w[k].squaredNorm();
   }
   std::sort(z.begin(), z.end());
   const double mean_z = std::accumulate(z.begin(), z.end(), 0.0) / static_cast<double>(N);
   const size_t layer = static_cast<size_t>(kNx * kNy);
-  const double top = std::accumulate(z.end() - layer, z.end(), 0.0) / static_cast<double>(layer) + kRadius;
+  const double top =
+      std::accumulate(z.end() - layer, z.end(), 0.0) / static_cast<double>(layer) + kRadius;
   size_t contacts = 0;
   for (size_t n = 0; n < s.neighbors().size(); ++n) {
     const int i = s.neighbors().i[n], j = s.neighbors().j[n];
-    if (s.scene().domain.minimum_image(s.scene().beads.x[i] - s.scene().beads.x[j]).norm() < s.scene().beads.radius[i] + s.scene().beads.radius[j])
+    if (s.scene().domain.minimum_image(s.scene().beads.x[i] - s.scene().beads.x[j]).norm() <
+        s.scene().beads.radius[i] + s.scene().beads.radius[j])
       ++contacts;
   }
 
-  std::printf("run: %.3f s wall, %.3f s CPU for %lld steps, %lld neighbour builds, %zu pairs in "
-              "the list, %zu contacts at the end\n", timed.wall(), timed.cpu(), static_cast<long long>(steps),
-              static_cast<long long>(s.neighbors().builds), s.neighbors().size(), contacts);
-  std::printf("memory per bead: %.0f bytes (bead arrays, neighbour list with history, wall history)\n",
-              bench::memory_per_bead(s));
+  std::printf(
+      "run: %.3f s wall, %.3f s CPU for %lld steps, %lld neighbour builds, %zu pairs in "
+      "the list, %zu contacts at the end\n",
+      timed.wall(), timed.cpu(), static_cast<long long>(steps),
+      static_cast<long long>(s.neighbors().builds), s.neighbors().size(), contacts);
+  std::printf(
+      "memory per bead: %.0f bytes (bead arrays, neighbour list with history, wall history)\n",
+      bench::memory_per_bead(s));
   timed.print(stdout);
-  std::printf("final bed: mean height %.4f mm, top layer %.4f mm, max centre %.4f mm, "
-              "kinetic energy %.4e J\n", 1e3 * mean_z, 1e3 * top, 1e3 * z.back(), ke);
+  std::printf(
+      "final bed: mean height %.4f mm, top layer %.4f mm, max centre %.4f mm, "
+      "kinetic energy %.4e J\n",
+      1e3 * mean_z, 1e3 * top, 1e3 * z.back(), ke);
 
   if (checkpoint_path) checkpoint::save(checkpoint_path, s);
   if (final_path) {
@@ -175,8 +192,9 @@ int main(int argc, char** argv) {
     }
     for (size_t k = 0; k < N; ++k)
       std::fprintf(f, "%lld %.10e %.10e %.10e %.6e %.6e %.6e\n",
-                   static_cast<long long>(s.scene().beads.gid[k] + 1), s.scene().beads.x[k].x(), s.scene().beads.x[k].y(),
-                   s.scene().beads.x[k].z(), s.scene().beads.v[k].x(), s.scene().beads.v[k].y(), s.scene().beads.v[k].z());
+                   static_cast<long long>(s.scene().beads.gid[k] + 1), s.scene().beads.x[k].x(),
+                   s.scene().beads.x[k].y(), s.scene().beads.x[k].z(), s.scene().beads.v[k].x(),
+                   s.scene().beads.v[k].y(), s.scene().beads.v[k].z());
     std::fclose(f);
   }
   return 0;

@@ -41,7 +41,8 @@ int main(int argc, char** argv) {
                      3 * a + layer * 3 * a);
         std::vector<Vec3> centres;
         for (int k = 0; k < beads; ++k)
-          centres.push_back(c + (k - 0.5 * (beads - 1)) * l * Vec3(std::cos(phi), std::sin(phi), 0));
+          centres.push_back(c +
+                            (k - 0.5 * (beads - 1)) * l * Vec3(std::cos(phi), std::sin(phi), 0));
         s.edit().add_fibre(centres, a, 0);
       }
   s.edit().gravity = Vec3(0, 0, -9.81);
@@ -58,11 +59,14 @@ int main(int argc, char** argv) {
   for (int c = 0; c < 10; ++c) timed.run(s, (c + 1) * steps / 10 - c * steps / 10);
   timed.finish(s);
   std::printf("B2 deposition: %zu beads, %zu bonds, %zu pairs in list, dt %.3g s, kernels: %s\n",
-              s.scene().beads.size(), s.scene().bonds.size(), s.neighbors().size(), s.dt(), s.kernel_description().c_str());
-  std::printf("B2 %d steps on %d thread%s in %.3f s (%.3f s CPU): %.3g bead-steps/s (wall "
-              "clock), %.3g (CPU time), %lld list builds\n", steps, threads, threads == 1 ? "" : "s",
-              timed.wall(), timed.cpu(), timed.bead_steps() / timed.wall(),
-              timed.bead_steps() / timed.cpu(), static_cast<long long>(timed.builds()));
+              s.scene().beads.size(), s.scene().bonds.size(), s.neighbors().size(), s.dt(),
+              s.kernel_description().c_str());
+  std::printf(
+      "B2 %d steps on %d thread%s in %.3f s (%.3f s CPU): %.3g bead-steps/s (wall "
+      "clock), %.3g (CPU time), %lld list builds\n",
+      steps, threads, threads == 1 ? "" : "s", timed.wall(), timed.cpu(),
+      timed.bead_steps() / timed.wall(), timed.bead_steps() / timed.cpu(),
+      static_cast<long long>(timed.builds()));
   std::printf("memory per bead: %.0f bytes\n", bench::memory_per_bead(s));
   timed.print(stdout);
   return 0;

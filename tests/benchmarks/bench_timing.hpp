@@ -162,11 +162,12 @@ class TimedRun {
   void print_split(std::FILE* f) const {
     const Split& p = split_;
     const double rest = cpu_ - p.neighbour - p.bonds - p.contacts - p.walls - p.hooks;
-    std::fprintf(f, "time split (estimated, CPU time): neighbour search %.1f %%, bonds %.1f %%, "
+    std::fprintf(f,
+                 "time split (estimated, CPU time): neighbour search %.1f %%, bonds %.1f %%, "
                  "contacts %.1f %%, walls %.1f %%, drag and other force hooks %.1f %%, "
-                 "integration and the rest %.1f %%\n", 100 * p.neighbour / cpu_,
-                 100 * p.bonds / cpu_, 100 * p.contacts / cpu_, 100 * p.walls / cpu_,
-                 100 * p.hooks / cpu_, 100 * rest / cpu_);
+                 "integration and the rest %.1f %%\n",
+                 100 * p.neighbour / cpu_, 100 * p.bonds / cpu_, 100 * p.contacts / cpu_,
+                 100 * p.walls / cpu_, 100 * p.hooks / cpu_, 100 * rest / cpu_);
   }
 
  private:

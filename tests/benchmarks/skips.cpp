@@ -33,15 +33,22 @@ int main(int argc, char** argv) try {
       split = false;
       continue;
     }
-    if (m == "no-friction") s.edit_contact().friction = false;
-    else if (m == "hertz") s.edit_contact().normal = NormalLaw::Hertz;
-    else if (m == "linear") s.edit_contact().normal = NormalLaw::Linear;
-    else if (m == "no-walls") s.edit().walls.clear();
-    else if (m == "no-contacts") s.edit_contact().normal = NormalLaw::None;
+    if (m == "no-friction")
+      s.edit_contact().friction = false;
+    else if (m == "hertz")
+      s.edit_contact().normal = NormalLaw::Hertz;
+    else if (m == "linear")
+      s.edit_contact().normal = NormalLaw::Linear;
+    else if (m == "no-walls")
+      s.edit().walls.clear();
+    else if (m == "no-contacts")
+      s.edit_contact().normal = NormalLaw::None;
     else if (m == "unbreakable")
       for (BondType& t : s.edit().bond_types) t.Fr0 = t.Fs0 = t.Gb0 = t.Gt0 = kInfinity;
-    else if (m == "drag") drag = true;
-    else throw Error("unknown modifier " + m);
+    else if (m == "drag")
+      drag = true;
+    else
+      throw Error("unknown modifier " + m);
     scene += (scene == "as saved" ? ", " : " + ") + m;
   }
   if (drag) {
@@ -52,17 +59,19 @@ int main(int argc, char** argv) try {
   s.edit_integration().threads = 1;
   s.set_up();
   std::printf("skips: %s: %zu beads, %zu bonds, %zu pairs in the list, dt %.4g s, kernels: %s%s\n",
-              scene.c_str(), s.scene().beads.size(), s.scene().bonds.size(), s.neighbors().size(), s.dt(),
-              s.kernel_description().c_str(), drag ? " + drag" : "");
+              scene.c_str(), s.scene().beads.size(), s.scene().bonds.size(), s.neighbors().size(),
+              s.dt(), s.kernel_description().c_str(), drag ? " + drag" : "");
   // Without the split: one call, sampled only when it is over (the samples are never counted).
   bench::TimedRun timed(1, split ? std::max<int64_t>(1, steps / 10) : INT64_MAX);
   const int chunks = split ? 10 : 1;
   for (int c = 0; c < chunks; ++c) timed.run(s, (c + 1) * steps / chunks - c * steps / chunks);
   if (split) timed.finish(s);
-  std::printf("%lld steps in %.3f s wall, %.3f s CPU, %lld neighbour builds, %zu broken bonds, "
-              "memory per bead %.0f bytes\n", static_cast<long long>(steps), timed.wall(),
-              timed.cpu(), static_cast<long long>(timed.builds()), s.scene().broken_bonds.size(),
-              bench::memory_per_bead(s));
+  std::printf(
+      "%lld steps in %.3f s wall, %.3f s CPU, %lld neighbour builds, %zu broken bonds, "
+      "memory per bead %.0f bytes\n",
+      static_cast<long long>(steps), timed.wall(), timed.cpu(),
+      static_cast<long long>(timed.builds()), s.scene().broken_bonds.size(),
+      bench::memory_per_bead(s));
   timed.print_rates(stdout);
   if (split) timed.print_split(stdout);
   return 0;

@@ -25,11 +25,14 @@ class BenchRun final : public StageRun {
   int64_t planned_steps() const override { return stage_.steps_at(s_.dt()); }
   double stage_start() const override { return start_; }
   double& saved_value(const std::string& name) override { return values_[name]; }
-  void log(const std::string& line) override { std::printf("%s: %s\n", stage_.name.c_str(), line.c_str()); }
+  void log(const std::string& line) override {
+    std::printf("%s: %s\n", stage_.name.c_str(), line.c_str());
+  }
   bool advance(int64_t steps) override {
     if (!timed_) {  // the stage has set its scene up: report what the steps run
-      std::printf("stepping: %zu beads, %zu bonds, dt %.4g s, kernels: %s\n", s_.scene().beads.size(),
-                  s_.scene().bonds.size(), s_.dt(), s_.kernel_description().c_str());
+      std::printf("stepping: %zu beads, %zu bonds, dt %.4g s, kernels: %s\n",
+                  s_.scene().beads.size(), s_.scene().bonds.size(), s_.dt(),
+                  s_.kernel_description().c_str());
       timed_.emplace(threads_, INT64_MAX, 0.25);  // a phase sample every 0.25 s of CPU time
     }
     timed_->run(s_, steps);
@@ -79,11 +82,12 @@ int main(int argc, char** argv) try {
   if (!run.timed_) throw Error(name + " ran no steps");
   bench::TimedRun& t = *run.timed_;
   t.finish(s);
-  std::printf("%s of %s: %lld steps in %.3f s wall, %.3f s CPU stepping (the whole stage, with "
-              "its recording: %.3f s wall, %.3f s CPU), %lld neighbour builds, %zu pairs in the "
-              "list at the end, %zu broken bonds\n", name.c_str(), c.file.c_str(),
-              static_cast<long long>(t.steps()), t.wall(), t.cpu(), wall, cpu,
-              static_cast<long long>(t.builds()), s.neighbors().size(), s.scene().broken_bonds.size());
+  std::printf(
+      "%s of %s: %lld steps in %.3f s wall, %.3f s CPU stepping (the whole stage, with "
+      "its recording: %.3f s wall, %.3f s CPU), %lld neighbour builds, %zu pairs in the "
+      "list at the end, %zu broken bonds\n",
+      name.c_str(), c.file.c_str(), static_cast<long long>(t.steps()), t.wall(), t.cpu(), wall, cpu,
+      static_cast<long long>(t.builds()), s.neighbors().size(), s.scene().broken_bonds.size());
   std::printf("memory per bead: %.0f bytes\n", bench::memory_per_bead(s));
   t.print(stdout);
   return 0;

@@ -54,9 +54,8 @@ void configure(Beam& b, const Setting& c) {
 // t1, t01: CPU time to reach and stay within 1 % and 0.1 % (static problem; else 0).
 void print_run(const char* problem, const Setting& c, double dt, double cpu, double err,
                double t1 = 0, double t01 = 0) {
-  std::printf("run,%s,%s,%g,%s,%g,%g,%d,%.6g,%.6g,%.6g,%.6g,%.6g\n", problem,
-              scheme_name(c.scheme), c.safety, c.damping.c_str(), c.level, c.mass_scale, c.bonds,
-              dt, cpu, err, t1, t01);
+  std::printf("run,%s,%s,%g,%s,%g,%g,%d,%.6g,%.6g,%.6g,%.6g,%.6g\n", problem, scheme_name(c.scheme),
+              c.safety, c.damping.c_str(), c.level, c.mass_scale, c.bonds, dt, cpu, err, t1, t01);
 }
 
 // Tip load P = 1 µN relaxed from straight; the error |δ/δ_T − 1| every 200 steps until the
@@ -100,7 +99,8 @@ void bending_frequency(const Setting& c, const std::vector<Vec3>& x0, const std:
   while (b.s.scene().time < 6.2 * period * std::sqrt(c.mass_scale)) {
     b.s.step_once();
     const double z = b.s.scene().beads.x[b.tip].z();
-    if (prev < 0 && z >= 0) up.push_back(prev_t + (b.s.scene().time - prev_t) * (-prev) / (z - prev));
+    if (prev < 0 && z >= 0)
+      up.push_back(prev_t + (b.s.scene().time - prev_t) * (-prev) / (z - prev));
     prev = z;
     prev_t = b.s.scene().time;
   }
@@ -157,17 +157,23 @@ void hertz_impact(Scheme scheme, double steps_per_contact) {
 }  // namespace
 
 int main() {
-  std::printf("kind,problem,scheme,safety,damping,level,mass_scale,bonds,dt,cpu_s,error,"
-              "cpu_to_1pct,cpu_to_0.1pct\n");  // "safety": dt / critical step
+  std::printf(
+      "kind,problem,scheme,safety,damping,level,mass_scale,bonds,dt,cpu_s,error,"
+      "cpu_to_1pct,cpu_to_0.1pct\n");  // "safety": dt / critical step
   std::printf("trace,id,cpu_s,error\n");
   int id = 0;
   for (int bonds : {20, 40})
     for (Scheme scheme : {Scheme::SymplecticEuler, Scheme::VelocityVerlet})
       for (double safety : {0.25, 0.5, 0.9})
         for (double f : {1.0, 100.0})
-          for (const auto& [kind, level] : std::vector<std::pair<std::string, double>>{
-                   {"viscous", 0.5}, {"viscous", 1}, {"viscous", 2}, {"viscous", 4},
-                   {"local", 0.2}, {"local", 0.5}, {"local", 0.8}}) {
+          for (const auto& [kind, level] :
+               std::vector<std::pair<std::string, double>>{{"viscous", 0.5},
+                                                           {"viscous", 1},
+                                                           {"viscous", 2},
+                                                           {"viscous", 4},
+                                                           {"local", 0.2},
+                                                           {"local", 0.5},
+                                                           {"local", 0.8}}) {
             if (bonds == 40 && (f != 1 || scheme != Scheme::SymplecticEuler)) continue;
             Setting c{scheme, safety, kind, level, f, bonds};
             static_deflection(c, id++);
@@ -185,8 +191,8 @@ int main() {
                  {"none", 0}, {"viscous", 0.1}, {"local", 0.01}})
           bending_frequency(Setting{scheme, safety, kind, level, 1, bonds}, pre.s.scene().beads.x,
                             pre.s.scene().beads.q);
-    bending_frequency(Setting{Scheme::SymplecticEuler, 0.25, "none", 0, 4, bonds}, pre.s.scene().beads.x,
-                      pre.s.scene().beads.q);
+    bending_frequency(Setting{Scheme::SymplecticEuler, 0.25, "none", 0, 4, bonds},
+                      pre.s.scene().beads.x, pre.s.scene().beads.q);
   }
   for (Scheme scheme : {Scheme::SymplecticEuler, Scheme::VelocityVerlet})
     for (double n : {5, 10, 20, 50, 100, 200, 500, 1000, 2000}) hertz_impact(scheme, n);

@@ -62,8 +62,8 @@ Specimen prepare(const std::string& checkpoint) {
 
 struct Run {
   std::string scheme;
-  double level = 0;       // α [1/s] (viscous), α_l (local) or the FIRE tolerance
-  double rate = 0;        // strain rate [1/s] (dynamic), or the increment Δε (fire)
+  double level = 0;  // α [1/s] (viscous), α_l (local) or the FIRE tolerance
+  double rate = 0;   // strain rate [1/s] (dynamic), or the increment Δε (fire)
   double mass_scale = 1;
   double cpu = 0;
   int64_t evaluations = 0;  // force evaluations (steps)
@@ -136,8 +136,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   const Specimen start = prepare(path);
-  std::fprintf(stderr, "%zu beads, %zu bonds, h0 = %.4g m, dt = %.3g s\n", start.s.scene().beads.size(),
-               start.s.scene().bonds.size(), start.h0, start.s.dt());
+  std::fprintf(stderr, "%zu beads, %zu bonds, h0 = %.4g m, dt = %.3g s\n",
+               start.s.scene().beads.size(), start.s.scene().bonds.size(), start.h0, start.s.dt());
   std::printf("kind,scheme,level,rate,mass_scale,cpu_s,evaluations");
   for (int k = 1; k <= kPoints; ++k) std::printf(",s%.2f", k * kRecordStrain);
   std::printf("\n");
@@ -148,7 +148,8 @@ int main(int argc, char** argv) {
       print(dynamic(start, "viscous", 2000, rate, 100));
     for (double rate : {1000.0, 300.0, 100.0}) print(dynamic(start, "viscous", 20000, rate, 100));
     // (b) local damping.
-    for (double rate : {3000.0, 1000.0, 300.0, 100.0}) print(dynamic(start, "local", 0.5, rate, 100));
+    for (double rate : {3000.0, 1000.0, 300.0, 100.0})
+      print(dynamic(start, "local", 0.5, rate, 100));
   }
   if (which == "dynamic") return 0;
   // (c) quasi-static increments with FIRE; the last (finest) run is the reference.

@@ -10,7 +10,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   try {
     fibredem::parse_case(text, "fuzz.toml").resolved_toml();
-  } catch (const fibredem::Error&) {
-  }
+  } catch (const fibredem::Error&) {}
   return 0;
 }

@@ -42,7 +42,8 @@ namespace {
   std::fflush(stdout);
 }
 
-[[maybe_unused]] std::string fmt_g(const char* format, double a, double b = 0, double c = 0, double d = 0) {
+[[maybe_unused]] std::string fmt_g(const char* format, double a, double b = 0, double c = 0,
+                                   double d = 0) {
   char buf[512];
   std::snprintf(buf, sizeof buf, format, a, b, c, d);
   return buf;
@@ -82,7 +83,8 @@ class Liggghts {
     }
     screen_ = std::string(LIGGGHTS_SCREEN_DIR) + "/liggghts_" + name + ".screen";
     std::printf("LIGGGHTS screen output: %s\n", screen_.c_str());
-    std::vector<std::string> args = {"liggghts", "-screen", screen_, "-log", "none", "-echo", "screen"};
+    std::vector<std::string> args = {"liggghts", "-screen", screen_, "-log",
+                                     "none",     "-echo",   "screen"};
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     lmp_ = new LAMMPS_NS::LAMMPS(static_cast<int>(argv.size()), argv.data(), MPI_COMM_WORLD);
@@ -111,8 +113,8 @@ class Liggghts {
   void observe_forces(std::function<void(int64_t)> observe) {
     observe_ = std::move(observe);
     cmd("fix observe all external pf/callback 1 1");
-    auto* fix = static_cast<LAMMPS_NS::FixExternal*>(
-        lmp_->modify->fix[lmp_->modify->find_fix("observe")]);
+    auto* fix =
+        static_cast<LAMMPS_NS::FixExternal*>(lmp_->modify->fix[lmp_->modify->find_fix("observe")]);
     fix->set_callback(&Liggghts::callback, this);
   }
 
@@ -127,8 +129,8 @@ class Liggghts {
     cmd("newton off");
     cmd("communicate single vel yes");
     cmd("units si");
-    cmd(fmt_g("region box block %.17g %.17g", lo.x(), hi.x()) + fmt_g(" %.17g %.17g", lo.y(), hi.y()) +
-        fmt_g(" %.17g %.17g units box", lo.z(), hi.z()));
+    cmd(fmt_g("region box block %.17g %.17g", lo.x(), hi.x()) +
+        fmt_g(" %.17g %.17g", lo.y(), hi.y()) + fmt_g(" %.17g %.17g units box", lo.z(), hi.z()));
     cmd("create_box 1 box");
     cmd(fmt_g("neighbor %.17g bin", skin));
     cmd("neigh_modify delay 0");
@@ -150,13 +152,15 @@ class Liggghts {
   void add_sphere(const Vec3& x, double radius, double density) {
     cmd(fmt_g("create_atoms 1 single %.17g %.17g %.17g units box", x.x(), x.y(), x.z()));
     const int tag = static_cast<int>(atom().natoms);
-    cmd("set atom " + std::to_string(tag) + fmt_g(" diameter %.17g density %.17g", 2 * radius, density));
+    cmd("set atom " + std::to_string(tag) +
+        fmt_g(" diameter %.17g density %.17g", 2 * radius, density));
   }
 
  private:
   static void callback(void* self, LAMMPS_NS::bigint step, int nlocal, int*, double**,
                        double** fexternal) {
-    for (int i = 0; i < nlocal; ++i) fexternal[i][0] = fexternal[i][1] = fexternal[i][2] = 0;  // adds nothing
+    for (int i = 0; i < nlocal; ++i)
+      fexternal[i][0] = fexternal[i][1] = fexternal[i][2] = 0;  // adds nothing
     auto* me = static_cast<Liggghts*>(self);
     if (me->observe_) me->observe_(static_cast<int64_t>(step));
   }
@@ -170,7 +174,8 @@ class Liggghts {
 #if FIBRENET_HAVE_LIGGGHTS
 #define REQUIRE_LIGGGHTS()
 #else
-#define REQUIRE_LIGGGHTS() GTEST_SKIP() << "LIGGGHTS reference unavailable: " FIBRENET_LIGGGHTS_MISSING
+#define REQUIRE_LIGGGHTS() \
+  GTEST_SKIP() << "LIGGGHTS reference unavailable: " FIBRENET_LIGGGHTS_MISSING
 #endif
 
 }  // namespace
@@ -213,7 +218,8 @@ TEST(Liggghts, ObliqueCollisionWithFrictionAndRotation) {
   int sliding = 0, sticking = 0;
   for (int n = 1; n <= steps; ++n) {
     s.step_once();
-    ours[n] = {s.scene().beads.f[0], s.scene().beads.f[1], s.scene().beads.t[0], s.scene().beads.t[1]};
+    ours[n] = {s.scene().beads.f[0], s.scene().beads.f[1], s.scene().beads.t[0],
+               s.scene().beads.t[1]};
     const Vec3 d = s.scene().beads.x[0] - s.scene().beads.x[1];
     if (d.norm() >= r[0] + r[1]) continue;
     const Vec3 en = d.normalized();
@@ -260,10 +266,12 @@ TEST(Liggghts, ObliqueCollisionWithFrictionAndRotation) {
   figure(fmt_g("Liggghts collision: %.0f contact steps (%.0f sliding, %.0f sticking), ",
                static_cast<double>(contact_steps), sliding, sticking) +
          fmt_g("peak force %.4e N, max force difference %.2e (relative), max torque difference "
-               "%.2e (relative)", fpeak, ferr / fpeak, terr / tpeak));
-  figure(fmt_g("Liggghts collision: final velocity difference %.2e, spin difference %.2e "
-               "(relative); FibreNet v1 = %.9f m/s, LIGGGHTS %.9f m/s",
-               verr / vmax, werr / wmax, s.scene().beads.v[0].x(), L.v(1).x()));
+               "%.2e (relative)",
+               fpeak, ferr / fpeak, terr / tpeak));
+  figure(
+      fmt_g("Liggghts collision: final velocity difference %.2e, spin difference %.2e "
+            "(relative); FibreNet v1 = %.9f m/s, LIGGGHTS %.9f m/s",
+            verr / vmax, werr / wmax, s.scene().beads.v[0].x(), L.v(1).x()));
   figure(fmt_g("Liggghts collision: final spin of sphere 1 FibreNet (%.6f, %.6f, %.6f) rad/s",
                s.scene().beads.w[0].x(), s.scene().beads.w[0].y(), s.scene().beads.w[0].z()) +
          fmt_g(", LIGGGHTS (%.6f, %.6f, %.6f)", L.omega(1).x(), L.omega(1).y(), L.omega(1).z()));
@@ -307,8 +315,8 @@ TEST(Liggghts, SettlingBedOfSpheres) {
         x0.emplace_back((i + 0.5) * pitch + jitter(rng), (j + 0.5) * pitch + jitter(rng),
                         1.25e-3 + k * pitch);
   const int N = static_cast<int>(x0.size());
-  const std::vector<int64_t> checkpoints = {250, 500, 750, 1000, 1250, 1500, 2000, 2500, 3000,
-                                            5000, 10000, 15000};
+  const std::vector<int64_t> checkpoints = {250,  500,  750,  1000, 1250,  1500,
+                                            2000, 2500, 3000, 5000, 10000, 15000};
   struct State {
     std::vector<Vec3> x;
     double kinetic = 0;
@@ -338,7 +346,8 @@ TEST(Liggghts, SettlingBedOfSpheres) {
     st.x.resize(N);
     for (int k = 0; k < N; ++k) {
       st.x[s.scene().beads.gid[k]] = s.scene().beads.x[k];
-      st.kinetic += 0.5 * mass * s.scene().beads.v[k].squaredNorm() + 0.5 * inertia * s.scene().beads.w[k].squaredNorm();
+      st.kinetic += 0.5 * mass * s.scene().beads.v[k].squaredNorm() +
+                    0.5 * inertia * s.scene().beads.w[k].squaredNorm();
     }
   }
 
@@ -390,12 +399,18 @@ TEST(Liggghts, SettlingBedOfSpheres) {
   const auto got = bed(ours[steps].x), ref = bed(theirs[steps].x);
   double released = 0;
   for (int k = 0; k < N; ++k) released += mass * 9.81 * (x0[k].z() - ours[steps].x[k].z());
-  figure(fmt_g("Liggghts bed after 0.3 s: mean height FibreNet %.4f mm, LIGGGHTS %.4f mm "
-               "(difference %+.2e)", 1e3 * got.first, 1e3 * ref.first, got.first / ref.first - 1));
-  figure(fmt_g("Liggghts bed after 0.3 s: top layer FibreNet %.4f mm, LIGGGHTS %.4f mm "
-               "(difference %+.2e)", 1e3 * got.second, 1e3 * ref.second, got.second / ref.second - 1));
-  figure(fmt_g("Liggghts bed after 0.3 s: kinetic energy / released potential energy FibreNet "
-               "%.2e, LIGGGHTS %.2e", ours[steps].kinetic / released, theirs[steps].kinetic / released));
+  figure(
+      fmt_g("Liggghts bed after 0.3 s: mean height FibreNet %.4f mm, LIGGGHTS %.4f mm "
+            "(difference %+.2e)",
+            1e3 * got.first, 1e3 * ref.first, got.first / ref.first - 1));
+  figure(
+      fmt_g("Liggghts bed after 0.3 s: top layer FibreNet %.4f mm, LIGGGHTS %.4f mm "
+            "(difference %+.2e)",
+            1e3 * got.second, 1e3 * ref.second, got.second / ref.second - 1));
+  figure(
+      fmt_g("Liggghts bed after 0.3 s: kinetic energy / released potential energy FibreNet "
+            "%.2e, LIGGGHTS %.2e",
+            ours[steps].kinetic / released, theirs[steps].kinetic / released));
   EXPECT_NEAR(got.first / ref.first, 1.0, 0.02);
   EXPECT_NEAR(got.second / ref.second, 1.0, 0.02);
   EXPECT_LT(ours[steps].kinetic, 1e-5 * released);

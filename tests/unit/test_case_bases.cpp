@@ -49,7 +49,8 @@ class CaseBases : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
-           ("fibrenet_bases_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+           ("fibrenet_bases_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_ / "sub");
     write("base.toml", kBase);
@@ -152,15 +153,17 @@ duration = "5 us"
 // An array of tables given again replaces the whole list; bases chain, each relative to the file
 // that names it; removing a stage renames the stages after it as fibrenet names them.
 TEST_F(CaseBases, ListsReplaceAndBasesChain) {
-  write("sub/one.toml", "base = \"../base.toml\"\n\n[[stages]]\ntype = \"dynamics\"\nname = \"only\"\n"
-                        "steps = 7\n");
+  write("sub/one.toml",
+        "base = \"../base.toml\"\n\n[[stages]]\ntype = \"dynamics\"\nname = \"only\"\n"
+        "steps = 7\n");
   write("two.toml", "base = \"sub/one.toml\"\n\n[stages.only]\nsteps = 8\n");
   const Case c = read_case(path("two.toml"));
   ASSERT_EQ(c.stages.size(), 1u);
   EXPECT_EQ(c.stages[0].name, "only");
   EXPECT_EQ(*c.stages[0].steps, 8);
-  write("removed.toml", "base = \"base.toml\"\nremove = [\"stages.0\"]\n\n[stages.dynamics]\n"
-                        "duration = \"4 us\"\n");
+  write("removed.toml",
+        "base = \"base.toml\"\nremove = [\"stages.0\"]\n\n[stages.dynamics]\n"
+        "duration = \"4 us\"\n");
   const Case r = read_case(path("removed.toml"));
   ASSERT_EQ(r.stages.size(), 1u);
   EXPECT_EQ(r.stages[0].name, "dynamics");
@@ -172,37 +175,42 @@ TEST_F(CaseBases, ListsReplaceAndBasesChain) {
 TEST_F(CaseBases, ErrorsNameTheFileThatHoldsTheKey) {
   const std::string a = path("a.toml"), b = path("b.toml");
   write("a.toml", "base = \"a.toml\"\n");
-  EXPECT_TRUE(contains(error_of("a.toml"),
-                       a + ":1: key 'base': the chain of bases comes back to " + a));
+  EXPECT_TRUE(
+      contains(error_of("a.toml"), a + ":1: key 'base': the chain of bases comes back to " + a));
   write("a.toml", "# a\nbase = \"b.toml\"\n");
   write("b.toml", "base = \"a.toml\"\n");
   EXPECT_TRUE(contains(error_of("a.toml"), b + ":1: key 'base': the chain of bases comes back to " +
                                                a + ": " + a + " → " + b + " → " + a));
   write("a.toml", "base = \"sub/none.toml\"\n");
-  EXPECT_TRUE(contains(error_of("a.toml"),
-                       a + ":1: key 'base': cannot read the base case file " + path("sub/none.toml")));
+  EXPECT_TRUE(contains(error_of("a.toml"), a + ":1: key 'base': cannot read the base case file " +
+                                               path("sub/none.toml")));
   write("a.toml", "base = \"sub\"\n");
   EXPECT_TRUE(contains(error_of("a.toml"), a + ":1: key 'base': cannot read the base case file"));
   write("a.toml", "base = \"/dev/zero\"\n");  // not a file: reading it would never end
-  EXPECT_TRUE(contains(error_of("a.toml"), a + ":1: key 'base': cannot read the base case file /dev/zero"));
+  EXPECT_TRUE(
+      contains(error_of("a.toml"), a + ":1: key 'base': cannot read the base case file /dev/zero"));
   write("a.toml", "base = 3\n");
   EXPECT_TRUE(contains(error_of("a.toml"), a + ":1: key 'base': expected a string"));
   write("a.toml", "base = \"base.toml\"\n[domain]\nhii = 1\n");
-  EXPECT_TRUE(contains(error_of("a.toml"), a + ":3: key 'domain.hii': unknown key (did you mean 'hi'?)"));
+  EXPECT_TRUE(
+      contains(error_of("a.toml"), a + ":3: key 'domain.hii': unknown key (did you mean 'hi'?)"));
   std::string bad = kBase;
   bad.replace(bad.find("model"), 5, "modle");
   write("base.toml", bad);
   write("a.toml", "base = \"base.toml\"\n[contact]\nfriction = true\n");
-  EXPECT_TRUE(contains(error_of("a.toml"), path("base.toml") + ":17: key 'contact.modle': unknown key"));
+  EXPECT_TRUE(
+      contains(error_of("a.toml"), path("base.toml") + ":17: key 'contact.modle': unknown key"));
   write("base.toml", kBase);
   write("a.toml", "base = \"base.toml\"\n[fibres.0]\nradius = \"9 GPa\"\n");
   EXPECT_TRUE(contains(error_of("a.toml"), a + ":3: key 'fibres.radius': expected a length"));
   write("a.toml", "base = \"base.toml\"\n\n[stages.press]\nsteps = 1\n");
-  EXPECT_TRUE(contains(error_of("a.toml"),
-                       a + ":3: key 'stages.press': the base's stages has no entry 'press' (an index "
-                           "or a name); its entries: 0 (dynamics), 1 (dynamics_2)"));
+  EXPECT_TRUE(
+      contains(error_of("a.toml"),
+               a + ":3: key 'stages.press': the base's stages has no entry 'press' (an index "
+                   "or a name); its entries: 0 (dynamics), 1 (dynamics_2)"));
   write("a.toml", "base = \"base.toml\"\n[stages.2]\nsteps = 1\n");
-  EXPECT_TRUE(contains(error_of("a.toml"), a + ":2: key 'stages.2': the base's stages has no entry '2'"));
+  EXPECT_TRUE(
+      contains(error_of("a.toml"), a + ":2: key 'stages.2': the base's stages has no entry '2'"));
   write("a.toml", "base = \"base.toml\"\nremove = [\"stages.dynamics.steps\"]\n");
   EXPECT_TRUE(contains(error_of("a.toml"),
                        a + ":2: key 'remove': \"stages.dynamics.steps\" names nothing in the base: "
@@ -211,7 +219,8 @@ TEST_F(CaseBases, ErrorsNameTheFileThatHoldsTheKey) {
   EXPECT_TRUE(contains(error_of("a.toml"), a + ":2: key 'remove': \"gravity.x\" names nothing in "
                                                "the base: gravity has no 'x'"));
   write("a.toml", "base = \"base.toml\"\nremove = \"gravity\"\n");
-  EXPECT_TRUE(contains(error_of("a.toml"), a + ":2: key 'remove': expected a list of dotted paths"));
+  EXPECT_TRUE(
+      contains(error_of("a.toml"), a + ":2: key 'remove': expected a list of dotted paths"));
   write("a.toml", "remove = [\"gravity\"]\n" + kBase);
   EXPECT_TRUE(contains(error_of("a.toml"), a + ":1: key 'remove': removes keys of a base"));
   write("a.toml", "base = \"base.toml\"\n[stages.0]\nname = \"x y\"\n");

@@ -76,9 +76,11 @@ TEST(CaseFile, MinimalCaseBuildsTheSystem) {
   EXPECT_DOUBLE_EQ(s.scene().materials[0].shear_modulus, 30e9 / 2.6);  // E / 2(1 + ν), ν = 0.3
   EXPECT_DOUBLE_EQ(s.scene().materials[0].transverse_modulus, 30e9);
   const double a = 10e-6, l = 20e-6, A = kPi * a * a;
-  for (size_t k = 0; k < s.scene().bonds.size(); ++k) EXPECT_NEAR(s.scene().bonds.length0[k], l, 1e-15);
-  EXPECT_NEAR(s.scene().bond_types[s.scene().bonds.type[0]].kn, 30e9 * A / l, 1e-9 * 30e9 * A / l);  // EA/ℓ
-  EXPECT_NEAR(s.scene().beads.mass[5], 1500 * A * l, 1e-25);                                 // ρπa²ℓ
+  for (size_t k = 0; k < s.scene().bonds.size(); ++k)
+    EXPECT_NEAR(s.scene().bonds.length0[k], l, 1e-15);
+  EXPECT_NEAR(s.scene().bond_types[s.scene().bonds.type[0]].kn, 30e9 * A / l,
+              1e-9 * 30e9 * A / l);                           // EA/ℓ
+  EXPECT_NEAR(s.scene().beads.mass[5], 1500 * A * l, 1e-25);  // ρπa²ℓ
   EXPECT_NEAR(s.scene().beads.mass[0], 1500 * A * l / 2, 1e-25);
   EXPECT_NEAR(s.scene().mass_total(), 1500 * A * 200e-6, 1e-24);
   EXPECT_DOUBLE_EQ(s.scene().gravity[2], -9.81);

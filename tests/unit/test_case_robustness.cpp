@@ -123,8 +123,9 @@ TEST(CaseRobustness, BinaryJunk) {
   }
   EXPECT_NE(outcome(std::string("\0\0\0\0", 4), "zeros.toml"), "");
   EXPECT_NE(outcome(replaced("\"pulp\"\nradius", "\"pu\xff\xfelp\"\nradius"), "utf8.toml"), "");
-  EXPECT_NE(
-      outcome(replaced("\"pulp\"\nradius", std::string("\"pu\0lp\"\nradius", 11)), "nul.toml"), "");
+  EXPECT_NE(outcome(replaced("\"pulp\"\nradius", std::string("\"pu\0lp\"\nradius", 11)),
+                    "nul.toml"),
+            "");
   EXPECT_NE(outcome("", "empty.toml"), "");
 }
 
@@ -171,8 +172,8 @@ TEST(CaseRobustness, MalformedValuesNameTheKey) {
       {"type = \"dynamics\"", "type = 5", "stages.type", "expected a string"},
       {"[output]", "[integration]\ncheck_every = 3000000000\n[output]", "integration.check_every",
        "beyond the range of this key"},
-      {"model = \"none\"", "model = \"none\"\nexclusion_bonds = 4294967297", "contact.exclusion_bonds",
-       "beyond the range of this key"},
+      {"model = \"none\"", "model = \"none\"\nexclusion_bonds = 4294967297",
+       "contact.exclusion_bonds", "beyond the range of this key"},
   };
   for (const Bad& b : cases) {
     SCOPED_TRACE(b.to);
@@ -218,7 +219,8 @@ std::string sheet(const std::string& stages, bool floor = true,
   return R"([domain]
 lo = [0, 0, "-0.1 mm"]
 hi = ["1 mm", "1 mm", "1 mm"]
-periodic = )" + periodic + R"(
+periodic = )" +
+         periodic + R"(
 
 [materials.pulp]
 density = "1500 kg/m^3"
@@ -228,14 +230,15 @@ youngs_modulus = "30 GPa"
 material = "pulp"
 radius = "10 um"
 points = [["0.1 mm", "0.5 mm", "20 um"], ["0.9 mm", "0.5 mm", "20 um"]]
-)" + std::string(floor ? R"(
+)" +
+         std::string(floor ? R"(
 [[walls]]
 name = "floor"
 point = [0, 0, 0]
 normal = [0, 0, 1]
 material = "pulp"
 )"
-                         : "") +
+                           : "") +
          R"(
 [contact]
 model = "hertz"
@@ -274,10 +277,10 @@ struct Command {
   std::string out, err;
 };
 Command fibrenet(const std::string& args) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("fibrenet_cli_" + std::string(::testing::UnitTest::GetInstance()
-                                                          ->current_test_info()
-                                                          ->name()));
+  const fs::path dir =
+      fs::temp_directory_path() /
+      ("fibrenet_cli_" +
+       std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
   fs::create_directories(dir);
   const std::string command = std::string(FIBRENET_BINARY_DIR) + "/dem/fibrenet " + args + " >" +
                               (dir / "out").string() + " 2>" + (dir / "err").string();
@@ -316,8 +319,9 @@ TEST(CaseRobustness, StageNeedsOfTheSceneAreCheckedAtTheStagesLine) {
 
   bad(sheet(stage("zd_compression"), false), "zd_compression", "floor");
   bad(sheet(stage("press", "target_thickness = \"10 um\"\n"), false), "press", "floor");
-  bad(sheet(stage("emboss", "target_thickness = \"10 um\"\npattern_height = \"5 um\"\n"
-                            "pattern_radius = \"50 um\"\npattern_pitch = \"200 um\"\n"),
+  bad(sheet(stage("emboss",
+                  "target_thickness = \"10 um\"\npattern_height = \"5 um\"\n"
+                  "pattern_radius = \"50 um\"\npattern_pitch = \"200 um\"\n"),
             false),
       "emboss", "floor");
   bad(sheet(stage("tensile"), true, "[\"y\"]"), "tensile", "periodic in x and y");
@@ -326,14 +330,15 @@ TEST(CaseRobustness, StageNeedsOfTheSceneAreCheckedAtTheStagesLine) {
   // A tensile test that does not restore the sheet leaves it cut open in x, without walls.
   bad(sheet(stage("tensile", "restore = false\n") + stage("zd_compression")), "zd_compression",
       "periodic in x and y");
-  bad(sheet(stage("tensile", "restore = false\n") + stage("dynamics") + stage("press")),
-      "press", "periodic in x and y");
+  bad(sheet(stage("tensile", "restore = false\n") + stage("dynamics") + stage("press")), "press",
+      "periodic in x and y");
   // Only a press that releases a platen held by an earlier one may have no target.
   bad(sheet(stage("press")), "press", "give target_thickness or target_pressure");
   bad(sheet(stage("press", "target_thickness = \"10 um\"\n") + stage("press")), "press",
       "give target_thickness or target_pressure", true);
-  const std::string generate = "slab_bottom = 0\nslab_top = \"0.5 mm\"\nfibre_count = 1\n"
-                               "[[stages.furnish]]\nlength = \"0.5 mm\"\nmaterial = ";
+  const std::string generate =
+      "slab_bottom = 0\nslab_top = \"0.5 mm\"\nfibre_count = 1\n"
+      "[[stages.furnish]]\nlength = \"0.5 mm\"\nmaterial = ";
   bad(sheet(stage("generate", generate + "\"nylon\"\n")), "generate", "\"nylon\"");
   bad(sheet(stage("generate", generate + "\"pulp\"\n"), true, "[\"x\"]"), "generate",
       "periodic in x and y");
@@ -469,8 +474,8 @@ TEST(CaseRobustness, ADirectoryIsNoCaseFile) {
 TEST(CaseRobustness, SafetyIsAFractionAboveZero) {
   for (const char* safety : {"0", "-0.1", "1.5"}) {
     SCOPED_TRACE(safety);
-    const std::string text = replaced("[output]", "[integration]\nsafety = " +
-                                                      std::string(safety) + "\n\n[output]");
+    const std::string text =
+        replaced("[output]", "[integration]\nsafety = " + std::string(safety) + "\n\n[output]");
     EXPECT_TRUE(contains(outcome(text, "bad.toml"),
                          "bad.toml:" + std::to_string(line_of(text, "safety =")) +
                              ": key 'integration.safety': must be in (0, 1]"));

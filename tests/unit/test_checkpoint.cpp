@@ -134,7 +134,8 @@ TEST(Checkpoint, RestartAcrossRebuildsAndSortsIsBitExact) {
   for (Scheme scheme : {Scheme::SymplecticEuler, Scheme::VelocityVerlet}) {
     SCOPED_TRACE(scheme == Scheme::SymplecticEuler ? "symplectic Euler" : "velocity Verlet");
     const Restart r = restart(scheme, true, path);
-    ASSERT_GT(r.after.neighbors().builds, r.before.neighbors().builds) << "no rebuild after restart";
+    ASSERT_GT(r.after.neighbors().builds, r.before.neighbors().builds)
+        << "no rebuild after restart";
     ASSERT_GT(r.after.scene().book.last_sort_step, 200) << "no spatial sort after restart";
     ASSERT_FALSE(std::is_sorted(r.after.scene().beads.gid.begin(), r.after.scene().beads.gid.end()))
         << "the sort left the beads in order";

@@ -242,9 +242,9 @@ TEST(SegmentDrag, StraightFibreSumIsWholeFibre) {
   const Vec3 wt = w.dot(t) * t;
   const Vec3 whole = kL * (sb.xi_t * wt + sb.xi_n * (w - wt));
   for (int n : {1, 7, 50, 200})
-    EXPECT_LT(
-        (fibrecfd::straight_fibre_drag(t, n, kL, kA, w, kRho, kMu) - whole).norm() / whole.norm(),
-        1e-12)
+    EXPECT_LT((fibrecfd::straight_fibre_drag(t, n, kL, kA, w, kRho, kMu) - whole).norm() /
+                  whole.norm(),
+              1e-12)
         << n << " segments";
 }
 

@@ -84,11 +84,13 @@ TEST(FibreBonding, RandomFractionIsReproducibleAndIndependentOfBeadOrder) {
   auto bonded = [](const System& s) {
     std::set<std::pair<int64_t, int64_t>> p;
     for (size_t k = 0; k < s.scene().bonds.size(); ++k)
-      p.insert(std::minmax(s.scene().beads.gid[s.scene().bonds.i[k]], s.scene().beads.gid[s.scene().bonds.j[k]]));
+      p.insert(std::minmax(s.scene().beads.gid[s.scene().bonds.i[k]],
+                           s.scene().beads.gid[s.scene().bonds.j[k]]));
     return p;
   };
   EXPECT_EQ(bonded(s1), bonded(s2));
   // Bonded pairs no longer interact by contact.
   for (size_t n = 0; n < s1.neighbors().size(); ++n)
-    EXPECT_FALSE(bonded(s1).count(std::minmax(s1.scene().beads.gid[s1.neighbors().i[n]], s1.scene().beads.gid[s1.neighbors().j[n]])));
+    EXPECT_FALSE(bonded(s1).count(std::minmax(s1.scene().beads.gid[s1.neighbors().i[n]],
+                                              s1.scene().beads.gid[s1.neighbors().j[n]])));
 }

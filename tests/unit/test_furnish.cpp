@@ -294,7 +294,10 @@ TEST(Placement, NoOverlapsBruteForce) {
   spec.furnishes = {f};
   const std::vector<GeneratedFibre> fibres = generate_network(spec, pulp());
   const Domain box = spec.domain();
-  struct Bead { Vec3 x; size_t fibre, index; };
+  struct Bead {
+    Vec3 x;
+    size_t fibre, index;
+  };
   std::vector<Bead> beads;
   int outside = 0;
   for (size_t n = 0; n < fibres.size(); ++n)
@@ -318,7 +321,8 @@ TEST(Placement, NoOverlapsBruteForce) {
   EXPECT_GE(closest, 20e-6 * (1 - 1e-12));
   const NetworkReport r = report_network(fibres, pulp(), box);
   std::cout << fibres.size() << " fibres, " << beads.size() << " beads, closest pair "
-            << closest * 1e6 << " µm, fill " << 100 * r.basis_weight / 1500 / (spec.z1 - spec.z0) << " %\n";
+            << closest * 1e6 << " µm, fill " << 100 * r.basis_weight / 1500 / (spec.z1 - spec.z0)
+            << " %\n";
 }
 
 // |M − M_target| ≤ half the mass of the last fibre (the rule of docs/forming.md); with two
@@ -344,8 +348,8 @@ TEST(Placement, BasisWeightWithinOneFibre) {
   EXPECT_LE(std::fabs(mass[1] - 0.3 * (mass[0] + mass[1])), heaviest);
   const NetworkReport r = report_network(fibres, pulp(), spec.domain());
   EXPECT_NEAR(r.basis_weight, (mass[0] + mass[1]) / area, 1e-12);
-  std::cout << "basis weight " << r.basis_weight * 1e3 << " g/m² for 20 g/m² ("
-            << fibres.size() << " fibres; heaviest " << heaviest * 1e3 / area << " g/m²)\n";
+  std::cout << "basis weight " << r.basis_weight * 1e3 << " g/m² for 20 g/m² (" << fibres.size()
+            << " fibres; heaviest " << heaviest * 1e3 / area << " g/m²)\n";
 }
 
 TEST(Placement, SameSeedSameNetwork) {
@@ -423,7 +427,8 @@ TEST(Placement, SoftwoodSheetTiming) {
     const FormingSpec spec = softwood(size < 5e-3 ? 20 : 60, size);
     const auto t0 = std::chrono::steady_clock::now();
     const std::vector<GeneratedFibre> fibres = generate_network(spec, pulp());
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const NetworkReport r = report_network(fibres, pulp(), spec.domain());
     std::cout << spec.basis_weight * 1e3 << " g/m², " << size * 1e3 << " mm × " << size * 1e3
               << " mm: " << r.fibres << " fibres, " << r.beads << " beads, length "

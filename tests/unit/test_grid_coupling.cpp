@@ -27,7 +27,8 @@ System scene() {
   }
   s.edit().add_fibre(f1, a, mat);
   s.edit().add_fibre(f2, a, mat);
-  for (int k = 0; k < 3; ++k) s.edit().add_fibre({Vec3(0.5e-3 + 0.4e-3 * k, 0.7e-3, 0.6e-3)}, 20e-6, mat);
+  for (int k = 0; k < 3; ++k)
+    s.edit().add_fibre({Vec3(0.5e-3 + 0.4e-3 * k, 0.7e-3, 0.6e-3)}, 20e-6, mat);
   s.edit_contact().normal = NormalLaw::None;
   return s;
 }
@@ -60,16 +61,19 @@ TEST(GridCoupling, FluidSourceIsMinusTheBeadsDragImpulse) {
   for (int fluid_step = 0; fluid_step < 3; ++fluid_step) {
     c.set_fluid_velocity(random_velocity(grid().size()), s.scene());
     Vec3 p0 = Vec3::Zero(), p1 = Vec3::Zero();
-    for (size_t i = 0; i < s.scene().beads.size(); ++i) p0 += s.scene().beads.mass[i] * s.scene().beads.v[i];
+    for (size_t i = 0; i < s.scene().beads.size(); ++i)
+      p0 += s.scene().beads.mass[i] * s.scene().beads.v[i];
     const int substeps = 50;
     const double t0 = s.scene().time;
     s.run(substeps);
-    for (size_t i = 0; i < s.scene().beads.size(); ++i) p1 += s.scene().beads.mass[i] * s.scene().beads.v[i];
+    for (size_t i = 0; i < s.scene().beads.size(); ++i)
+      p1 += s.scene().beads.mass[i] * s.scene().beads.v[i];
     const double interval = s.scene().time - t0;
     const ExchangeFields f = c.exchange(s.scene(), interval, Exchange{});
     Vec3 fluid = Vec3::Zero();
     for (size_t k = 0; k < grid().size(); ++k)
-      for (int a = 0; a < 3; ++a) fluid[a] += f.drag_source[3 * k + a] * c.grid().cell_volume() * interval;
+      for (int a = 0; a < 3; ++a)
+        fluid[a] += f.drag_source[3 * k + a] * c.grid().cell_volume() * interval;
     ASSERT_GT((p1 - p0).norm(), 0);
     EXPECT_LT((fluid + (p1 - p0)).norm(), 1e-11 * (p1 - p0).norm()) << fluid_step;
   }

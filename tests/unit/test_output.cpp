@@ -254,10 +254,12 @@ TEST(OutputFile, XdmfOfBeadsWithoutBondsNamesTheirVertices) {
   std::ifstream in(path_in_temp("fibrenet_test_vertices.xdmf"));
   std::stringstream text;
   text << in.rdbuf();
-  EXPECT_NE(text.str().find("<Topology TopologyType=\"Polyvertex\" NodesPerElement=\"1\" "
-                            "NumberOfElements=\"3\">\n     <DataItem Dimensions=\"3\" NumberType=\"Int\" "
-                            "Precision=\"4\" Format=\"HDF\">fibrenet_test_vertices.snapshots/000000.h5:/vertices"),
-            std::string::npos)
+  EXPECT_NE(
+      text.str().find(
+          "<Topology TopologyType=\"Polyvertex\" NodesPerElement=\"1\" "
+          "NumberOfElements=\"3\">\n     <DataItem Dimensions=\"3\" NumberType=\"Int\" "
+          "Precision=\"4\" Format=\"HDF\">fibrenet_test_vertices.snapshots/000000.h5:/vertices"),
+      std::string::npos)
       << text.str();
 }
 
@@ -283,7 +285,8 @@ TEST(OutputFile, NonFiniteRowIsRefusedAndNotWritten) {
     out.append_timeseries(s);
     FAIL() << "a non-finite row was written";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("the state is not physical"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("the state is not physical"), std::string::npos)
+        << e.what();
     EXPECT_NE(std::string(e.what()).find("inf"), std::string::npos) << e.what();
   }
   const Reader r(path);

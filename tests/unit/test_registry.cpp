@@ -54,7 +54,8 @@ TEST(Registry, ContactKeysListTheRegisteredLaws) {
   EXPECT_EQ(contact.find("model")->choices, names_of(normal_laws()));
   EXPECT_EQ(contact.find("tangential")->choices, names_of(tangential_laws()));
   EXPECT_EQ(contact.find("model")->fallback, "\"" + normal_laws().front().name + "\"");
-  for (const auto& law : normal_laws()) EXPECT_TRUE(contains(contact.find("model")->meaning, law.meaning));
+  for (const auto& law : normal_laws())
+    EXPECT_TRUE(contains(contact.find("model")->meaning, law.meaning));
 }
 
 // Each pair of registered laws is read from its name, and the kernels chosen at set-up are its.
@@ -75,7 +76,8 @@ TEST(Registry, EveryRegisteredContactLawSelectsItsKernels) {
       }
       std::string tag;
       detail::visit_law(TangentialLaws{}, tangential.value, [&](auto law) { tag = law.tag; });
-      EXPECT_TRUE(contains(kernels, normal.name + "/" + tag)) << normal.name << " " << tangential.name;
+      EXPECT_TRUE(contains(kernels, normal.name + "/" + tag))
+          << normal.name << " " << tangential.name;
       c.system.step_once();
       EXPECT_LT(c.system.scene().beads.f[0].x(), 0) << normal.name << ": the touching pair repels";
     }
@@ -98,7 +100,8 @@ TEST(Registry, ChoiceReturnsTheEntryAndListsTheNamesOfTheOthers) {
     w.choice("pick", family);
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
-    EXPECT_TRUE(contains(e.what(), "(did you mean \"second\"?); valid values: \"first\", \"second\""));
+    EXPECT_TRUE(
+        contains(e.what(), "(did you mean \"second\"?); valid values: \"first\", \"second\""));
   }
 }
 
@@ -116,9 +119,8 @@ TEST(Registry, SphereDragLawsAreOneList) {
   }
   const Parameter& key = *stage_schema(*std::find_if(stage_types().begin(), stage_types().end(),
                                                      [](const StageType& t) {
-                                                       return t.name == "deposit";
-                                                     }))
-                              .find("sphere_drag");
+    return t.name == "deposit";
+                          })).find("sphere_drag");
   EXPECT_EQ(key.choices, names_of(fibrecfd::sphere_drag_laws()));
 }
 
@@ -154,8 +156,9 @@ TEST(Registry, FibrecfdRefusalsBecomeErrors) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / "fibrenet_test_registry_fibrecfd";
   fs::remove_all(dir);
-  const std::string text = two_spheres(
-      "model = \"hertz\"", "[[stages]]\ntype = \"deposit\"\nsteps = 2\nfluid_density = 0\n");
+  const std::string text =
+      two_spheres("model = \"hertz\"",
+                  "[[stages]]\ntype = \"deposit\"\nsteps = 2\nfluid_density = 0\n");
   try {
     run_case(parse_case(text, "case.toml"), {dir.string(), ""}, std::tmpfile());
     ADD_FAILURE() << "no error";

@@ -7,9 +7,9 @@ namespace fibredem::testing {
 struct Beam {
   System s;
   int tip = 0;
-  double a = 10e-6;      // fibre radius [m]
+  double a = 10e-6;  // fibre radius [m]
   double E = 30e9, G = 11.5e9, kappa = 0.9, rho = 1500;
-  double L = 0;          // free length [m]
+  double L = 0;  // free length [m]
   double A() const { return kPi * a * a; }
   double I() const { return kPi * a * a * a * a / 4; }
   double J() const { return 2 * I(); }
@@ -51,7 +51,8 @@ inline void relax(System& s, double speed, int64_t max_steps) {
     s.run(200);
     double vmax = 0;  // largest bead speed, rotation included (ω a)
     for (size_t i = 0; i < s.scene().beads.size(); ++i)
-      vmax = std::max({vmax, s.scene().beads.v[i].norm(), s.scene().beads.w[i].norm() * s.scene().beads.radius[i]});
+      vmax = std::max({vmax, s.scene().beads.v[i].norm(),
+                       s.scene().beads.w[i].norm() * s.scene().beads.radius[i]});
     if (vmax < speed) return;
   }
 }

@@ -35,7 +35,8 @@ TEST(Beam, CantileverTipLoadMatchesTimoshenko) {
   add_tip_load(b, Vec3(0, 0, -P), Vec3::Zero());
   b.s.set_up();
   relax(b.s, tip_speed_tolerance(b), 400000);
-  const double expected = P * std::pow(b.L, 3) / (3 * b.E * b.I()) + P * b.L / (b.kappa * b.G * b.A());
+  const double expected =
+      P * std::pow(b.L, 3) / (3 * b.E * b.I()) + P * b.L / (b.kappa * b.G * b.A());
   const double got = -b.s.scene().beads.x[b.tip].z();
   RecordProperty("relative_error", std::to_string(got / expected - 1));
   EXPECT_NEAR(got / expected, 1.0, 5e-3) << "tip deflection " << got << " m vs " << expected;
@@ -44,11 +45,13 @@ TEST(Beam, CantileverTipLoadMatchesTimoshenko) {
 // Self-weight: δ = q L⁴ / (8 E I) + q L² / (2 κ G A), q = ρ A g. Tolerance 1 % (lumped masses).
 TEST(Beam, CantileverSelfWeight) {
   Beam b = damped_cantilever();
-  b.s.edit().gravity = Vec3(0, 0, -1e4);  // a strong field so the deflection is well above round-off
+  b.s.edit().gravity =
+      Vec3(0, 0, -1e4);  // a strong field so the deflection is well above round-off
   b.s.set_up();
   relax(b.s, 1e-9, 400000);
   const double q = b.rho * b.A() * 1e4;
-  const double expected = q * std::pow(b.L, 4) / (8 * b.E * b.I()) + q * b.L * b.L / (2 * b.kappa * b.G * b.A());
+  const double expected =
+      q * std::pow(b.L, 4) / (8 * b.E * b.I()) + q * b.L * b.L / (2 * b.kappa * b.G * b.A());
   const double got = -b.s.scene().beads.x[b.tip].z();
   RecordProperty("relative_error", std::to_string(got / expected - 1));
   EXPECT_NEAR(got / expected, 1.0, 1e-2) << "tip deflection " << got << " m vs " << expected;
@@ -103,7 +106,8 @@ TEST(Beam, FirstBendingFrequency) {
   while (b.s.scene().time < 6.2 * period) {
     b.s.step_once();
     const double z = b.s.scene().beads.x[b.tip].z();
-    if (prev < 0 && z >= 0) crossings.push_back(prev_t + (b.s.scene().time - prev_t) * (-prev) / (z - prev));
+    if (prev < 0 && z >= 0)
+      crossings.push_back(prev_t + (b.s.scene().time - prev_t) * (-prev) / (z - prev));
     prev = z;
     prev_t = b.s.scene().time;
   }

@@ -49,10 +49,14 @@ double load_at_failure(System& s, const Mode& mode, const BondType& T) {
   if (s.scene().bonds.size() == 1) return -1;
   const double t = s.scene().broken_bonds.at(0).time;  // forces evaluated at this time broke it
   switch (mode.ratio_index) {
-    case 0: return T.kn * mode.v1.norm() * t;
-    case 1: return T.ks * mode.v1.norm() * t;
-    case 2: return T.kb * std::sin((mode.w1 - mode.w0).norm() * t);
-    default: return T.kt * std::sin((mode.w1 - mode.w0).norm() * t);
+    case 0:
+      return T.kn * mode.v1.norm() * t;
+    case 1:
+      return T.ks * mode.v1.norm() * t;
+    case 2:
+      return T.kb * std::sin((mode.w1 - mode.w0).norm() * t);
+    default:
+      return T.kt * std::sin((mode.w1 - mode.w0).norm() * t);
   }
 }
 

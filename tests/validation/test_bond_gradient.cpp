@@ -27,7 +27,8 @@ System random_bond(std::mt19937& rng, double relative_angle) {
   const Quat common(Eigen::AngleAxisd(kPi * u(rng), Vec3(u(rng), u(rng), u(rng)).normalized()));
   for (int b = 0; b < 2; ++b)
     s.drive().beads.q[b] = Quat(Eigen::AngleAxisd(relative_angle * u(rng),
-                                          Vec3(u(rng), u(rng), u(rng)).normalized())) * common;
+                                                  Vec3(u(rng), u(rng), u(rng)).normalized())) *
+                           common;
   return s;
 }
 
@@ -61,7 +62,8 @@ TEST_P(BondGradient, ForcesAndTorquesAreMinusEnergyGradient) {
         s.edit().beads.x[b][k] = x0[k] - hx;
         const double em = strain_energy(s);
         s.edit().beads.x[b] = x0;
-        EXPECT_NEAR(-(ep - em) / (2 * hx), f[b][k], 1e-6 * fscale) << "force, bead " << b << " axis " << k;
+        EXPECT_NEAR(-(ep - em) / (2 * hx), f[b][k], 1e-6 * fscale)
+            << "force, bead " << b << " axis " << k;
 
         const Quat q0 = s.scene().beads.q[b];
         s.edit().beads.q[b] = Quat(Eigen::AngleAxisd(hphi, Vec3::Unit(k))) * q0;
@@ -83,9 +85,11 @@ TEST(BondGradientExact, BendingAndTwistForLargeRotations) {
   std::mt19937 rng(777);
   for (int trial = 0; trial < 20; ++trial) {
     System s = random_bond(rng, 1.0);
-    Quat dq = s.scene().beads.q[0].conjugate() * s.scene().beads.q[1] * s.scene().bonds.q0[0].conjugate();
+    Quat dq =
+        s.scene().beads.q[0].conjugate() * s.scene().beads.q[1] * s.scene().bonds.q0[0].conjugate();
     const Quat half = Quat::Identity().slerp(0.5, dq);
-    s.edit().beads.x[1] = s.edit().beads.x[0] + (s.edit().beads.q[0] * half) * s.edit().bonds.d_i[0];  // no stretch or shear
+    s.edit().beads.x[1] = s.edit().beads.x[0] + (s.edit().beads.q[0] * half) *
+                                                    s.edit().bonds.d_i[0];  // no stretch or shear
     s.compute_forces();
     const Vec3 t1 = s.scene().beads.t[1];
     const double h = 1e-7;

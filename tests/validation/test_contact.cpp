@@ -45,7 +45,9 @@ Material sphere_material(double E, double nu, double e, double mu) {
 double sphere_mass(double a) { return 4.0 / 3.0 * kPi * a * a * a * kRho; }
 
 // 1/Y* = Σ (1−ν²)/E over the two bodies (one material for both here).
-double yeff(const Material& m) { return m.transverse_modulus / (2 * (1 - m.poisson_ratio * m.poisson_ratio)); }
+double yeff(const Material& m) {
+  return m.transverse_modulus / (2 * (1 - m.poisson_ratio * m.poisson_ratio));
+}
 
 // Hertz impact without damping, F = K δ^{3/2} with K = 4/3 Y* sqrt(R*):
 // ½ m* v² = 2/5 K δ_max^{5/2} gives δ_max = (15 m* v² / (16 Y* sqrt R*))^{2/5}, and
@@ -55,12 +57,14 @@ double yeff(const Material& m) { return m.transverse_modulus / (2 * (1 - m.poiss
 double hertz_delta_max(double meff, double reff, double Y, double v) {
   return std::pow(15 * meff * v * v / (16 * Y * std::sqrt(reff)), 0.4);
 }
-double hertz_tc_constant() { return 2 * 0.4 * std::tgamma(0.4) * std::tgamma(0.5) / std::tgamma(0.9); }
+double hertz_tc_constant() {
+  return 2 * 0.4 * std::tgamma(0.4) * std::tgamma(0.5) / std::tgamma(0.9);
+}
 
 struct Impact {
-  double delta_max = 0;   // largest overlap [m]
-  double t_contact = 0;   // duration of the overlap, crossings interpolated [s]
-  double e = 0;           // −(separation speed)/(approach speed)
+  double delta_max = 0;  // largest overlap [m]
+  double t_contact = 0;  // duration of the overlap, crossings interpolated [s]
+  double e = 0;          // −(separation speed)/(approach speed)
 };
 
 // Head-on impact at approach speed v0 of a sphere of radius a0 on a sphere of radius a1, or on a
@@ -93,9 +97,12 @@ Impact head_on(NormalLaw law, double a0, double a1, const Material& m, double v0
   }
   s.set_up();
   auto overlap = [&] {
-    return wall ? a0 - s.scene().beads.x[0].z() : a0 + a1 - (s.scene().beads.x[1] - s.scene().beads.x[0]).norm();
+    return wall ? a0 - s.scene().beads.x[0].z()
+                : a0 + a1 - (s.scene().beads.x[1] - s.scene().beads.x[0]).norm();
   };
-  auto approach = [&] { return wall ? -s.scene().beads.v[0].z() : (s.scene().beads.v[0] - s.scene().beads.v[1]).x(); };
+  auto approach = [&] {
+    return wall ? -s.scene().beads.v[0].z() : (s.scene().beads.v[0] - s.scene().beads.v[1]).x();
+  };
   Impact out;
   double t_in = -1, prev = overlap();
   for (int64_t n = 0; n < 50'000'000; ++n) {
@@ -174,12 +181,14 @@ struct Floor {
   }
   Vec3 centre_of_mass_velocity() const {
     Vec3 p = Vec3::Zero();
-    for (size_t i = 0; i < s.scene().beads.size(); ++i) p += s.scene().beads.mass[i] * s.scene().beads.v[i];
+    for (size_t i = 0; i < s.scene().beads.size(); ++i)
+      p += s.scene().beads.mass[i] * s.scene().beads.v[i];
     return p / s.scene().mass_total();
   }
   Vec3 centre_of_mass() const {
     Vec3 p = Vec3::Zero();
-    for (size_t i = 0; i < s.scene().beads.size(); ++i) p += s.scene().beads.mass[i] * s.scene().beads.x[i];
+    for (size_t i = 0; i < s.scene().beads.size(); ++i)
+      p += s.scene().beads.mass[i] * s.scene().beads.x[i];
     return p / s.scene().mass_total();
   }
 };
@@ -205,10 +214,13 @@ double slope(const std::vector<double>& t, const std::vector<double>& y) {
 TEST(Hertz, HeadOnImpactPeakOverlapAndContactTime) {
   const Material m = sphere_material(1e7, 0.3, 1.0, 0.0);
   const double v0 = 1.0;
-  struct Case { const char* name; double a0, a1; };
-  for (const Case c : {Case{"equal spheres", kRadius, kRadius},
-                       Case{"spheres 1 mm + 2 mm", kRadius, 2 * kRadius},
-                       Case{"sphere on wall", kRadius, 0.0}}) {
+  struct Case {
+    const char* name;
+    double a0, a1;
+  };
+  for (const Case c :
+       {Case{"equal spheres", kRadius, kRadius}, Case{"spheres 1 mm + 2 mm", kRadius, 2 * kRadius},
+        Case{"sphere on wall", kRadius, 0.0}}) {
     const bool wall = c.a1 <= 0;
     const double m0 = sphere_mass(c.a0), m1 = wall ? 0 : sphere_mass(c.a1);
     const double meff = wall ? m0 : m0 * m1 / (m0 + m1);
@@ -218,8 +230,10 @@ TEST(Hertz, HeadOnImpactPeakOverlapAndContactTime) {
     const double tc = hertz_tc_constant() * dmax / v0;
     const Impact got = head_on(NormalLaw::Hertz, c.a0, c.a1, m, v0, tc / 2000);
     const double err_d = got.delta_max / dmax - 1, err_t = got.t_contact / tc - 1;
-    figure("Hertz %s: delta_max %.6e m (theory %.6e, error %+.2e), t_c %.6e s (theory %.6e, "
-           "error %+.2e), e %.6f", c.name, got.delta_max, dmax, err_d, got.t_contact, tc, err_t, got.e);
+    figure(
+        "Hertz %s: delta_max %.6e m (theory %.6e, error %+.2e), t_c %.6e s (theory %.6e, "
+        "error %+.2e), e %.6f",
+        c.name, got.delta_max, dmax, err_d, got.t_contact, tc, err_t, got.e);
     EXPECT_NEAR(got.delta_max / dmax, 1.0, 0.01) << c.name;
     EXPECT_NEAR(got.t_contact / tc, 1.0, 0.01) << c.name;
     EXPECT_NEAR(got.e, 1.0, 1e-3) << c.name << ": an undamped impact is elastic";
@@ -235,8 +249,8 @@ TEST(Hertz, ContactTimeScalesAsVelocityToMinusOneFifth) {
   for (double v0 : {0.01, 0.1, 1.0}) {
     const double tc = hertz_tc_constant() * hertz_delta_max(meff, reff, Y, v0) / v0;
     const Impact got = head_on(NormalLaw::Hertz, kRadius, kRadius, m, v0, tc / 2000);
-    figure("Hertz v0 = %.2f m/s: t_c %.6e s, theory 2.868 (m*^2/(R* Y*^2 v))^(1/5) = %.6e s",
-           v0, got.t_contact, 2.8683 * std::pow(meff * meff / (reff * Y * Y * v0), 0.2));
+    figure("Hertz v0 = %.2f m/s: t_c %.6e s, theory 2.868 (m*^2/(R* Y*^2 v))^(1/5) = %.6e s", v0,
+           got.t_contact, 2.8683 * std::pow(meff * meff / (reff * Y * Y * v0), 0.2));
     EXPECT_NEAR(got.t_contact / tc, 1.0, 0.01) << "v0 = " << v0;
   }
 }
@@ -253,8 +267,8 @@ TEST(Restitution, LinearReproducesInput) {
     const double lne = std::log(e), beta = lne / std::sqrt(lne * lne + kPi * kPi);
     const double tc = kPi / (std::sqrt(kn / meff) * std::sqrt(1 - beta * beta));
     const Impact got = head_on(NormalLaw::Linear, kRadius, kRadius, m, 1.0, tc / 2000);
-    figure("Restitution linear e = %.1f: measured %.6f (error %+.2e), t_c %.6e s (theory %.6e)",
-           e, got.e, got.e / e - 1, got.t_contact, tc);
+    figure("Restitution linear e = %.1f: measured %.6f (error %+.2e), t_c %.6e s (theory %.6e)", e,
+           got.e, got.e / e - 1, got.t_contact, tc);
     EXPECT_NEAR(got.e / e, 1.0, 0.02) << "e = " << e;
     EXPECT_NEAR(got.t_contact / tc, 1.0, 0.02) << "e = " << e;
   }
@@ -279,11 +293,13 @@ TEST(Restitution, HertzLiggghtsDamping) {
       e_at[k++] = head_on(NormalLaw::Hertz, kRadius, kRadius, m, v0, tc / 2000).e;
     }
     const double ref = hertz_restitution_rk4(meff, reff, Y, e, 1.0);
-    const double tc_wall = hertz_tc_constant() * hertz_delta_max(sphere_mass(kRadius), kRadius, Y, 1.0);
+    const double tc_wall =
+        hertz_tc_constant() * hertz_delta_max(sphere_mass(kRadius), kRadius, Y, 1.0);
     const double e_wall = head_on(NormalLaw::Hertz, kRadius, 0, m, 1.0, tc_wall / 2000).e;
-    figure("Restitution Hertz e = %.1f: measured %.6f (v0 = 1 m/s), %.6f (v0 = 0.1 m/s), "
-           "on a wall %.6f; RK4 of the same law %.6f; deviation from input %+.2f %%",
-           e, e_at[1], e_at[0], e_wall, ref, 100 * (e_at[1] / e - 1));
+    figure(
+        "Restitution Hertz e = %.1f: measured %.6f (v0 = 1 m/s), %.6f (v0 = 0.1 m/s), "
+        "on a wall %.6f; RK4 of the same law %.6f; deviation from input %+.2f %%",
+        e, e_at[1], e_at[0], e_wall, ref, 100 * (e_at[1] / e - 1));
     EXPECT_NEAR(e_at[1] / ref, 1.0, 0.002) << "e = " << e;
     EXPECT_NEAR(e_at[0] / e_at[1], 1.0, 0.002) << "e = " << e;
     EXPECT_NEAR(e_wall / e_at[1], 1.0, 0.002) << "e = " << e;
@@ -317,10 +333,11 @@ TEST(Coulomb, SphereSlidingOnWallDeceleratesAtMuG) {
   const double inertia = 0.4 * mass * kRadius * kRadius;
   const double v_roll = v0 / (1 + inertia / (mass * c * c));
   const double slip = f.s.scene().beads.v[0].x() - c * f.s.scene().beads.w[0].y();
-  figure("Coulomb sphere sliding: deceleration %.6f m/s^2 vs mu g = %.6f (error %+.2e); rolling "
-         "speed %.6f m/s vs %.6f (error %+.2e), slip speed %.2e m/s",
-         decel, mu * kG, decel / (mu * kG) - 1, f.s.scene().beads.v[0].x(), v_roll,
-         f.s.scene().beads.v[0].x() / v_roll - 1, slip);
+  figure(
+      "Coulomb sphere sliding: deceleration %.6f m/s^2 vs mu g = %.6f (error %+.2e); rolling "
+      "speed %.6f m/s vs %.6f (error %+.2e), slip speed %.2e m/s",
+      decel, mu * kG, decel / (mu * kG) - 1, f.s.scene().beads.v[0].x(), v_roll,
+      f.s.scene().beads.v[0].x() / v_roll - 1, slip);
   EXPECT_NEAR(decel / (mu * kG), 1.0, 0.01);
   EXPECT_NEAR(f.s.scene().beads.v[0].x() / v_roll, 1.0, 0.01);
   EXPECT_LT(std::fabs(slip), 1e-3 * v0);
@@ -331,8 +348,8 @@ namespace {
 // carries the same load); bending bonds keep it from rolling.
 void add_lying_fibre(Floor& f, double normal_g) {
   const double h = f.resting_height(kRadius, sphere_mass(kRadius) * normal_g);
-  f.s.edit().add_fibre({Vec3(-2 * kRadius, 0, h), Vec3(0, 0, h), Vec3(2 * kRadius, 0, h)}, kRadius, f.mat,
-                false);
+  f.s.edit().add_fibre({Vec3(-2 * kRadius, 0, h), Vec3(0, 0, h), Vec3(2 * kRadius, 0, h)}, kRadius,
+                       f.mat, false);
 }
 Material fibre_material(double mu) {
   Material m = sphere_material(1e7, 0.3, 0.5, mu);
@@ -362,9 +379,10 @@ TEST(Coulomb, FibreSlidingOnWallDeceleratesAtMuG) {
   }
   const double decel = -slope(t, v);
   const double v_end = f.centre_of_mass_velocity().norm();
-  figure("Coulomb fibre (3 beads, dt %.3g s) sliding: deceleration %.6f m/s^2 vs mu g = %.6f "
-         "(error %+.2e); speed after stopping %.2e m/s",
-         f.s.dt(), decel, mu * kG, decel / (mu * kG) - 1, v_end);
+  figure(
+      "Coulomb fibre (3 beads, dt %.3g s) sliding: deceleration %.6f m/s^2 vs mu g = %.6f "
+      "(error %+.2e); speed after stopping %.2e m/s",
+      f.s.dt(), decel, mu * kG, decel / (mu * kG) - 1, v_end);
   EXPECT_NEAR(decel / (mu * kG), 1.0, 0.01);
   EXPECT_LT(v_end, 1e-3 * v0);
 }
@@ -392,14 +410,18 @@ TEST(Coulomb, FibreOnInclineSticksBelowAndSlidesAboveFrictionAngle) {
     const double creep = f.centre_of_mass().x() - x_settled;
     const double acc = slope(t, v);
     if (ratio < 1) {
-      figure("Coulomb fibre on incline tan(theta) = %.2f mu: sticks, creep over the last %.2f s "
-             "%.2e m, speed %.2e m/s", ratio, 0.7 * T, creep, f.centre_of_mass_velocity().norm());
+      figure(
+          "Coulomb fibre on incline tan(theta) = %.2f mu: sticks, creep over the last %.2f s "
+          "%.2e m, speed %.2e m/s",
+          ratio, 0.7 * T, creep, f.centre_of_mass_velocity().norm());
       EXPECT_LT(std::fabs(creep), 1e-9) << "tan θ = " << ratio << " μ: must stick";
       EXPECT_LT(f.centre_of_mass_velocity().norm(), 1e-6);
     } else {
       const double a = kG * (std::sin(th) - mu * std::cos(th));
-      figure("Coulomb fibre on incline tan(theta) = %.2f mu: slides, a = %.6f m/s^2 vs "
-             "g(sin - mu cos) = %.6f (error %+.2e)", ratio, acc, a, acc / a - 1);
+      figure(
+          "Coulomb fibre on incline tan(theta) = %.2f mu: slides, a = %.6f m/s^2 vs "
+          "g(sin - mu cos) = %.6f (error %+.2e)",
+          ratio, acc, a, acc / a - 1);
       EXPECT_NEAR(acc / a, 1.0, 0.01);
     }
   }
@@ -413,7 +435,8 @@ TEST(Coulomb, SphereOnInclineRollsBelowAndSlidesAbove) {
     const double th = std::atan(tan_th);
     Floor f(sphere_material(1e7, 0.3, 0.5, mu), kG * Vec3(std::sin(th), 0, -std::cos(th)), 5e-6);
     const double mass = sphere_mass(kRadius);
-    f.s.edit().add_fibre({Vec3(0, 0, f.resting_height(kRadius, mass * kG * std::cos(th)))}, kRadius, f.mat);
+    f.s.edit().add_fibre({Vec3(0, 0, f.resting_height(kRadius, mass * kG * std::cos(th)))}, kRadius,
+                         f.mat);
     f.s.set_up();
     const double T = 0.05;
     std::vector<double> t, v;
@@ -430,8 +453,10 @@ TEST(Coulomb, SphereOnInclineRollsBelowAndSlidesAbove) {
     const bool rolls = tan_th < (1 + mass * c * c / inertia) * mu;
     const double a = rolls ? kG * std::sin(th) / (1 + inertia / (mass * c * c))
                            : kG * (std::sin(th) - mu * std::cos(th));
-    figure("Coulomb sphere on incline tan(theta) = %.2f (mu = %.2f): %s, a = %.6f m/s^2 vs %.6f "
-           "(error %+.2e)", tan_th, mu, rolls ? "rolls" : "slides", acc, a, acc / a - 1);
+    figure(
+        "Coulomb sphere on incline tan(theta) = %.2f (mu = %.2f): %s, a = %.6f m/s^2 vs %.6f "
+        "(error %+.2e)",
+        tan_th, mu, rolls ? "rolls" : "slides", acc, a, acc / a - 1);
     EXPECT_NEAR(acc / a, 1.0, 0.01) << "tan θ = " << tan_th;
     EXPECT_EQ(rolls, tan_th < 0.7);
   }
@@ -445,8 +470,8 @@ TEST(Coulomb, SphereOnInclineRollsBelowAndSlidesAbove) {
 //   v_n' = e v_n,   v_t' = v_t − μ(1+e) v_n,   ω' = 5/2 μ(1+e) v_n / a.
 namespace {
 struct Oblique {
-  double vn = 0, vt = 0, w = 0;   // after the impact: rebound speed, tangential speed, spin
-  double tensile_impulse = 0;     // ∫ max(−F_n, 0) dt [N s]
+  double vn = 0, vt = 0, w = 0;  // after the impact: rebound speed, tangential speed, spin
+  double tensile_impulse = 0;    // ∫ max(−F_n, 0) dt [N s]
   int contact_steps = 0, tensile_steps = 0;
   int tensile_with_friction = 0;  // steps with F_n ≤ 0 and a tangential force
   int below_cap = 0;              // steps with F_n > 0 and |F_t| < μ F_n (1 − 1e-9): not sliding
@@ -525,16 +550,18 @@ TEST(Coulomb, ObliqueImpactInGrossSlidingMatchesImpulseTheory) {
       const double err_pos = got.w / (2.5 * dv_pos(got) / kRadius) - 1;
       const double err_old_pos = old.w / (2.5 * dv_pos(old) / kRadius) - 1;
       const double err_vt = (vt - got.vt) / dv - 1, err_vt_pos = (vt - got.vt) / dv_pos(got) - 1;
-      figure("Coulomb oblique impact mu = %.1f, e = %.1f: spin %.4f rad/s vs rigid 5/2 mu(1+e)vn/a "
-             "= %.4f: error %+.2f %% (liggghts law %+.2f %%); vs 5/2 mu J+/(m a): %+.2f %% "
-             "(liggghts %+.2f %%); tensile impulse %.2f %% of m(1+e)vn", mu, e, got.w, w_rigid,
-             100 * err, 100 * err_old, 100 * err_pos, 100 * err_old_pos,
-             100 * got.tensile_impulse / (mass * (1 + e) * vn));
-      figure("Coulomb oblique impact mu = %.1f, e = %.1f: vt - vt' error %+.2f %% vs rigid, "
-             "%+.2e vs mu J+/m; vn'/(e vn) - 1 = %+.2e; %d contact steps, %d tensile, %d below "
-             "the cap (liggghts law %d), max |F_t|/(mu F_n) %.12f", mu, e, 100 * err_vt,
-             err_vt_pos, got.vn / (e * vn) - 1, got.contact_steps, got.tensile_steps,
-             got.below_cap, old.below_cap, got.worst_cap);
+      figure(
+          "Coulomb oblique impact mu = %.1f, e = %.1f: spin %.4f rad/s vs rigid 5/2 mu(1+e)vn/a "
+          "= %.4f: error %+.2f %% (liggghts law %+.2f %%); vs 5/2 mu J+/(m a): %+.2f %% "
+          "(liggghts %+.2f %%); tensile impulse %.2f %% of m(1+e)vn",
+          mu, e, got.w, w_rigid, 100 * err, 100 * err_old, 100 * err_pos, 100 * err_old_pos,
+          100 * got.tensile_impulse / (mass * (1 + e) * vn));
+      figure(
+          "Coulomb oblique impact mu = %.1f, e = %.1f: vt - vt' error %+.2f %% vs rigid, "
+          "%+.2e vs mu J+/m; vn'/(e vn) - 1 = %+.2e; %d contact steps, %d tensile, %d below "
+          "the cap (liggghts law %d), max |F_t|/(mu F_n) %.12f",
+          mu, e, 100 * err_vt, err_vt_pos, got.vn / (e * vn) - 1, got.contact_steps,
+          got.tensile_steps, got.below_cap, old.below_cap, got.worst_cap);
       const std::string at = "mu = " + std::to_string(mu) + ", e = " + std::to_string(e);
       EXPECT_NEAR(err_pos, 0, 0.005) << at;
       EXPECT_NEAR(err_vt_pos, 0, 1e-9) << at;
@@ -549,9 +576,10 @@ TEST(Coulomb, ObliqueImpactInGrossSlidingMatchesImpulseTheory) {
       worst_pos = std::max(worst_pos, std::fabs(err_pos));
       worst_old_pos = std::max(worst_old_pos, std::fabs(err_old_pos));
     }
-  figure("Coulomb oblique impact: worst spin error vs rigid theory %.2f %% (liggghts law %.2f %%), "
-         "vs 5/2 mu J+/(m a) %.2f %% (liggghts law %.2f %%)", 100 * worst, 100 * worst_old,
-         100 * worst_pos, 100 * worst_old_pos);
+  figure(
+      "Coulomb oblique impact: worst spin error vs rigid theory %.2f %% (liggghts law %.2f %%), "
+      "vs 5/2 mu J+/(m a) %.2f %% (liggghts law %.2f %%)",
+      100 * worst, 100 * worst_old, 100 * worst_pos, 100 * worst_old_pos);
   EXPECT_GT(worst_old, 0.04) << "the test must tell the two laws apart";
   EXPECT_GT(worst_old_pos, 0.005) << "the test must tell the two laws apart";
 }
@@ -565,11 +593,12 @@ TEST(Coulomb, NoTangentialForceWhileTheNormalForceIsTensile) {
   const double mu = 0.3, e = 0.3, vn = 0.5, vt = 2 * 3.5 * mu * (1 + e) * vn;
   const Oblique got = oblique_impact(TangentialLaw::Luding, mu, e, vn, vt);
   const Oblique old = oblique_impact(TangentialLaw::Liggghts, mu, e, vn, vt);
-  figure("Coulomb tensile contact (mu = %.1f, e = %.1f): %d of %d contact steps tensile, %d of "
-         "them with a tangential force (liggghts law: %d of %d); max |F_t|/(mu F_n) %.12f "
-         "(liggghts law %.4f)", mu, e, got.tensile_steps, got.contact_steps,
-         got.tensile_with_friction, old.tensile_with_friction, old.tensile_steps, got.worst_cap,
-         old.worst_cap);
+  figure(
+      "Coulomb tensile contact (mu = %.1f, e = %.1f): %d of %d contact steps tensile, %d of "
+      "them with a tangential force (liggghts law: %d of %d); max |F_t|/(mu F_n) %.12f "
+      "(liggghts law %.4f)",
+      mu, e, got.tensile_steps, got.contact_steps, got.tensile_with_friction,
+      old.tensile_with_friction, old.tensile_steps, got.worst_cap, old.worst_cap);
   ASSERT_GT(got.tensile_steps, 10) << "the damped contact must turn tensile before it ends";
   EXPECT_EQ(got.tensile_with_friction, 0);
   EXPECT_LE(got.worst_cap, 1 + 1e-12);
@@ -582,7 +611,9 @@ TEST(Coulomb, NoTangentialForceWhileTheNormalForceIsTensile) {
 // a bead pressed by a known force F on a held bead comes to rest at the overlap F/k_n (within
 // 0.5 %), for equal and unequal radii.
 TEST(LinearContact, StaticOverlapEqualsLoadOverStiffness) {
-  struct Case { double a0, a1; };
+  struct Case {
+    double a0, a1;
+  };
   for (const Case c : {Case{kRadius, kRadius}, Case{kRadius, 0.5 * kRadius}}) {
     System s;
     Material m = sphere_material(1e7, 0.3, 0.3, 0.0);
@@ -603,8 +634,10 @@ TEST(LinearContact, StaticOverlapEqualsLoadOverStiffness) {
     const double a_star = 2 * c.a0 * c.a1 / (c.a0 + c.a1);
     const double kn = kPi * m.transverse_modulus * a_star / 2;
     const double overlap = c.a0 + c.a1 - (s.scene().beads.x[1] - s.scene().beads.x[0]).norm();
-    figure("Linear contact a0 = %.2g m, a1 = %.2g m: static overlap %.6e m vs F/k_n = %.6e "
-           "(k_n = %.6e N/m, error %+.2e)", c.a0, c.a1, overlap, F / kn, kn, overlap * kn / F - 1);
+    figure(
+        "Linear contact a0 = %.2g m, a1 = %.2g m: static overlap %.6e m vs F/k_n = %.6e "
+        "(k_n = %.6e N/m, error %+.2e)",
+        c.a0, c.a1, overlap, F / kn, kn, overlap * kn / F - 1);
     EXPECT_NEAR(overlap * kn / F, 1.0, 0.005);
   }
 }
@@ -626,7 +659,8 @@ TEST(ContactGradient, ForceIsMinusGradientOfEnergy) {
     std::uniform_real_distribution<double> u(0, 1);
     for (int k = 0; k < 40; ++k) {
       const double a = kRadius * (0.7 + 0.6 * u(rng));
-      s.edit().add_fibre({Vec3(6e-3 * u(rng), 6e-3 * u(rng), 0.8 * kRadius + 4e-3 * u(rng))}, a, mat);
+      s.edit().add_fibre({Vec3(6e-3 * u(rng), 6e-3 * u(rng), 0.8 * kRadius + 4e-3 * u(rng))}, a,
+                         mat);
     }
     PlaneWall w;
     w.material = mat;
@@ -692,15 +726,17 @@ TEST(ContactHistory, SurvivesSpatialSorting) {
     for (int k = 0; k < 6; ++k)
       for (int j = 0; j < 5; ++j)
         for (int i = 0; i < 5; ++i)
-          s.edit().add_fibre({Vec3((i + 0.5) * 2.5e-3 + jitter(rng), (j + 0.5) * 2.5e-3 + jitter(rng),
-                            1.25e-3 + k * 2.5e-3)}, kRadius, mat);
+          s.edit().add_fibre({Vec3((i + 0.5) * 2.5e-3 + jitter(rng),
+                                   (j + 0.5) * 2.5e-3 + jitter(rng), 1.25e-3 + k * 2.5e-3)},
+                             kRadius, mat);
     PlaneWall w;
     w.material = mat;
     s.edit().walls.push_back(w);
     s.set_up();
     s.run(2000);
     std::vector<Vec3> x(s.scene().beads.size());
-    for (size_t k = 0; k < s.scene().beads.size(); ++k) x[s.scene().beads.gid[k]] = s.scene().beads.x[k];
+    for (size_t k = 0; k < s.scene().beads.size(); ++k)
+      x[s.scene().beads.gid[k]] = s.scene().beads.x[k];
     return std::make_pair(x, s.scene().book.last_sort_step);
   };
   const auto [unsorted, never] = bed(0);
@@ -709,7 +745,9 @@ TEST(ContactHistory, SurvivesSpatialSorting) {
   ASSERT_GT(last_sort, 1000) << "the beads must have been sorted during the run";
   double err = 0;
   for (size_t k = 0; k < sorted.size(); ++k) err = std::max(err, (sorted[k] - unsorted[k]).norm());
-  figure("Contact history across spatial sorting: max position difference after 2000 steps "
-         "%.2e radii (sorted every 100 steps vs never)", err / kRadius);
+  figure(
+      "Contact history across spatial sorting: max position difference after 2000 steps "
+      "%.2e radii (sorted every 100 steps vs never)",
+      err / kRadius);
   EXPECT_LT(err / kRadius, 1e-9);
 }

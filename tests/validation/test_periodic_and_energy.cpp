@@ -64,8 +64,8 @@ TEST(Periodic, FibreAcrossBoundaryBehavesAsInside) {
   shifted.run(3000);
   double worst = 0;
   for (size_t k = 0; k < inside.scene().beads.size(); ++k) {
-    const Vec3 d = inside.scene().domain.minimum_image(shifted.scene().beads.x[k] - inside.scene().beads.x[k] -
-                                               Vec3(200e-6, 200e-6, 0));
+    const Vec3 d = inside.scene().domain.minimum_image(
+        shifted.scene().beads.x[k] - inside.scene().beads.x[k] - Vec3(200e-6, 200e-6, 0));
     worst = std::max(worst, d.norm());
   }
   EXPECT_LT(worst, 1e-9 * a);

@@ -42,7 +42,8 @@ double residual(System& s) {
   double r = 0;
   for (size_t i = 0; i < s.scene().beads.size(); ++i)
     if (s.scene().beads.inv_mass[i] > 0)
-      r = std::max({r, s.scene().beads.f[i].norm(), s.scene().beads.t[i].norm() / s.scene().beads.radius[i]});
+      r = std::max({r, s.scene().beads.f[i].norm(),
+                    s.scene().beads.t[i].norm() / s.scene().beads.radius[i]});
   return r;
 }
 
@@ -78,9 +79,10 @@ TEST(Relaxation, CantileverTipLoadMatchesTimoshenko) {
   c.force_scale = kTipLoad;
   const RelaxResult r = relax(b.s, c);
   const double got = -b.s.scene().beads.x[b.tip].z(), expected = timoshenko(b);
-  std::printf("[ figure   ] FIRE cantilever: tip deflection %.6e m vs Timoshenko %.6e m (error "
-              "%+.2e), %lld force evaluations, residual %.2e N\n", got, expected, got / expected - 1,
-              static_cast<long long>(r.force_evaluations), r.residual);
+  std::printf(
+      "[ figure   ] FIRE cantilever: tip deflection %.6e m vs Timoshenko %.6e m (error "
+      "%+.2e), %lld force evaluations, residual %.2e N\n",
+      got, expected, got / expected - 1, static_cast<long long>(r.force_evaluations), r.residual);
   EXPECT_LE(r.residual, 1e-7 * kTipLoad);
   EXPECT_NEAR(got / expected, 1.0, 1e-3);
   // The relaxation is in pseudo-time and leaves the free beads at rest.
@@ -100,12 +102,15 @@ TEST(Relaxation, SphereOnWallReachesStaticLinearAndHertzOverlap) {
     c.tolerance = 1e-9;
     const RelaxResult r = relax(s, c);
     const double Y = E / (2 * (1 - nu * nu));
-    const double expected = law == NormalLaw::Linear ? F / (kPi * E * a)
-                                                     : std::pow(3 * F / (4 * Y * std::sqrt(a)), 2.0 / 3);
+    const double expected = law == NormalLaw::Linear
+                                ? F / (kPi * E * a)
+                                : std::pow(3 * F / (4 * Y * std::sqrt(a)), 2.0 / 3);
     const double got = a - s.scene().beads.x[0].z();
-    std::printf("[ figure   ] FIRE sphere on wall (%s): overlap %.8e m vs %.8e m (error %+.2e), "
-                "%lld force evaluations\n", law == NormalLaw::Linear ? "linear" : "Hertz", got,
-                expected, got / expected - 1, static_cast<long long>(r.force_evaluations));
+    std::printf(
+        "[ figure   ] FIRE sphere on wall (%s): overlap %.8e m vs %.8e m (error %+.2e), "
+        "%lld force evaluations\n",
+        law == NormalLaw::Linear ? "linear" : "Hertz", got, expected, got / expected - 1,
+        static_cast<long long>(r.force_evaluations));
     EXPECT_DOUBLE_EQ(r.force_scale, F);  // the load at the start: the sphere does not touch yet
     EXPECT_NEAR(got / expected, 1.0, 1e-6);
     EXPECT_NEAR(s.scene().walls[0].force.z(), -F, 1e-6 * F);
@@ -134,13 +139,15 @@ TEST(Relaxation, FasterThanViscousDampingToTheSameResidual) {
       steps += 10;
     }
     const double ratio = static_cast<double>(steps) / static_cast<double>(fire_evaluations);
-    std::printf("[ figure   ] residual 1e-6 P: FIRE %lld force evaluations, viscous α = 2ω₁ at "
-                "dt = %.2g dt_c %lld steps, ratio %.1f; tip deflections %.6e and %.6e m\n",
-                static_cast<long long>(fire_evaluations), safety, static_cast<long long>(steps),
-                ratio, -fire.s.scene().beads.x[fire.tip].z(), -damped.s.scene().beads.x[tip].z());
+    std::printf(
+        "[ figure   ] residual 1e-6 P: FIRE %lld force evaluations, viscous α = 2ω₁ at "
+        "dt = %.2g dt_c %lld steps, ratio %.1f; tip deflections %.6e and %.6e m\n",
+        static_cast<long long>(fire_evaluations), safety, static_cast<long long>(steps), ratio,
+        -fire.s.scene().beads.x[fire.tip].z(), -damped.s.scene().beads.x[tip].z());
     EXPECT_LT(residual(damped.s), tol);
     EXPECT_GE(ratio, at_least);
-    EXPECT_NEAR(fire.s.scene().beads.x[fire.tip].z() / damped.s.scene().beads.x[tip].z(), 1.0, 1e-4);
+    EXPECT_NEAR(fire.s.scene().beads.x[fire.tip].z() / damped.s.scene().beads.x[tip].z(), 1.0,
+                1e-4);
   }
 }
 
@@ -149,7 +156,8 @@ TEST(Relaxation, FasterThanViscousDampingToTheSameResidual) {
 TEST(Relaxation, HoldsKinematicBeadsAndWalls) {
   System s = pressed_sphere(NormalLaw::Linear, 1e-3, 1e8, 0.3);
   s.edit().walls[0].velocity = Vec3(0, 0, 0.1);
-  s.edit().add_fibre({Vec3(2.5e-3, 0, 2e-3)}, 1e-3, 0);  // a held bead off the wall, moving sideways
+  s.edit().add_fibre({Vec3(2.5e-3, 0, 2e-3)}, 1e-3,
+                     0);  // a held bead off the wall, moving sideways
   s.edit().beads.make_kinematic(1);
   s.edit().beads.v[1] = Vec3(1, 0, 0);
   s.set_up();

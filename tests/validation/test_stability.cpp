@@ -51,7 +51,7 @@ enum class Arrangement { Column, FibreOnFloor, Crossing };
 const char* name(Arrangement s) {
   return s == Arrangement::Column         ? "column of 4 spheres between walls"
          : s == Arrangement::FibreOnFloor ? "bonded fibre on a floor"
-                                    : "two crossing fibres between walls";
+                                          : "two crossing fibres between walls";
 }
 
 System scene(Arrangement kind, double Et, Scheme scheme, double E = 30e9) {
@@ -62,7 +62,7 @@ System scene(Arrangement kind, double Et, Scheme scheme, double E = 30e9) {
   s.edit_contact().normal = NormalLaw::Linear;
   s.edit_contact().friction = false;
   s.edit_integration().scheme = scheme;
-  s.set_check_every(0);    // the sweep detects blow-up itself
+  s.set_check_every(0);             // the sweep detects blow-up itself
   const double squeeze = 0.01 * a;  // overlap of every contact
   if (kind == Arrangement::Column) {
     for (int k = 0; k < 4; ++k)
@@ -156,8 +156,9 @@ const char* scheme_name(Scheme s) {
 // that lifts off loses the stiff mode, so the growth saturates until dt far
 // exceeds the estimate).
 TEST(Stability, CriticalStepOfSharedBeadsWithinBand) {
-  const std::pair<Arrangement, double> bands[] = {
-      {Arrangement::Column, 1.1}, {Arrangement::FibreOnFloor, 3.0}, {Arrangement::Crossing, 1.5}};
+  const std::pair<Arrangement, double> bands[] = {{Arrangement::Column, 1.1},
+                                                  {Arrangement::FibreOnFloor, 3.0},
+                                                  {Arrangement::Crossing, 1.5}};
   for (const auto& [kind, upper] : bands)
     for (double Et : {1e9, 10e9, 100e9})
       for (Scheme scheme : {Scheme::SymplecticEuler, Scheme::VelocityVerlet}) {

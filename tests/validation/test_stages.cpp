@@ -27,7 +27,8 @@ void run(const std::string& text, const fs::path& dir, const std::string& from =
   std::fclose(quiet);
 }
 
-double curve_attribute(const fs::path& file, const std::string& name, const char* group = "/curve") {
+double curve_attribute(const fs::path& file, const std::string& name,
+                       const char* group = "/curve") {
   const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   double v = std::nan("");
   if (f >= 0) {
@@ -105,7 +106,8 @@ hi = ["0.2 mm", "0.2 mm", "0.2 mm"]
 periodic = ["x", "y"]
 
 [materials.pulp]
-transverse_modulus = ")" + transverse_modulus + R"("
+transverse_modulus = ")" +
+         transverse_modulus + R"("
 friction = 0
 
 [[walls]]
@@ -151,7 +153,8 @@ TEST(EmbeddedFlow, FibreSinksAtSlenderBodyVelocity) {
     std::vector<Vec3> c;
     for (int k = 0; k < 21; ++k) c.push_back(vertical ? Vec3(0, 0, k * l) : Vec3(k * l, 0, 0));
     s.edit().add_fibre(c, a, mat);
-    s.edit().scale_mass(1e-2);  // a hundredth of the inertia: the same terminal state, reached sooner
+    s.edit().scale_mass(
+        1e-2);  // a hundredth of the inertia: the same terminal state, reached sooner
     s.edit_contact().normal = NormalLaw::None;
     s.edit().domain.lo = Vec3::Constant(-1e-2);
     s.edit().domain.hi = Vec3::Constant(1e-2);
@@ -184,11 +187,13 @@ duration = "0.2 ms"
 target_thickness = "40 um"
 speed = "2 m/s"
 release = false
-)", dir);
+)",
+      dir);
   EXPECT_NEAR(curve_attribute(dir / "press.h5", "pressed_thickness") / 40e-6, 1.0, 1e-2);
   EXPECT_GT(curve_attribute(dir / "press.h5", "pressure_at_hold"), 0.0);
   const System s = checkpoint::load((dir / "press.checkpoint.h5").string());
-  for (size_t i = 0; i < s.scene().beads.size(); ++i) EXPECT_LT(s.scene().beads.x[i].z(), 40e-6) << i;
+  for (size_t i = 0; i < s.scene().beads.size(); ++i)
+    EXPECT_LT(s.scene().beads.x[i].z(), 40e-6) << i;
 }
 
 // A bowed fibre (an arc 30 µm high over 200 µm, ends on the floor) pressed flat to a 25 µm gap
@@ -234,7 +239,9 @@ speed = "0.2 m/s"
 hold = "50 us"
 release_speed = "0.05 m/s"
 relax = "0.2 ms"
-set_shape = )" + std::string(set ? "true" : "false") + "\n", dir);
+set_shape = )" +
+            std::string(set ? "true" : "false") + "\n",
+        dir);
     after[set] = curve_attribute(dir / "press.h5", "thickness_after");
     EXPECT_NEAR(curve_attribute(dir / "press.h5", "pressed_thickness") / 25e-6, 1.0, 1e-2);
   }
@@ -257,7 +264,8 @@ duration = "1 ms"
 target_thickness = "54 um"
 speed = "0.02 m/s"
 release = false
-)" + std::string(bonded ? R"(
+)" +
+            std::string(bonded ? R"(
 [[stages]]
 type = "bond"
 steps = 100
@@ -266,24 +274,30 @@ gap = "0.1 um"
 youngs_modulus = "10 GPa"
 normal_strength = "1 N"
 shear_strength = "1 N"
-)" : "") + R"(
+)"
+                               : "") +
+            R"(
 [[stages]]
 type = "press"
 name = "release"
 duration = "1 ms"
 release_speed = "0.02 m/s"
 relax = "0.1 ms"
-)", dir);
+)",
+        dir);
     after[bonded] = curve_attribute(dir / "release.h5", "thickness_after");
     held = curve_attribute(dir / "press.h5", "thickness_after");
   }
   EXPECT_LT(held, 0.95 * 60e-6);
   // A press with neither target only releases a held platen; without one it is refused.
   try {
-    run(std::string(kScene) + "[[stages]]\ntype = \"press\"\nduration = \"1 us\"\n", run_dir("press_none"));
+    run(std::string(kScene) + "[[stages]]\ntype = \"press\"\nduration = \"1 us\"\n",
+        run_dir("press_none"));
     ADD_FAILURE() << "a press with no target and no held platen ran";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("give target_thickness or target_pressure"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("give target_thickness or target_pressure"),
+              std::string::npos)
+        << e.what();
   }
   EXPECT_NEAR(after[0] / 60e-6, 1.0, 1e-2) << "unbonded contacts spring back";
   EXPECT_NEAR(after[1] / held, 1.0, 1e-2) << "the bonds hold the pressed stack";
@@ -314,13 +328,19 @@ steps = 3000
   const System sa = checkpoint::load((a / "dynamics.checkpoint.h5").string());
   const System sb = checkpoint::load((b / "dynamics.checkpoint.h5").string());
   ASSERT_EQ(sa.scene().beads.size(), sb.scene().beads.size());
-  EXPECT_EQ(std::memcmp(sa.scene().beads.x.data(), sb.scene().beads.x.data(), sa.scene().beads.size() * sizeof(Vec3)), 0)
+  EXPECT_EQ(std::memcmp(sa.scene().beads.x.data(), sb.scene().beads.x.data(),
+                        sa.scene().beads.size() * sizeof(Vec3)),
+            0)
       << "two runs of one case differ";
   run(chain, b, "bond");
   const System sr = checkpoint::load((b / "dynamics.checkpoint.h5").string());
-  EXPECT_EQ(std::memcmp(sa.scene().beads.x.data(), sr.scene().beads.x.data(), sa.scene().beads.size() * sizeof(Vec3)), 0)
+  EXPECT_EQ(std::memcmp(sa.scene().beads.x.data(), sr.scene().beads.x.data(),
+                        sa.scene().beads.size() * sizeof(Vec3)),
+            0)
       << "--from bond differs from the uninterrupted chain";
-  EXPECT_EQ(std::memcmp(sa.scene().beads.v.data(), sr.scene().beads.v.data(), sa.scene().beads.size() * sizeof(Vec3)), 0);
+  EXPECT_EQ(std::memcmp(sa.scene().beads.v.data(), sr.scene().beads.v.data(),
+                        sa.scene().beads.size() * sizeof(Vec3)),
+            0);
 }
 
 namespace {
@@ -328,7 +348,8 @@ namespace {
 // One straight fibre along x (or two side by side in y, overlapping by `lap_um` µm beyond their
 // one common bead pair, every touching pair bonded: lap_um / 20 + 1 bonds) between the tensile
 // grips; no contacts matter. Strengths other than shear are infinite.
-std::string strip(bool joint, double shear_strength, double scale, int lap_um = 0, double max_strain = 2e-4) {
+std::string strip(bool joint, double shear_strength, double scale, int lap_um = 0,
+                  double max_strain = 2e-4) {
   std::string text = R"(
 [domain]
 lo = [0, 0, 0]
@@ -362,21 +383,26 @@ points = [["0.01 mm", "0.1 mm", "0.1 mm"], ["0.31 mm", "0.1 mm", "0.1 mm"]]
 [[fibres]]
 material = "pulp"
 radius = "10 um"
-points = [[")" + std::to_string(310 - lap_um) + R"( um", "0.1198 mm", "0.1 mm"], ["0.61 mm", "0.1198 mm", "0.1 mm"]]
+points = [[")" +
+            std::to_string(310 - lap_um) +
+            R"( um", "0.1198 mm", "0.1 mm"], ["0.61 mm", "0.1198 mm", "0.1 mm"]]
 
 [[stages]]
 type = "bond"
 steps = 1
 youngs_modulus = "30 GPa"
-shear_strength = ")" + std::to_string(shear_strength) + R"( N"
-strength_scale = )" + std::to_string(scale) + "\n";
+shear_strength = ")" +
+            std::to_string(shear_strength) + R"( N"
+strength_scale = )" +
+            std::to_string(scale) + "\n";
   }
   text += R"(
 [[stages]]
 type = "tensile"
 duration = "1 ms"
 strain_rate = "10 1/s"
-max_strain = )" + std::to_string(max_strain) + R"(
+max_strain = )" +
+          std::to_string(max_strain) + R"(
 record_strain = 1e-6
 grip_length = "0.1 mm"
 )";
@@ -406,7 +432,8 @@ TEST(Stages, SingleFibreBetweenGripsGivesEA) {
   run(strip(false, 0, 1), dir);
   const double a = 10e-6, EA = 30e9 * kPi * a * a;
   const double E = curve_attribute(dir / "tensile.h5", "modulus");
-  const double area = curve_attribute(dir / "tensile.h5", "width") * curve_attribute(dir / "tensile.h5", "thickness");
+  const double area = curve_attribute(dir / "tensile.h5", "width") *
+                      curve_attribute(dir / "tensile.h5", "thickness");
   EXPECT_NEAR(E * area / EA, 1.0, 2e-2);
 }
 
@@ -419,7 +446,8 @@ TEST(Stages, TensileRestsBeforeThePull) {
   ASSERT_FALSE(time.empty());
   EXPECT_NEAR(time[0], 50e-6, 1e-8);
   const double E = curve_attribute(dir / "tensile.h5", "modulus");
-  const double area = curve_attribute(dir / "tensile.h5", "width") * curve_attribute(dir / "tensile.h5", "thickness");
+  const double area = curve_attribute(dir / "tensile.h5", "width") *
+                      curve_attribute(dir / "tensile.h5", "thickness");
   EXPECT_NEAR(E * area / (30e9 * kPi * 1e-10), 1.0, 2e-2);
 }
 
@@ -441,7 +469,8 @@ duration = "0.1 ms"
 strain_rate = "10 1/s"
 max_strain = 1e-4
 record_strain = 5e-5
-)", dir);
+)",
+      dir);
   const double before = curve_attribute(dir / "bond.h5", "density", "/structure");
   ASSERT_GT(before, 0.0);
   EXPECT_NEAR(curve_attribute(dir / "tensile.h5", "density") / before, 1.0, 3e-2);
@@ -472,7 +501,8 @@ TEST(Stages, LapJointStrengthScalesLinearlyWithTheBondStrengthFactor) {
     const double scale = k == 0 ? 1.0 : 2.0;
     const fs::path f = run_joint("lap" + std::to_string(k), Fs0, scale, 100, 2e-3);
     force[k] = peak_force(f);
-    const auto broken = curve_column(f, "broken_bonds"), fibre = curve_column(f, "broken_fibre_bonds");
+    const auto broken = curve_column(f, "broken_bonds"),
+               fibre = curve_column(f, "broken_fibre_bonds");
     ASSERT_FALSE(broken.empty());
     EXPECT_GE(broken.back(), 2.0) << "scale " << scale;
     EXPECT_EQ(fibre.back(), 0.0) << "a fibre bond broke";
@@ -497,8 +527,10 @@ TEST(EmbossPattern, ProfileAndGradient) {
   const double x = 40e-6, y = -30e-6, e = 1e-9;
   const double h = p.protrusion(x, y, hx, hy);
   EXPECT_GT(h, 0);
-  EXPECT_NEAR(hx, (p.protrusion(x + e, y, ax, ay) - p.protrusion(x - e, y, ax, ay)) / (2 * e), 1e-6 * std::fabs(hx));
-  EXPECT_NEAR(hy, (p.protrusion(x, y + e, ax, ay) - p.protrusion(x, y - e, ax, ay)) / (2 * e), 1e-6 * std::fabs(hy));
+  EXPECT_NEAR(hx, (p.protrusion(x + e, y, ax, ay) - p.protrusion(x - e, y, ax, ay)) / (2 * e),
+              1e-6 * std::fabs(hx));
+  EXPECT_NEAR(hy, (p.protrusion(x, y + e, ax, ay) - p.protrusion(x, y - e, ax, ay)) / (2 * e),
+              1e-6 * std::fabs(hy));
 }
 
 // Embossing leaves the network below the bump tips where the bumps are, above it between them.
@@ -515,13 +547,15 @@ pattern = "bumps"
 pattern_height = "60 um"
 pattern_radius = "100 um"
 pattern_pitch = "300 um"
-)", dir);
+)",
+      dir);
   EXPECT_NEAR(curve_attribute(dir / "emboss.h5", "pressed_thickness") / 30e-6, 1.0, 2e-2);
   const System s = checkpoint::load((dir / "emboss.checkpoint.h5").string());
   double under = 0, between = 0;  // highest bead top near a bump centre / far from any
   for (size_t i = 0; i < s.scene().beads.size(); ++i) {
     double hx, hy;
-    const double h = s.scene().walls.back().pattern.protrusion(s.scene().beads.x[i].x(), s.scene().beads.x[i].y(), hx, hy);
+    const double h = s.scene().walls.back().pattern.protrusion(s.scene().beads.x[i].x(),
+                                                               s.scene().beads.x[i].y(), hx, hy);
     const double top = s.scene().beads.x[i].z() + s.scene().beads.radius[i];
     if (h > 0.9 * 60e-6) under = std::max(under, top);
     if (h == 0) between = std::max(between, top);
@@ -545,7 +579,8 @@ duration = "1 ms"
 strain_rate = "20 1/s"
 max_strain = 0.02
 record_strain = 0.002
-)", dir);
+)",
+      dir);
   const fs::path f = dir / "zd_compression.h5";
   const auto stress = curve_column(f, "stress"), floor = curve_column(f, "floor_stress");
   const auto strain = curve_column(f, "strain");
@@ -572,7 +607,9 @@ duration = "5 ms"
 strain_rate = "200 1/s"
 max_strain = 0.6
 record_strain = 0.01
-)", dir), Error);
+)",
+                   dir),
+               Error);
   EXPECT_EQ(curve_attribute(dir / "zd_compression.h5", "stopped_by_error"), 1.0);
   EXPECT_GT(curve_column(dir / "zd_compression.h5", "stress").size(), 3u);
 }
@@ -588,7 +625,8 @@ duration = "0.1 ms"
 strain_rate = "20 1/s"
 max_strain = 0.5
 record_strain = 0.01
-)", dir);
+)",
+      dir);
   const auto time = curve_column(dir / "zd_compression.h5", "time");
   ASSERT_GE(time.size(), 2u);
   EXPECT_LE(time.back() - time.front(), 0.1e-3 * (1 + 1e-3));  // to the step
@@ -620,7 +658,8 @@ model = "none"
 type = "relax"
 steps = 400000
 tolerance = 1e-6
-)", dir);
+)",
+      dir);
   const System s = checkpoint::load((dir / "relax.checkpoint.h5").string());
   const double a = 10e-6, L = 0.98e-3, E = 30e9, q = 1500 * kPi * a * a * 1e4;
   const double expected = q * std::pow(L, 4) / (8 * E * kPi * std::pow(a, 4) / 4);
@@ -628,6 +667,6 @@ tolerance = 1e-6
   std::printf("[ figure   ] relax stage: tip deflection %.6e m vs q L^4/8EI %.6e m (error %+.2e)\n",
               got, expected, got / expected - 1);
   EXPECT_NEAR(got / expected, 1.0, 1e-2);
-  EXPECT_EQ(s.scene().time, 0.0);  // pseudo-time
+  EXPECT_EQ(s.scene().time, 0.0);                                  // pseudo-time
   EXPECT_EQ(curve_column(dir / "relax.h5", "stress").size(), 0u);  // a stage without a curve
 }

@@ -11,7 +11,7 @@ using namespace fibredem;
 namespace {
 
 constexpr double kA = 10e-6;  // bead radius [m]
-constexpr int kSteps = 60;  // few: on a busy machine a two-thread step may wait for a core
+constexpr int kSteps = 60;    // few: on a busy machine a two-thread step may wait for a core
 
 // Three layers of 36 straight fibres of 20 beads (ℓ = 2a, 2.1a apart), along x and y in turn,
 // each layer 0.1a into the one below and 0.05a into the floor and into a platen moving down at
@@ -59,7 +59,9 @@ size_t touching(const System& s) {
   size_t n = 0;
   for (size_t k = 0; k < s.neighbors().size(); ++k) {
     const int i = s.neighbors().i[k], j = s.neighbors().j[k];
-    if (s.scene().domain.minimum_image(s.scene().beads.x[i] - s.scene().beads.x[j]).norm() < s.scene().beads.radius[i] + s.scene().beads.radius[j]) ++n;
+    if (s.scene().domain.minimum_image(s.scene().beads.x[i] - s.scene().beads.x[j]).norm() <
+        s.scene().beads.radius[i] + s.scene().beads.radius[j])
+      ++n;
   }
   return n;
 }
@@ -91,7 +93,8 @@ TEST(Threads, TwoThreadsRepeatBitForBit) {
   EXPECT_TRUE(a.scene().beads.w == b.scene().beads.w);
   EXPECT_TRUE(a.scene().beads.f == b.scene().beads.f);
   EXPECT_TRUE(a.scene().beads.t == b.scene().beads.t);
-  for (size_t k = 0; k < a.scene().beads.size(); ++k) ASSERT_TRUE(a.scene().beads.q[k].coeffs() == b.scene().beads.q[k].coeffs()) << k;
+  for (size_t k = 0; k < a.scene().beads.size(); ++k)
+    ASSERT_TRUE(a.scene().beads.q[k].coeffs() == b.scene().beads.q[k].coeffs()) << k;
   EXPECT_TRUE(a.neighbors().i == b.neighbors().i);
   EXPECT_TRUE(a.neighbors().shear == b.neighbors().shear);
   for (size_t w = 0; w < a.scene().walls.size(); ++w) {
@@ -121,7 +124,8 @@ TEST(Threads, OneAndTwoThreadsAgreeToRoundOff) {
   EXPECT_LT(dv / vmax, 1e-10);
   const double e1 = one.energies().strain(), e2 = two.energies().strain();
   EXPECT_NEAR(e1, e2, 1e-10 * e1);
-  EXPECT_NEAR(one.scene().walls[1].force.z(), two.scene().walls[1].force.z(), 1e-8 * std::fabs(one.scene().walls[1].force.z()));
+  EXPECT_NEAR(one.scene().walls[1].force.z(), two.scene().walls[1].force.z(),
+              1e-8 * std::fabs(one.scene().walls[1].force.z()));
 }
 
 TEST(Threads, CaseKey) {
@@ -142,10 +146,16 @@ duration = "1 us"
   const Case c = parse_case(text, "case.toml");
   EXPECT_EQ(c.system.integration().threads, 2);
   EXPECT_EQ(*c.resolved["integration"]["threads"].value<int64_t>(), 2);
-  EXPECT_EQ(parse_case(text.substr(0, text.find("[integration]")) + text.substr(text.find("[[stages]]")),
-                       "case.toml").system.integration().threads, 0);
+  EXPECT_EQ(parse_case(text.substr(0, text.find("[integration]")) +
+                           text.substr(text.find("[[stages]]")),
+                       "case.toml")
+                .system.integration()
+                .threads,
+            0);
   EXPECT_THROW(parse_case(text.substr(0, text.find("threads = 2")) + "threads = -1" +
-                          text.substr(text.find("threads = 2") + 11), "case.toml"), Error);
+                              text.substr(text.find("threads = 2") + 11),
+                          "case.toml"),
+               Error);
 }
 
 }  // namespace

@@ -75,9 +75,14 @@ double measured_critical(const System& s, double estimate) {
 // The estimate is conservative (≤ the measured step) and not wasteful (≥ 1/3 of it), for a bond
 // chain and for linear contacts of E_t = 1, 10 and 100 GPa.
 TEST(TimeStep, EstimateBoundsTheMeasuredCriticalStep) {
-  struct Case { const char* name; double Et; bool contacts; };
-  for (const Case c : {Case{"bond chain", 30e9, false}, Case{"contact Et=1GPa", 1e9, true},
-                       Case{"contact Et=10GPa", 10e9, true}, Case{"contact Et=100GPa", 100e9, true}}) {
+  struct Case {
+    const char* name;
+    double Et;
+    bool contacts;
+  };
+  for (const Case c :
+       {Case{"bond chain", 30e9, false}, Case{"contact Et=1GPa", 1e9, true},
+        Case{"contact Et=10GPa", 10e9, true}, Case{"contact Et=100GPa", 100e9, true}}) {
     System s = chain(c.Et, c.contacts);
     const double estimate = s.estimate_time_step().dt_critical;
     const double measured = measured_critical(s, estimate);

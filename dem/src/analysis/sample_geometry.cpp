@@ -6,8 +6,9 @@ namespace fibredem {
 
 void check_sheet_box(const Domain& d) {
   if (!d.periodic[0] || !d.periodic[1])
-    throw Error("a sheet needs a box periodic in x and y (domain.periodic = [\"x\", \"y\"]) to have "
-                "an in-plane area");
+    throw Error(
+        "a sheet needs a box periodic in x and y (domain.periodic = [\"x\", \"y\"]) to have "
+        "an in-plane area");
 }
 
 SampleGeometry sample_geometry(const System& s) {

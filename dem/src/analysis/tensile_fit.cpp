@@ -9,7 +9,11 @@ TensileFit fit_tensile(const std::vector<double>& e, const std::vector<double>& 
   double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
   size_t k = 0;
   for (; k < e.size() && (k < 3 || e[k] <= 0.25 * e[ip]); ++k) {
-    n += 1; sx += e[k]; sy += sig[k]; sxx += e[k] * e[k]; sxy += e[k] * sig[k];
+    n += 1;
+    sx += e[k];
+    sy += sig[k];
+    sxx += e[k] * e[k];
+    sxy += e[k] * sig[k];
   }
   const double det = n * sxx - sx * sx;
   r.modulus = det > 0 ? (n * sxy - sx * sy) / det : 0;

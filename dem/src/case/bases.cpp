@@ -42,8 +42,8 @@ void check_key_depth(std::string_view text, const std::string& file_name) {
       continue;
     } else if (c == '.' && in_chain) {
       if (++dots > kMaxDepth)
-        throw Error(fmt::format("{}:{}: a dotted key nests deeper than {} tables", file_name,
-                                line, kMaxDepth));
+        throw Error(fmt::format("{}:{}: a dotted key nests deeper than {} tables", file_name, line,
+                                kMaxDepth));
       continue;
     } else if (bare(c) || ((c == ' ' || c == '\t') && in_chain)) {
       in_chain = true;
@@ -198,8 +198,9 @@ toml::table compose(std::string_view text, const std::string& file_name,
            fmt::format("the chain of bases comes back to {}: {} → {}", path,
                        fmt::join(chain, " → "), path));
   if (!fs::is_regular_file(path, error) || !std::ifstream(path))  // (a path is at most 4096 bytes)
-    fail(*base, "base", fmt::format("cannot read the base case file {}",
-                                    path.size() > 4096 ? excerpt(path) : path));
+    fail(*base, "base",
+         fmt::format("cannot read the base case file {}",
+                     path.size() > 4096 ? excerpt(path) : path));
   toml::table merged = compose(read_text(path), path, chain);
   if (const toml::node* remove = doc.get("remove")) remove_paths(merged, *remove);
   doc.erase("base");

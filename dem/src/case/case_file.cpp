@@ -19,7 +19,7 @@ struct CaseItem {
   size_t index;       // in its table
   std::string where;  // of the key that placed the beads: "case.toml:12: key 'fibres.points'"
   toml::source_index line;
-  size_t first, count;  // its beads
+  size_t first, count;                // its beads
   std::string bead(size_t k) const {  // "bead 3 of fibres[1]"
     return fmt::format("{} {} of {}[{}]", table == "spheres" ? "sphere" : "bead", k - first, table,
                        index);
@@ -29,7 +29,11 @@ struct CaseItem {
 // The entry of section `f` whose beads from `first` on were just added with `key`.
 CaseItem case_item(const Section& f, const toml::table& entry, std::string table, size_t index,
                    std::string_view key, const System& s, size_t first) {
-  return {std::move(table), index, f.where(key), entry.get(key)->source().begin.line, first,
+  return {std::move(table),
+          index,
+          f.where(key),
+          entry.get(key)->source().begin.line,
+          first,
           s.scene().beads.size() - first};
 }
 
@@ -38,7 +42,9 @@ void warn_outside(const CaseItem& item, const System& s, std::vector<std::string
   for (size_t k = item.first; k < item.first + item.count; ++k)
     for (int d = 0; d < 3; ++d) {
       const double x = s.scene().beads.x[k][d];
-      if (s.scene().domain.periodic[d] || (x >= s.scene().domain.lo[d] && x <= s.scene().domain.hi[d])) continue;
+      if (s.scene().domain.periodic[d] ||
+          (x >= s.scene().domain.lo[d] && x <= s.scene().domain.hi[d]))
+        continue;
       warnings.push_back(fmt::format(
           "{}: {} is outside the box in {} ({} = {}, the box [{}, {}]); beads out of a box that is "
           "not periodic there move on freely: the box bounds only the contact search, which "
@@ -65,7 +71,8 @@ void check_overlaps(const System& s, const std::vector<CaseItem>& items) {
         extent.lo[k] = std::min(extent.lo[k], s.scene().beads.x[i][k] - s.scene().beads.radius[i]);
         extent.hi[k] = std::max(extent.hi[k], s.scene().beads.x[i][k] + s.scene().beads.radius[i]);
       }
-  near.build(s.scene().beads, extent, {s.contact().exclusion_bonds, &s.scene().book.bonded_pairs}, false);
+  near.build(s.scene().beads, extent, {s.contact().exclusion_bonds, &s.scene().book.bonded_pairs},
+             false);
   std::pair<int, int> first{-1, -1};  // (later, earlier)
   size_t pairs = 0;
   for (size_t n = 0; n < near.size(); ++n) {
@@ -107,7 +114,8 @@ void read_domain(Section& top, System& s, toml::table& out) {
     if (!std::isfinite(s.scene().domain.hi[k] - s.scene().domain.lo[k]))
       d.fail("hi", fmt::format("the domain's size in {} overflows", "xyz"[k]));
   }
-  for (const std::string& axis : d.names("periodic")) s.edit().domain.periodic[axis[0] - 'x'] = true;
+  for (const std::string& axis : d.names("periodic"))
+    s.edit().domain.periodic[axis[0] - 'x'] = true;
   out.insert("domain", std::move(d.resolved));
 }
 
@@ -184,9 +192,10 @@ std::vector<Vec3> fibre_centres(Section& f, double a) {
 // Before `more` beads join the scene from section `f`: the case file's total within kMaxCaseBeads.
 void check_bead_count(const Section& f, const System& s, size_t more) {
   if (static_cast<double>(s.scene().beads.size() + more) > kMaxCaseBeads)
-    f.fail("radius", fmt::format("{} more beads would make {}, more than the {:.0e} a case file may "
-                                 "list (generate larger scenes)",
-                                 more, s.scene().beads.size() + more, kMaxCaseBeads));
+    f.fail("radius",
+           fmt::format("{} more beads would make {}, more than the {:.0e} a case file may "
+                       "list (generate larger scenes)",
+                       more, s.scene().beads.size() + more, kMaxCaseBeads));
 }
 
 // After beads from `first` on joined with section `f`'s radius: their mass and inertia (ρπa²ℓ
@@ -195,9 +204,10 @@ void check_bead_masses(const Section& f, const System& s, size_t first) {
   for (size_t k = first; k < s.scene().beads.size(); ++k) {
     const double m = s.scene().beads.mass[k], I = s.scene().beads.inertia[k];
     if (!(m > 0 && I > 0 && std::isfinite(m) && std::isfinite(I)))
-      f.fail("radius", fmt::format("a radius of {} gives beads of mass {:.3g} kg and inertia {:.3g} "
-                                   "kg m^2, outside the range of a double",
-                                   format_quantity(s.scene().beads.radius[k], dim::length), m, I));
+      f.fail("radius",
+             fmt::format("a radius of {} gives beads of mass {:.3g} kg and inertia {:.3g} "
+                         "kg m^2, outside the range of a double",
+                         format_quantity(s.scene().beads.radius[k], dim::length), m, I));
   }
 }
 
@@ -211,7 +221,8 @@ void read_fibres(Section& top, System& s, const std::vector<std::string>& materi
     const std::vector<Vec3> centres = fibre_centres(f, a);
     const Vec3 velocity = f.vector("velocity");
     const std::vector<int64_t> fixed = f.indices("fixed_beads");
-    const int first = static_cast<int>(s.scene().beads.size()), n = static_cast<int>(centres.size());
+    const int first = static_cast<int>(s.scene().beads.size()),
+              n = static_cast<int>(centres.size());
     check_bead_count(f, s, centres.size());
     s.edit().add_fibre(centres, a, material, f.boolean("mass_correction"));
     check_bead_masses(f, s, first);
@@ -333,9 +344,12 @@ Case parse_case(std::string_view text, const std::string& file_name) {
   if (s.scene().bonds.size() > 0) provided.push_back("fibres");
   toml::array stages;
   c.stages = plan_stages(top.tables("stages"), provided, stages);
-  if (s.scene().beads.size() == 0 && (c.stages.empty() || c.stages.front().type->name != "generate"))
-    throw Error(fmt::format("{}: the scene has no beads: add [[fibres]] or [[spheres]], or start "
-                            "the stages with a generate stage", file_name));
+  if (s.scene().beads.size() == 0 &&
+      (c.stages.empty() || c.stages.front().type->name != "generate"))
+    throw Error(
+        fmt::format("{}: the scene has no beads: add [[fibres]] or [[spheres]], or start "
+                    "the stages with a generate stage",
+                    file_name));
   out.insert("stages", std::move(stages));
   check_stages(c, s);
   return c;
@@ -384,7 +398,8 @@ void check_stages(const Case& c, const System& scene, size_t first) {
   System layout;  // what the stages find of the scene: its box, walls and materials
   layout.edit().domain = scene.scene().domain;
   layout.edit().walls = scene.scene().walls;
-  for (PlaneWall& w : layout.edit().walls) w.normal.normalize();  // as set-up does (parsing refused 0)
+  for (PlaneWall& w : layout.edit().walls)
+    w.normal.normalize();  // as set-up does (parsing refused 0)
   layout.edit().materials = scene.scene().materials;
   for (size_t k = first; k < c.stages.size(); ++k) {
     const PlannedStage& st = c.stages[k];

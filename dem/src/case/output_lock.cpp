@@ -22,10 +22,11 @@ OutputLock::OutputLock(const std::filesystem::path& dir) {
     const ssize_t n = ::pread(fd_, holder, sizeof holder - 1, 0);
     ::close(fd_);
     if (e == EWOULDBLOCK)
-      throw Error(fmt::format("the output directory {} is in use by another run (process {}); "
-                              "nothing in it was touched: wait for that run or give another "
-                              "--output",
-                              dir.string(), n > 0 ? std::string(holder, strcspn(holder, "\n")) : "?"));
+      throw Error(
+          fmt::format("the output directory {} is in use by another run (process {}); "
+                      "nothing in it was touched: wait for that run or give another "
+                      "--output",
+                      dir.string(), n > 0 ? std::string(holder, strcspn(holder, "\n")) : "?"));
     throw Error(fmt::format("cannot lock {}: {}", path, std::strerror(e)));
   }
   const std::string pid = fmt::format("{}\n", ::getpid());

@@ -14,9 +14,10 @@ std::vector<Vec3> resample_polyline(const std::vector<Vec3>& polyline, double sp
   if (!std::isfinite(L)) throw Error("the polyline's length overflows");
   const double segments = std::ceil(L / spacing * (1 - 1e-12));
   if (!(segments < kMaxCaseBeads))
-    throw Error(fmt::format("{:.3g} beads at a spacing of {:.3g} m over {:.3g} m: more than the "
-                            "{:.0e} a case file may list (generate larger scenes)",
-                            segments + 1, spacing, L, kMaxCaseBeads));
+    throw Error(
+        fmt::format("{:.3g} beads at a spacing of {:.3g} m over {:.3g} m: more than the "
+                    "{:.0e} a case file may list (generate larger scenes)",
+                    segments + 1, spacing, L, kMaxCaseBeads));
   const int n = std::max(1, static_cast<int>(segments));
   std::vector<Vec3> beads;
   size_t seg = 1;

@@ -150,12 +150,14 @@ class Driver final : public StageRun {
     throw Interrupted(
         sig, fmt::format("stopped by {} in stage \"{}\" at step {} (t = {}); what was written "
                          "is complete{}",
-                         sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal",
+                         sig == SIGINT    ? "SIGINT"
+                         : sig == SIGTERM ? "SIGTERM"
+                                          : "a signal",
                          stage_.name, s_.scene().step, format_quantity(s_.scene().time, dim::time),
                          stage_.stage->resumable()
                              ? fmt::format("; --resume goes on from {}", partial_)
-                             : fmt::format("; stage \"{}\" restarts with --from {}",
-                                           stage_.name, stage_.name)));
+                             : fmt::format("; stage \"{}\" restarts with --from {}", stage_.name,
+                                           stage_.name)));
   }
 
   // The share of the stage done: of its duration, or of its steps.
@@ -217,25 +219,28 @@ size_t stage_index(const Case& c, const std::string& name, const std::string& op
     if (c.stages[k].name == name) return k;
     names += (names.empty() ? "" : ", ") + c.stages[k].name;
   }
-  throw Error(fmt::format("{} {}: {} has no such stage; its stages are: {}", option, name, c.file,
-                          names));
+  throw Error(
+      fmt::format("{} {}: {} has no such stage; its stages are: {}", option, name, c.file, names));
 }
 
 // The checkpoint a run starts from, refused unless the case still determines its state.
-System load_checked(const std::string& path, const Case& c, size_t stages, const std::string& option,
-                    checkpoint::Provenance& p) {
+System load_checked(const std::string& path, const Case& c, size_t stages,
+                    const std::string& option, checkpoint::Provenance& p) {
   System s = checkpoint::load(path, &p);
   if (p.case_toml.empty())
-    throw Error(fmt::format("{}: {} records no case, so what it holds cannot be checked against "
-                            "{}; run the chain from its first stage",
-                            option, path, c.file));
-  const std::string changed = provenance::differences(
-      provenance::parse(p.case_toml, path), provenance::state_defining(c.resolved, stages));
+    throw Error(
+        fmt::format("{}: {} records no case, so what it holds cannot be checked against "
+                    "{}; run the chain from its first stage",
+                    option, path, c.file));
+  const std::string changed =
+      provenance::differences(provenance::parse(p.case_toml, path),
+                              provenance::state_defining(c.resolved, stages));
   if (!changed.empty())
-    throw Error(fmt::format("{}: {} was written for another case: {}. The state it holds does not "
-                            "follow from {} as it is now; run from the first stage it changes "
-                            "(or from the start)",
-                            option, path, changed, c.file));
+    throw Error(
+        fmt::format("{}: {} was written for another case: {}. The state it holds does not "
+                    "follow from {} as it is now; run from the first stage it changes "
+                    "(or from the start)",
+                    option, path, changed, c.file));
   s.edit_integration().threads = c.system.integration().threads;  // a run setting, not saved state
   return s;
 }
@@ -252,15 +257,17 @@ Interrupted::Interrupted(int sig, const std::string& what) : Error(what), signal
 void run_case(Case c, const RunOptions& options, std::FILE* progress) {
   const fs::path dir(options.output_dir);
   if (!options.from.empty() && options.resume)
-    throw Error("--from and --resume: give one (--from restarts a stage, --resume continues the "
-                "interrupted one)");
+    throw Error(
+        "--from and --resume: give one (--from restarts a stage, --resume continues the "
+        "interrupted one)");
   size_t first = options.from.empty() ? 0 : stage_index(c, options.from, "--from");
   for (size_t k = first; k < c.stages.size(); ++k)
     if (c.stages[k].stage->needs_fluid() && !options.fluid)
-      throw Error(fmt::format("{}: stage \"{}\" needs a coupled fluid: run it with fibreFoam, "
-                              "from an OpenFOAM case whose constant/couplingProperties names this "
-                              "file (`fibrenet run CASE_DIR`; docs/coupling.md)",
-                              c.file, c.stages[k].name));
+      throw Error(
+          fmt::format("{}: stage \"{}\" needs a coupled fluid: run it with fibreFoam, "
+                      "from an OpenFOAM case whose constant/couplingProperties names this "
+                      "file (`fibrenet run CASE_DIR`; docs/coupling.md)",
+                      c.file, c.stages[k].name));
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec)
@@ -276,22 +283,25 @@ void run_case(Case c, const RunOptions& options, std::FILE* progress) {
     for (size_t k = 0; k < c.stages.size() && first == c.stages.size(); ++k)
       if (fs::exists(dir / (c.stages[k].name + ".partial.checkpoint.h5"))) first = k;
     if (first == c.stages.size())
-      throw Error(fmt::format("--resume: {} holds no <stage>.partial.checkpoint.h5 of a stage of "
-                              "{}: nothing to continue (--from restarts a stage)",
-                              dir.string(), c.file));
+      throw Error(
+          fmt::format("--resume: {} holds no <stage>.partial.checkpoint.h5 of a stage of "
+                      "{}: nothing to continue (--from restarts a stage)",
+                      dir.string(), c.file));
     const PlannedStage& stage = c.stages[first];
     if (!stage.stage->resumable())
-      throw Error(fmt::format("--resume: stage \"{}\" ({}) keeps state of its own between steps "
-                              "that no checkpoint holds, so it cannot go on from inside; "
-                              "--from {} restarts it",
-                              stage.name, stage.type->name, stage.name));
+      throw Error(
+          fmt::format("--resume: stage \"{}\" ({}) keeps state of its own between steps "
+                      "that no checkpoint holds, so it cannot go on from inside; "
+                      "--from {} restarts it",
+                      stage.name, stage.type->name, stage.name));
     const std::string path = (dir / (stage.name + ".partial.checkpoint.h5")).string();
     checkpoint::Provenance p;
     s = load_checked(path, c, first + 1, "--resume", p);
     if (p.stage != stage.name)
       throw Error(fmt::format("--resume: {} was taken in stage \"{}\", not \"{}\"", path, p.stage,
                               stage.name));
-    resume = ResumePoint{p.stage_start, p.steps_done, {p.stage_values.begin(), p.stage_values.end()}};
+    resume =
+        ResumePoint{p.stage_start, p.steps_done, {p.stage_values.begin(), p.stage_values.end()}};
   } else if (first > 0) {
     const std::string previous = (dir / (c.stages[first - 1].name + ".checkpoint.h5")).string();
     if (!fs::exists(previous))

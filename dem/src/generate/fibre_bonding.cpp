@@ -7,8 +7,10 @@ namespace fibredem {
 
 ContactElastic contact_elastic(const System& s, int i, int j, double delta) {
   if (delta <= 0 || s.contact().normal == NormalLaw::None) return {};
-  const ContactPair p = ContactPair::of(s.scene().materials[s.scene().beads.material[i]], s.scene().materials[s.scene().beads.material[j]]);
-  const double reff = s.scene().beads.radius[i] * s.scene().beads.radius[j] / (s.scene().beads.radius[i] + s.scene().beads.radius[j]);
+  const ContactPair p = ContactPair::of(s.scene().materials[s.scene().beads.material[i]],
+                                        s.scene().materials[s.scene().beads.material[j]]);
+  const double reff = s.scene().beads.radius[i] * s.scene().beads.radius[j] /
+                      (s.scene().beads.radius[i] + s.scene().beads.radius[j]);
   ContactElastic out;
   detail::visit_law(NormalLaws{}, s.contact().normal, [&](auto law) {
     using Law = decltype(law);
@@ -24,7 +26,11 @@ ContactElastic contact_elastic(const System& s, int i, int j, double delta) {
 BondingResult create_fibre_bonds(System& s, const BondingCriterion& c, const FibreBondSpec& spec) {
   if (!s.set_up_done()) s.set_up();
   const Beads& b = s.scene().beads;
-  struct Candidate { int64_t gi, gj; int i, j; double delta; };
+  struct Candidate {
+    int64_t gi, gj;
+    int i, j;
+    double delta;
+  };
   std::vector<Candidate> cand;
   for (size_t n = 0; n < s.neighbors().size(); ++n) {
     const int i = s.neighbors().i[n], j = s.neighbors().j[n];
@@ -32,12 +38,14 @@ BondingResult create_fibre_bonds(System& s, const BondingCriterion& c, const Fib
     const double delta = s.scene().overlap(i, j);
     const bool near = c.kind == BondingCriterion::Kind::WithinGap ? -delta <= c.gap : delta > 0;
     if (!near) continue;
-    if (c.kind == BondingCriterion::Kind::MinimumForce && contact_elastic(s, i, j, delta).force < c.min_force)
+    if (c.kind == BondingCriterion::Kind::MinimumForce &&
+        contact_elastic(s, i, j, delta).force < c.min_force)
       continue;
     cand.push_back({std::min(b.gid[i], b.gid[j]), std::max(b.gid[i], b.gid[j]), i, j, delta});
   }
-  std::sort(cand.begin(), cand.end(),
-            [](const Candidate& p, const Candidate& q) { return std::tie(p.gi, p.gj) < std::tie(q.gi, q.gj); });
+  std::sort(cand.begin(), cand.end(), [](const Candidate& p, const Candidate& q) {
+    return std::tie(p.gi, p.gj) < std::tie(q.gi, q.gj);
+  });
   BondingResult result;
   result.candidates = cand.size();
   std::mt19937_64 rng(c.seed);
@@ -51,18 +59,23 @@ BondingResult create_fibre_bonds(System& s, const BondingCriterion& c, const Fib
   // One bond type per distinct rounded length would be overkill: the stiffness uses the mean
   // centre distance of the chosen pairs; each bond keeps its own reference length.
   double mean = 0;
-  for (auto [i, j] : chosen) mean += s.scene().domain.minimum_image(b.x[j] - b.x[i]).norm() / chosen.size();
+  for (auto [i, j] : chosen)
+    mean += s.scene().domain.minimum_image(b.x[j] - b.x[i]).norm() / chosen.size();
   if (chosen.empty()) return result;
   BondType t;
   if (spec.kn > 0) {
-    t.kn = spec.kn; t.ks = spec.ks; t.kb = spec.kb; t.kt = spec.kt;
+    t.kn = spec.kn;
+    t.ks = spec.ks;
+    t.kb = spec.kb;
+    t.kt = spec.kt;
   } else {
     double rb = spec.radius;
     if (rb <= 0) {
       rb = kInfinity;
       for (auto [i, j] : chosen) rb = std::min({rb, b.radius[i], b.radius[j]});
     }
-    t = BondType::beam("fibre-fibre", spec.youngs_modulus, spec.shear_modulus, spec.shear_coefficient, rb, mean);
+    t = BondType::beam("fibre-fibre", spec.youngs_modulus, spec.shear_modulus,
+                       spec.shear_coefficient, rb, mean);
   }
   t.name = "fibre-fibre";
   t.fibre_bond = false;

@@ -50,7 +50,8 @@ void validate(const Furnish& f, double spacing) {
   const LengthDistribution& d = f.length;
   check(f.width > 0, f, fmt::format("width {:.4g} m must be > 0", f.width));
   check(within_bead_spacing(spacing, f.width / 2), f,
-        fmt::format("bead_spacing {:.4g} m must be in (0, width = 2a = {:.4g} m]", spacing, f.width));
+        fmt::format("bead_spacing {:.4g} m must be in (0, width = 2a = {:.4g} m]", spacing,
+                    f.width));
   check(f.shape_factor >= 0.5 && f.shape_factor <= 1, f,
         fmt::format("shape_factor {:.4g} must be in [0.5, 1]", f.shape_factor));
   check(f.kinks >= 0, f, fmt::format("kinks {} must be ≥ 0", f.kinks));
@@ -59,10 +60,12 @@ void validate(const Furnish& f, double spacing) {
   check(std::isfinite(f.twist), f, "twist must be finite");
   check(f.anisotropy > 0 && std::isfinite(f.anisotropy), f,
         fmt::format("anisotropy {:.4g} must be > 0 (1 = isotropic)", f.anisotropy));
-  check(f.inclination_sd >= 0, f, fmt::format("inclination_sd {:.4g} rad must be ≥ 0", f.inclination_sd));
+  check(f.inclination_sd >= 0, f,
+        fmt::format("inclination_sd {:.4g} rad must be ≥ 0", f.inclination_sd));
   check(d.max >= std::max(d.min, spacing), f,
         fmt::format("length range [{:.4g}, {:.4g}] m is empty (the shortest fibre is 2 beads, "
-                    "{:.4g} m)", d.min, d.max, spacing));
+                    "{:.4g} m)",
+                    d.min, d.max, spacing));
   switch (d.kind) {
     case LengthDistribution::Kind::Fixed:
       check(d.mean >= std::max(d.min, spacing) && d.mean <= d.max, f,
@@ -115,8 +118,10 @@ double draw_length(const Furnish& f, double spacing, Random& random) {
     const double L = draw_untruncated(f.length, random);
     if (L >= lo && L <= hi) return L;
   }
-  throw Error(fmt::format("furnish '{}': almost none of the length distribution lies in "
-                          "[{:.4g}, {:.4g}] m", f.name, lo, hi));
+  throw Error(
+      fmt::format("furnish '{}': almost none of the length distribution lies in "
+                  "[{:.4g}, {:.4g}] m",
+                  f.name, lo, hi));
 }
 
 // Turning angle β between consecutive segments of a circular arc of m chords whose shape
@@ -164,7 +169,8 @@ std::vector<Quat> bead_frames(const std::vector<double>& psi, const Mat3& R, dou
   for (size_t k = 0; k <= m; ++k) {
     const double tangent = k == 0 ? psi[0] : k == m ? psi[m - 1] : 0.5 * (psi[k - 1] + psi[k]);
     q[k] = (world * Eigen::AngleAxisd(tangent, Vec3::UnitZ()) *
-            Eigen::AngleAxisd(twist * spacing * static_cast<double>(k), Vec3::UnitX())).normalized();
+            Eigen::AngleAxisd(twist * spacing * static_cast<double>(k), Vec3::UnitX()))
+               .normalized();
   }
   return q;
 }
@@ -176,14 +182,16 @@ GeneratedFibre make_fibre(const Furnish& f, int furnish_index, const Domain& dom
   const double a = f.width / 2, spacing = f.bead_spacing > 0 ? f.bead_spacing : 2 * a;
   validate(f, spacing);
   const double slab = domain.length().z() - 2 * a;
-  check(slab >= 0, f, fmt::format("the slab ({:.4g} m high) is thinner than the fibre width",
-                                  domain.length().z()));
+  check(slab >= 0, f,
+        fmt::format("the slab ({:.4g} m high) is thinner than the fibre width",
+                    domain.length().z()));
   const double L = draw_length(f, spacing, random);
   const int m = std::max(1, static_cast<int>(std::lround(L / spacing)));  // segments
   const double beta = arc_turning_angle(f.shape_factor, m);
   const int kinks = std::min(f.kinks, m - 1);
   // Beads within 2a along a straight fibre (and always those ≤ 2 bonds apart) may touch.
-  const size_t gap = std::max<size_t>(2, static_cast<size_t>(std::ceil(2 * a / spacing * (1 - 1e-12))));
+  const size_t gap =
+      std::max<size_t>(2, static_cast<size_t>(std::ceil(2 * a / spacing * (1 - 1e-12))));
 
   std::vector<double> psi(m);
   std::vector<int> interior(m - 1);
@@ -220,8 +228,8 @@ GeneratedFibre make_fibre(const Furnish& f, int furnish_index, const Domain& dom
     fibre.furnish = furnish_index;
     fibre.centres.assign(m + 1, Vec3::Zero());
     for (int i = 0; i < m; ++i)
-      fibre.centres[i + 1] = fibre.centres[i] +
-          spacing * (R * Vec3(std::cos(psi[i]), std::sin(psi[i]), 0));
+      fibre.centres[i + 1] =
+          fibre.centres[i] + spacing * (R * Vec3(std::cos(psi[i]), std::sin(psi[i]), 0));
     Vec3 centroid = Vec3::Zero();
     for (const Vec3& c : fibre.centres) centroid += c / static_cast<double>(m + 1);
     double zmin = kInfinity, zmax = -kInfinity;
@@ -234,10 +242,12 @@ GeneratedFibre make_fibre(const Furnish& f, int furnish_index, const Domain& dom
     fibre.orientations = bead_frames(psi, R, f.twist, spacing);
     return fibre;
   }
-  throw Error(fmt::format("furnish '{}': a fibre {:.4g} m long could not be shaped to fit a slab "
-                          "{:.4g} m high without crossing itself (or its periodic image) in "
-                          "1000 tries; check kinks, kink_angle, inclination_sd and the sample "
-                          "size", f.name, m * spacing, domain.length().z()));
+  throw Error(
+      fmt::format("furnish '{}': a fibre {:.4g} m long could not be shaped to fit a slab "
+                  "{:.4g} m high without crossing itself (or its periodic image) in "
+                  "1000 tries; check kinks, kink_angle, inclination_sd and the sample "
+                  "size",
+                  f.name, m * spacing, domain.length().z()));
 }
 
 std::vector<int> add_to_system(System& system, const std::vector<GeneratedFibre>& fibres) {
@@ -247,17 +257,23 @@ std::vector<int> add_to_system(System& system, const std::vector<GeneratedFibre>
     const int first = static_cast<int>(system.scene().beads.size());
     const size_t first_bond = system.scene().bonds.size();
     ids.push_back(system.edit().add_fibre(g.centres, g.radius, g.material));
-    for (size_t k = 0; k < g.orientations.size(); ++k) system.edit().beads.q[first + k] = g.orientations[k];
+    for (size_t k = 0; k < g.orientations.size(); ++k)
+      system.edit().beads.q[first + k] = g.orientations[k];
     // The fibre's bonds are the last ones; re-add them so Bonds::add takes the twisted frames
     // as their reference state.
-    struct Made { int i, j, type; int64_t gid; };
+    struct Made {
+      int i, j, type;
+      int64_t gid;
+    };
     std::vector<Made> made;
     Bonds& b = system.edit().bonds;
-    for (size_t k = first_bond; k < b.size(); ++k) made.push_back({b.i[k], b.j[k], b.type[k], b.gid[k]});
+    for (size_t k = first_bond; k < b.size(); ++k)
+      made.push_back({b.i[k], b.j[k], b.type[k], b.gid[k]});
     while (b.size() > first_bond) b.remove(b.size() - 1);
     for (const Made& e : made)
       b.add(e.i, e.j, e.gid, e.type,
-            system.scene().domain.minimum_image(system.scene().beads.x[e.j] - system.scene().beads.x[e.i]),
+            system.scene().domain.minimum_image(system.scene().beads.x[e.j] -
+                                                system.scene().beads.x[e.i]),
             system.scene().beads.q[e.i], system.scene().beads.q[e.j]);
   }
   return ids;

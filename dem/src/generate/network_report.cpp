@@ -22,7 +22,8 @@ std::vector<Chain> chains_of(const System& s) {
   for (size_t k = 0; k < b.size(); ++k)
     if (b.fibre[k] >= 0) order.push_back(static_cast<int>(k));
   std::sort(order.begin(), order.end(), [&](int p, int q) {
-    return std::tie(b.chain[p], b.position_in_fibre[p]) < std::tie(b.chain[q], b.position_in_fibre[q]);
+    return std::tie(b.chain[p], b.position_in_fibre[p]) <
+           std::tie(b.chain[q], b.position_in_fibre[q]);
   });
   std::vector<Chain> chains;
   for (size_t n = 0; n < order.size(); ++n) {

@@ -24,7 +24,8 @@ class BeadGrid {
  public:
   BeadGrid(const Domain& domain, double min_cell, size_t expected_beads) : domain_(domain) {
     const Vec3 L = domain.length();
-    const double cell = std::max(min_cell, std::cbrt(L.prod() / static_cast<double>(expected_beads)));
+    const double cell =
+        std::max(min_cell, std::cbrt(L.prod() / static_cast<double>(expected_beads)));
     for (int k = 0; k < 3; ++k) {
       n_[k] = std::max(1, static_cast<int>(L[k] / cell));
       width_[k] = L[k] / n_[k];
@@ -64,7 +65,8 @@ class BeadGrid {
  private:
   void cell_of(const Vec3& x, int c[3]) const {
     for (int k = 0; k < 3; ++k)
-      c[k] = std::clamp(static_cast<int>(std::floor((x[k] - domain_.lo[k]) / width_[k])), 0, n_[k] - 1);
+      c[k] = std::clamp(static_cast<int>(std::floor((x[k] - domain_.lo[k]) / width_[k])), 0,
+                        n_[k] - 1);
   }
   int index(int i, int j, int k) const {
     auto wrap = [](int c, int n) { return ((c % n) + n) % n; };
@@ -85,10 +87,12 @@ double fibre_mass(const GeneratedFibre& f, const std::vector<Material>& material
 
 void validate(const FormingSpec& spec, const std::vector<Material>& materials) {
   if (!(spec.size_x > 0 && spec.size_y > 0))
-    throw Error(fmt::format("sample size {:.4g} m × {:.4g} m must be > 0", spec.size_x, spec.size_y));
+    throw Error(
+        fmt::format("sample size {:.4g} m × {:.4g} m must be > 0", spec.size_x, spec.size_y));
   if (!(spec.z1 > spec.z0))
     throw Error(fmt::format("slab z1 = {:.4g} m must be above z0 = {:.4g} m", spec.z1, spec.z0));
-  if ((spec.basis_weight > 0) == (spec.fibre_count > 0) || spec.basis_weight < 0 || spec.fibre_count < 0)
+  if ((spec.basis_weight > 0) == (spec.fibre_count > 0) || spec.basis_weight < 0 ||
+      spec.fibre_count < 0)
     throw Error("give exactly one of basis_weight (> 0) and fibre_count (> 0)");
   if (spec.furnishes.empty()) throw Error("the forming spec has no furnish");
   if (spec.max_tries < 1) throw Error("max_tries must be ≥ 1");
@@ -106,19 +110,21 @@ void validate(const FormingSpec& spec, const std::vector<Material>& materials) {
 }
 
 // The density asked for, for the error that says the slab cannot hold it.
-std::string too_dense(const FormingSpec& spec, double mass, double volume, const std::string& what) {
+std::string too_dense(const FormingSpec& spec, double mass, double volume,
+                      const std::string& what) {
   const double slab = spec.size_x * spec.size_y * (spec.z1 - spec.z0);
-  return fmt::format("{}: the slab is too dense — the fibres fill {:.3g} % of the slab "
-                     "({:.4g} m × {:.4g} m × {:.4g} m high), a consistency of {:.4g} kg/m³ "
-                     "(g/L); raise the slab height z1 − z0 or lower the basis weight or fibre count",
-                     what, 100 * volume / slab, spec.size_x, spec.size_y, spec.z1 - spec.z0,
-                     mass / slab);
+  return fmt::format(
+      "{}: the slab is too dense — the fibres fill {:.3g} % of the slab "
+      "({:.4g} m × {:.4g} m × {:.4g} m high), a consistency of {:.4g} kg/m³ "
+      "(g/L); raise the slab height z1 − z0 or lower the basis weight or fibre count",
+      what, 100 * volume / slab, spec.size_x, spec.size_y, spec.z1 - spec.z0, mass / slab);
 }
 
 // Fibres from the mix: each next fibre comes from the furnish furthest below its mass share.
 // With a basis weight, fibres are added while the mass M < M_target; the fibre that would
 // cross the target is kept only if that leaves M closer to it, so |M − M_target| ≤ m_last / 2.
-std::vector<GeneratedFibre> draw_fibres(const FormingSpec& spec, const std::vector<Material>& materials,
+std::vector<GeneratedFibre> draw_fibres(const FormingSpec& spec,
+                                        const std::vector<Material>& materials,
                                         const Domain& domain, Random& random) {
   const double target = spec.basis_weight * spec.size_x * spec.size_y;
   const double slab = spec.size_x * spec.size_y * (spec.z1 - spec.z0);
@@ -127,7 +133,8 @@ std::vector<GeneratedFibre> draw_fibres(const FormingSpec& spec, const std::vect
   std::vector<double> furnish_mass(spec.furnishes.size(), 0.0);
   std::vector<GeneratedFibre> fibres;
   double mass = 0, volume = 0;
-  while (spec.fibre_count > 0 ? static_cast<int>(fibres.size()) < spec.fibre_count : mass < target) {
+  while (spec.fibre_count > 0 ? static_cast<int>(fibres.size()) < spec.fibre_count
+                              : mass < target) {
     size_t pick = 0;
     double deficit = -kInfinity;
     for (size_t k = 0; k < spec.furnishes.size(); ++k) {
@@ -147,9 +154,10 @@ std::vector<GeneratedFibre> draw_fibres(const FormingSpec& spec, const std::vect
     fibres.push_back(std::move(f));
   }
   if (fibres.empty())
-    throw Error(fmt::format("basis weight {:.4g} g/m² is less than half the mass of one fibre over "
-                            "the {:.4g} m × {:.4g} m sample: no fibre was made",
-                            spec.basis_weight * 1e3, spec.size_x, spec.size_y));
+    throw Error(
+        fmt::format("basis weight {:.4g} g/m² is less than half the mass of one fibre over "
+                    "the {:.4g} m × {:.4g} m sample: no fibre was made",
+                    spec.basis_weight * 1e3, spec.size_x, spec.size_y));
   return fibres;
 }
 
@@ -206,9 +214,9 @@ std::vector<GeneratedFibre> generate_network(const FormingSpec& spec,
     if (!placed)
       throw Error(too_dense(spec, mass, volume,
                             fmt::format("fibre {} of {} (furnish '{}', {:.4g} m long) found no "
-                                        "place without overlap in {} tries", n + 1, fibres.size(),
-                                        spec.furnishes[f.furnish].name, f.contour_length(),
-                                        spec.max_tries)));
+                                        "place without overlap in {} tries",
+                                        n + 1, fibres.size(), spec.furnishes[f.furnish].name,
+                                        f.contour_length(), spec.max_tries)));
   }
   return fibres;
 }

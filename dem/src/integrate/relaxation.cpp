@@ -32,7 +32,8 @@ class HeldScene {
       b.v[i] = b.inv_mass[i] > 0 ? Vec3::Zero() : v_[i];
       b.w[i] = b.inv_inertia[i] > 0 ? Vec3::Zero() : w_[i];
     }
-    for (size_t k = 0; k < s_.drive().walls.size(); ++k) s_.drive().walls[k].velocity = wall_velocity_[k];
+    for (size_t k = 0; k < s_.drive().walls.size(); ++k)
+      s_.drive().walls[k].velocity = wall_velocity_[k];
     s_.set_damping(settings_.global_damping, settings_.local_damping);
     s_.set_dt(settings_.dt);
   }
@@ -76,8 +77,9 @@ RelaxResult relax(System& s, const RelaxSettings& c) {
   if (!(c.tolerance > 0) || c.max_iterations < 1 || c.n_min < 0 || !(c.f_inc > 1) ||
       !(c.f_dec > 0 && c.f_dec < 1) || !(c.alpha_start > 0 && c.alpha_start < 1) ||
       !(c.f_alpha > 0 && c.f_alpha <= 1) || c.dt_start < 0 || !(c.dt_max_factor >= 1))
-    throw Error("relax(): the settings need tolerance > 0, max_iterations ≥ 1, N_min ≥ 0, "
-                "f_inc > 1, 0 < f_dec < 1, 0 < α_start < 1, 0 < f_α ≤ 1, dt_0 ≥ 0, dt_max ≥ dt_0");
+    throw Error(
+        "relax(): the settings need tolerance > 0, max_iterations ≥ 1, N_min ≥ 0, "
+        "f_inc > 1, 0 < f_dec < 1, 0 < α_start < 1, 0 < f_α ≤ 1, dt_0 ≥ 0, dt_max ≥ dt_0");
   Beads& b = s.drive().beads;
   const HeldScene held(s);
   const double dt0 = c.dt_start > 0 ? c.dt_start : 0.1 * s.estimate_time_step().dt_critical;
@@ -88,7 +90,8 @@ RelaxResult relax(System& s, const RelaxSettings& c) {
   RelaxResult out;
   for (out.force_evaluations = 1;; ++out.force_evaluations) {
     s.compute_forces();
-    if (out.force_evaluations == 1) out.force_scale = c.force_scale > 0 ? c.force_scale : load_scale(s);
+    if (out.force_evaluations == 1)
+      out.force_scale = c.force_scale > 0 ? c.force_scale : load_scale(s);
     size_t worst = 0;
     out.residual = largest_residual(b, worst);
     if (out.residual <= c.tolerance * out.force_scale) return out;
@@ -96,8 +99,9 @@ RelaxResult relax(System& s, const RelaxSettings& c) {
       throw Error(fmt::format(
           "FIRE relaxation did not converge in {} force evaluations: the largest residual is "
           "{:.4g} N on bead {} of fibre {} at ({:.4g}, {:.4g}, {:.4g}) m, the tolerance {:.4g} N "
-          "({:.3g} × {:.4g} N)", out.force_evaluations, out.residual, b.gid[worst], b.fibre[worst],
-          b.x[worst][0], b.x[worst][1], b.x[worst][2], c.tolerance * out.force_scale, c.tolerance,
+          "({:.3g} × {:.4g} N)",
+          out.force_evaluations, out.residual, b.gid[worst], b.fibre[worst], b.x[worst][0],
+          b.x[worst][1], b.x[worst][2], c.tolerance * out.force_scale, c.tolerance,
           out.force_scale));
     // The power P = Σ F·v + T·ω of the free degrees of freedom, and the norms for the mixing.
     double P = 0, v2 = 0, f2 = 0, w2 = 0, t2 = 0;

@@ -12,8 +12,11 @@ System::System(System&&) noexcept = default;
 
 // A copy is independent: the force kernels (function pointers and tables) are cloned.
 System::System(const System& o)
-    : scene_(o.scene_), contact_(o.contact_), integration_(o.integration_),
-      neighbors_(o.neighbors_), force_hooks_(o.force_hooks_),
+    : scene_(o.scene_),
+      contact_(o.contact_),
+      integration_(o.integration_),
+      neighbors_(o.neighbors_),
+      force_hooks_(o.force_hooks_),
       kernels_(o.kernels_ ? std::make_unique<ForceKernels>(*o.kernels_) : nullptr) {}
 
 System& System::operator=(const System& o) {
@@ -78,9 +81,10 @@ void System::set_up() {
   if (contact_.normal != NormalLaw::None)
     for (int k = 0; k < 3; ++k)
       if (scene_.domain.periodic[k] && scene_.domain.length()[k] < 2 * (2 * amax + contact_.skin))
-        throw Error(fmt::format("the periodic box is {:.4g} m long in {}, less than twice the "
-                                "contact cut-off {:.4g} m", scene_.domain.length()[k], "xyz"[k],
-                                2 * amax + contact_.skin));
+        throw Error(
+            fmt::format("the periodic box is {:.4g} m long in {}, less than twice the "
+                        "contact cut-off {:.4g} m",
+                        scene_.domain.length()[k], "xyz"[k], 2 * amax + contact_.skin));
   kernels_ = ForceKernels::choose(scene_, contact_, integration_.threads);
   for (PlaneWall& w : scene_.walls)
     if (kernels_->friction) w.shear.resize(scene_.beads.size(), Vec3::Zero());
@@ -90,9 +94,11 @@ void System::set_up() {
     integration_.dt = integration_.safety * est.dt_critical;
     integration_.auto_dt = true;
   } else if (integration_.dt > est.dt_critical) {
-    throw Error(fmt::format("time step {:.4g} s exceeds the critical step {:.4g} s set by {}; "
-                            "use dt ≤ {:.4g} s or dt = \"auto\"", integration_.dt, est.dt_critical,
-                            est.limited_by, integration_.safety * est.dt_critical));
+    throw Error(
+        fmt::format("time step {:.4g} s exceeds the critical step {:.4g} s set by {}; "
+                    "use dt ≤ {:.4g} s or dt = \"auto\"",
+                    integration_.dt, est.dt_critical, est.limited_by,
+                    integration_.safety * est.dt_critical));
   }
   if (!std::isfinite(integration_.dt) || integration_.dt <= 0)
     throw Error("no time step: the scene has no interaction and no dt was given");
@@ -127,7 +133,8 @@ void System::rebuild_neighbors(bool allow_sort) {
   }
   const ContactExclusion excluded{contact_.exclusion_bonds, &scene_.book.bonded_pairs};
   const bool history = kernels_->friction;
-  if (allow_sort && integration_.sort_every > 0 && scene_.step - scene_.book.last_sort_step >= integration_.sort_every) {
+  if (allow_sort && integration_.sort_every > 0 &&
+      scene_.step - scene_.book.last_sort_step >= integration_.sort_every) {
     std::vector<int> order;
     neighbors_.build(scene_.beads, scene_.domain, excluded, history, &order, kernels_->threads);
     std::vector<int> new_of_old(order.size());
@@ -155,7 +162,8 @@ void System::compute_forces() {
 
 void System::compute_forces(const ForceOutput& out) {
   Beads& b = scene_.beads;
-  parallel::for_chunks(b.size(), kernels_->threads, [&](int, size_t begin, size_t end) FIBREDEM_LOOP_BODY {
+  parallel::for_chunks(b.size(), kernels_->threads,
+                       [&](int, size_t begin, size_t end) FIBREDEM_LOOP_BODY {
     for (size_t i = begin; i < end; ++i) {
       b.f[i] = b.mass[i] * scene_.gravity;
       b.t[i].setZero();
@@ -176,7 +184,8 @@ void System::apply_damping() {
   Beads& b = scene_.beads;
   const double a = integration_.global_damping, al = integration_.local_damping;
   if (a <= 0 && al <= 0) return;
-  parallel::for_chunks(b.size(), kernels_->threads, [&](int, size_t begin, size_t end) FIBREDEM_LOOP_BODY {
+  parallel::for_chunks(b.size(), kernels_->threads,
+                       [&](int, size_t begin, size_t end) FIBREDEM_LOOP_BODY {
     if (a > 0)
       for (size_t i = begin; i < end; ++i)
         if (b.inv_mass[i] > 0) {
@@ -199,8 +208,13 @@ void System::break_bonds() {
   for (const auto& e : brk) {
     const size_t n = e.bond;
     const int i = scene_.bonds.i[n], j = scene_.bonds.j[n];
-    BrokenBond log{scene_.bonds.gid[n], scene_.beads.gid[i], scene_.beads.gid[j], scene_.bonds.type[n], scene_.time,
-                   scene_.beads.x[i] + 0.5 * scene_.domain.minimum_image(scene_.beads.x[j] - scene_.beads.x[i]),
+    BrokenBond log{scene_.bonds.gid[n],
+                   scene_.beads.gid[i],
+                   scene_.beads.gid[j],
+                   scene_.bonds.type[n],
+                   scene_.time,
+                   scene_.beads.x[i] +
+                       0.5 * scene_.domain.minimum_image(scene_.beads.x[j] - scene_.beads.x[i]),
                    {e.ratio[0], e.ratio[1], e.ratio[2], e.ratio[3]}};
     scene_.broken_bonds.push_back(log);
     scene_.remove_bond(n);
@@ -223,7 +237,8 @@ static inline void rotate(Quat& q, const Vec3& w, double dt) {
 static double kick_drift(Beads& b, const std::vector<Vec3>& x_ref, double kick, double dt,
                          int threads) {
   const bool rot = b.has_orientation();
-  return parallel::max_over_chunks(b.size(), threads, [&](size_t begin, size_t end) FIBREDEM_LOOP_BODY {
+  return parallel::max_over_chunks(b.size(), threads,
+                                   [&](size_t begin, size_t end) FIBREDEM_LOOP_BODY {
     const double k = kick, d = dt;  // locals: a store to b.v cannot change them
     double drift = 0;
     for (size_t i = begin; i < end; ++i) {
@@ -240,14 +255,16 @@ static double kick_drift(Beads& b, const std::vector<Vec3>& x_ref, double kick, 
 void System::integrate_first_half() {
   // Velocity Verlet: half kick, then drift.
   const double dt = integration_.dt;
-  scene_.book.max_drift2 = std::max(scene_.book.max_drift2,
-                             kick_drift(scene_.beads, neighbors_.x_ref, 0.5 * dt, dt, kernels_->threads));
+  scene_.book.max_drift2 =
+      std::max(scene_.book.max_drift2,
+               kick_drift(scene_.beads, neighbors_.x_ref, 0.5 * dt, dt, kernels_->threads));
 }
 
 void System::integrate_second_half() {
   Beads& b = scene_.beads;
   const double h = 0.5 * integration_.dt;
-  parallel::for_chunks(b.size(), kernels_->threads, [&](int, size_t begin, size_t end) FIBREDEM_LOOP_BODY {
+  parallel::for_chunks(b.size(), kernels_->threads,
+                       [&](int, size_t begin, size_t end) FIBREDEM_LOOP_BODY {
     const double hk = h;  // a local: a store to b.v cannot change it
     for (size_t i = begin; i < end; ++i) {
       b.v[i] += hk * b.inv_mass[i] * b.f[i];
@@ -263,8 +280,9 @@ void System::maybe_rebuild(bool allow_sort) {
 
 void System::advance_beads(double dt) {
   if (!kernels_) throw Error("System::set_up() must be called before relaxing");
-  scene_.book.max_drift2 = std::max(scene_.book.max_drift2,
-                             kick_drift(scene_.beads, neighbors_.x_ref, dt, dt, kernels_->threads));
+  scene_.book.max_drift2 =
+      std::max(scene_.book.max_drift2,
+               kick_drift(scene_.beads, neighbors_.x_ref, dt, dt, kernels_->threads));
   maybe_rebuild(false);
 }
 
@@ -278,8 +296,9 @@ void System::step_once() {
   if (integration_.scheme == Scheme::SymplecticEuler) {
     // ESyS-Particle: forces at x_n, v_{n+1} = v_n + dt a_n, x_{n+1} = x_n + dt v_{n+1}.
     compute_forces();
-    scene_.book.max_drift2 = std::max(scene_.book.max_drift2,
-                               kick_drift(scene_.beads, neighbors_.x_ref, dt, dt, kernels_->threads));
+    scene_.book.max_drift2 =
+        std::max(scene_.book.max_drift2,
+                 kick_drift(scene_.beads, neighbors_.x_ref, dt, dt, kernels_->threads));
     move_walls();
     scene_.time += dt;
     ++scene_.step;
@@ -293,7 +312,8 @@ void System::step_once() {
     compute_forces();
     integrate_second_half();
   }
-  if (integration_.check_every > 0 && scene_.step % integration_.check_every == 0) check_stability();
+  if (integration_.check_every > 0 && scene_.step % integration_.check_every == 0)
+    check_stability();
 }
 
 void System::run(int64_t steps) {

@@ -47,8 +47,10 @@ TimeStepEstimate System::estimate_time_step() const {
     for (size_t i = 0; i < N; ++i) {
       const Material& m = scene_.materials[scene_.beads.material[i]];
       const bool moving = scene_.beads.inv_mass[i] > 0;
-      const double wc = moving ? Law::bead_omega2(m, scene_.beads.radius[i], scene_.beads.inv_mass[i]) : 0;
-      const std::string bead = fmt::format("bead {} (fibre {})", scene_.beads.gid[i], scene_.beads.fibre[i]);
+      const double wc =
+          moving ? Law::bead_omega2(m, scene_.beads.radius[i], scene_.beads.inv_mass[i]) : 0;
+      const std::string bead =
+          fmt::format("bead {} (fibre {})", scene_.beads.gid[i], scene_.beads.fibre[i]);
       if (mode_t[i] >= 0)
         consider(wt[i] + wc,
                  fmt::format("bond {} at {}, stretch/shear", scene_.bonds.gid[mode_t[i]], bead),
@@ -56,10 +58,12 @@ TimeStepEstimate System::estimate_time_step() const {
       else
         consider(wc, fmt::format("{} contact of {}", Law::name, bead), scene_.beads.gid[i]);
       if (mode_r[i] >= 0)
-        consider(wr[i], fmt::format("bond {} at {}, bending/twist", scene_.bonds.gid[mode_r[i]], bead),
+        consider(wr[i],
+                 fmt::format("bond {} at {}, bending/twist", scene_.bonds.gid[mode_r[i]], bead),
                  scene_.beads.gid[i]);
-      const double own = moving ? Law::bead_time_limit(m, scene_.beads.mass[i], scene_.beads.radius[i])
-                                : std::numeric_limits<double>::infinity();
+      const double own = moving
+                             ? Law::bead_time_limit(m, scene_.beads.mass[i], scene_.beads.radius[i])
+                             : std::numeric_limits<double>::infinity();
       if (own < est.dt_critical) {
         est.dt_critical = own;
         est.limited_by = fmt::format("{} of {}", Law::time_limit, bead);
@@ -74,7 +78,8 @@ void System::check_stability() const {
   const double dt = integration_.dt;
   for (size_t i = 0; i < scene_.beads.size(); ++i) {
     const double speed = scene_.beads.v[i].norm();
-    const bool finite = scene_.beads.x[i].allFinite() && std::isfinite(speed) && scene_.beads.w[i].allFinite();
+    const bool finite =
+        scene_.beads.x[i].allFinite() && std::isfinite(speed) && scene_.beads.w[i].allFinite();
     const double per_step = speed * dt / scene_.beads.radius[i];
     if (finite && per_step <= integration_.max_step_fraction) continue;
     const TimeStepEstimate est = estimate_time_step();
@@ -82,7 +87,8 @@ void System::check_stability() const {
         "unstable at step {} (t = {:.6g} s): bead {} of fibre {} at ({:.4g}, {:.4g}, {:.4g}) m {}; "
         "the stiffest interaction is {}, critical step {:.4g} s; dt = {:.4g} s is in use, a safe "
         "step is ≤ {:.4g} s (or lower the loading rate)",
-        scene_.step, scene_.time, scene_.beads.gid[i], scene_.beads.fibre[i], scene_.beads.x[i][0], scene_.beads.x[i][1], scene_.beads.x[i][2],
+        scene_.step, scene_.time, scene_.beads.gid[i], scene_.beads.fibre[i], scene_.beads.x[i][0],
+        scene_.beads.x[i][1], scene_.beads.x[i][2],
         finite ? fmt::format("moves {:.3g} radii per step (limit {:.3g})", per_step,
                              integration_.max_step_fraction)
                : std::string("has a non-finite position or velocity"),
@@ -92,24 +98,30 @@ void System::check_stability() const {
     const int i = neighbors_.i[n], j = neighbors_.j[n];
     const double overlap = scene_.relative_overlap(i, j);
     if (overlap <= Scene::kMaxOverlap) continue;
-    const std::string where = fmt::format("unstable at step {} (t = {:.6g} s): beads {} and {} overlap by "
-                                          "{:.3g} of their contact radius (limit {})",
-                                          scene_.step, scene_.time, scene_.beads.gid[i], scene_.beads.gid[j], overlap, Scene::kMaxOverlap);
+    const std::string where = fmt::format(
+        "unstable at step {} (t = {:.6g} s): beads {} and {} overlap by "
+        "{:.3g} of their contact radius (limit {})",
+        scene_.step, scene_.time, scene_.beads.gid[i], scene_.beads.gid[j], overlap,
+        Scene::kMaxOverlap);
     // Two beads of one fibre further apart along it than a periodic box edge: most likely the
     // fibre is longer than the box and meets its own image.
     double edge = std::numeric_limits<double>::infinity();
     for (int a = 0; a < 3; ++a)
       if (scene_.domain.periodic[a]) edge = std::min(edge, scene_.domain.length()[a]);
-    const double along = std::abs(scene_.beads.position_in_fibre[i] - scene_.beads.position_in_fibre[j]) *
-                         (scene_.beads.radius[i] + scene_.beads.radius[j]);
-    if (scene_.beads.fibre[i] == scene_.beads.fibre[j] && along + scene_.beads.radius[i] + scene_.beads.radius[j] > edge)
-      throw Error(fmt::format("{}: both are beads of fibre {}, {:.4g} m apart along it, as much as "
-                              "the periodic box's {:.4g} m, so the fibre most likely meets its own "
-                              "image through the periodic boundary; enlarge the box or shorten "
-                              "the fibre",
-                              where, scene_.beads.fibre[i], along, edge));
-    throw Error(fmt::format("{}; the contact is too soft for the load or dt = {:.4g} s is too large",
-                            where, dt));
+    const double along =
+        std::abs(scene_.beads.position_in_fibre[i] - scene_.beads.position_in_fibre[j]) *
+        (scene_.beads.radius[i] + scene_.beads.radius[j]);
+    if (scene_.beads.fibre[i] == scene_.beads.fibre[j] &&
+        along + scene_.beads.radius[i] + scene_.beads.radius[j] > edge)
+      throw Error(
+          fmt::format("{}: both are beads of fibre {}, {:.4g} m apart along it, as much as "
+                      "the periodic box's {:.4g} m, so the fibre most likely meets its own "
+                      "image through the periodic boundary; enlarge the box or shorten "
+                      "the fibre",
+                      where, scene_.beads.fibre[i], along, edge));
+    throw Error(
+        fmt::format("{}; the contact is too soft for the load or dt = {:.4g} s is too large", where,
+                    dt));
   }
 }
 

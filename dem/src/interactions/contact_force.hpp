@@ -11,9 +11,9 @@
 namespace fibredem::detail {
 
 struct ContactResult {
-  V3 force;         // on bead i
-  V3 torque_i;      // on bead i
-  V3 torque_j;      // on bead j (bead–bead only)
+  V3 force;     // on bead i
+  V3 torque_i;  // on bead i
+  V3 torque_j;  // on bead j (bead–bead only)
 };
 
 // en: unit normal from j (or the wall) to i; vr: v_i − v_j; wsum: cri ω_i + crj ω_j; s: the

@@ -3,8 +3,8 @@
 namespace fibredem {
 
 std::function<void(Scene&, double)> embedded_flow_hook(const Scene& s, const EmbeddedFlow& flow) {
-  const FluidDrag drag(s, flow.drag, flow.density, flow.viscosity, flow.buoyancy,
-                       flow.sphere_law, flow.rotation);
+  const FluidDrag drag(s, flow.drag, flow.density, flow.viscosity, flow.buoyancy, flow.sphere_law,
+                       flow.rotation);
   const FluidDrag::Local fluid{flow.velocity, 1.0};
   return [drag, fluid](Scene& sys, double) {
     drag.apply(

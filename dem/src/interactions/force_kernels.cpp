@@ -29,12 +29,14 @@ void bond_loop(const ForceInput& in, const ForceOutput& out, ForceKernels& k, En
         ieff = ii > 0 ? 1 / ii : 0;
       }
       const BondType& T = s.bond_types[bd.type[n]];
-      const auto load = bond_force<Failure, Damping, WithEnergy>(
-          T, r, b.q[i], b.q[j], bd.d_i[n], bd.q0[n], bd.length0[n], b.v[j] - b.v[i],
-          b.w[j] - b.w[i], meff, ieff, &part.energies);
+      const auto load =
+          bond_force<Failure, Damping, WithEnergy>(T, r, b.q[i], b.q[j], bd.d_i[n], bd.q0[n],
+                                                   bd.length0[n], b.v[j] - b.v[i], b.w[j] - b.w[i],
+                                                   meff, ieff, &part.energies);
       if constexpr (Failure) {
         if (load.ratio[0] + load.ratio[1] + load.ratio[2] + load.ratio[3] >= 1.0) {
-          part.breaking.push_back({n, {load.ratio[0], load.ratio[1], load.ratio[2], load.ratio[3]}});
+          part.breaking.push_back(
+              {n, {load.ratio[0], load.ratio[1], load.ratio[2], load.ratio[3]}});
           continue;  // a bond that breaks this step carries no load
         }
       }
@@ -128,8 +130,9 @@ void contact_loop(const ForceInput& in, const ForceOutput& out, ForceKernels& k,
             shear[c] = B.shear[c][m];
           }
         }
-        const auto load = contact_force<Normal, Tangential, WithEnergy>(
-            k.pairs[B.materials[m]], en, delta, reff, meff, cri, crj, vr, wsum, shear, dt, Et);
+        const auto load =
+            contact_force<Normal, Tangential, WithEnergy>(k.pairs[B.materials[m]], en, delta, reff,
+                                                          meff, cri, crj, vr, wsum, shear, dt, Et);
         for (int c = 0; c < 3; ++c) {
           B.force[c][m] = load.force[c];
           if constexpr (Friction) {
@@ -166,7 +169,8 @@ void wall_loop(const ForceInput& in, const ForceOutput& out, ForceKernels& k, En
   for (size_t w = 0; w < in.scene.walls.size(); ++w) {
     const PlaneWall& wall = in.scene.walls[w];
     std::vector<Vec3>& history = out.walls[w].shear;
-    parallel::for_chunks(b.size(), k.threads, [&, dt](int t, size_t begin, size_t end) FIBREDEM_LOOP_BODY {
+    parallel::for_chunks(b.size(), k.threads,
+                         [&, dt](int t, size_t begin, size_t end) FIBREDEM_LOOP_BODY {
       ForceKernels::Part& part = k.parts[t];
       Vec3 total = Vec3::Zero();
       // Contact of bead i with the plane through p of inward unit normal n.
@@ -190,10 +194,12 @@ void wall_loop(const ForceInput& in, const ForceOutput& out, ForceKernels& k, En
         Energies* Ew = nullptr;
         Energies local;
         if constexpr (WithEnergy) Ew = &local;
-        const auto load = contact_force<Normal, Tangential, WithEnergy>(
-            k.pair(b.material[i], wall.material), en, delta, b.radius[i], meff, cr, 0, vr, wsum,
-            shear, dt, Ew);
-        if constexpr (WithEnergy) part.energies.wall += local.contact_normal + local.contact_tangential;
+        const auto load =
+            contact_force<Normal, Tangential, WithEnergy>(k.pair(b.material[i], wall.material), en,
+                                                          delta, b.radius[i], meff, cr, 0, vr, wsum,
+                                                          shear, dt, Ew);
+        if constexpr (WithEnergy)
+          part.energies.wall += local.contact_normal + local.contact_tangential;
         const Vec3 F(load.force[0], load.force[1], load.force[2]);
         f[i] += F;
         if constexpr (Friction) {
@@ -210,7 +216,8 @@ void wall_loop(const ForceInput& in, const ForceOutput& out, ForceKernels& k, En
         const double sz = wall.normal.z();
         for (size_t i = begin; i < end; ++i) {
           double hx, hy;
-          const double h = wall.pattern.protrusion(b.x[i].x() - wall.point.x(), b.x[i].y() - wall.point.y(), hx, hy);
+          const double h = wall.pattern.protrusion(b.x[i].x() - wall.point.x(),
+                                                   b.x[i].y() - wall.point.y(), hx, hy);
           const Vec3 p(b.x[i].x(), b.x[i].y(), wall.point.z() + sz * h);
           touch(i, p, Vec3(-sz * hx, -sz * hy, sz).normalized());
         }
@@ -238,7 +245,8 @@ void choose_contacts(ForceKernels& k, bool walls) {
 // fibredem/interactions/contact.hpp, and each normal law without friction); the scene's pair is taken.
 template <class Normal>
 void choose_tangential(ForceKernels& k, TangentialLaw law, bool walls) {
-  if (!k.friction) choose_contacts<Normal, detail::NoFriction>(k, walls);
+  if (!k.friction)
+    choose_contacts<Normal, detail::NoFriction>(k, walls);
   else
     detail::visit_law(TangentialLaws{}, law, [&](auto tangential) {
       choose_contacts<Normal, decltype(tangential)>(k, walls);
@@ -301,10 +309,14 @@ std::unique_ptr<ForceKernels> ForceKernels::choose(const Scene& sc, const Contac
       damping |= sc.bond_types[t].damping > 0;
     }
   if (sc.bonds.size() > 0) {
-    if (k->bond_failure && damping) choose_bonds<true, true>(*k);
-    else if (k->bond_failure) choose_bonds<true, false>(*k);
-    else if (damping) choose_bonds<false, true>(*k);
-    else choose_bonds<false, false>(*k);
+    if (k->bond_failure && damping)
+      choose_bonds<true, true>(*k);
+    else if (k->bond_failure)
+      choose_bonds<true, false>(*k);
+    else if (damping)
+      choose_bonds<false, true>(*k);
+    else
+      choose_bonds<false, false>(*k);
     k->description = fmt::format("bonds({}{})", k->bond_failure ? "failure" : "no failure",
                                  damping ? ", damped" : "");
   }
@@ -324,8 +336,8 @@ std::unique_ptr<ForceKernels> ForceKernels::choose(const Scene& sc, const Contac
   if (k->friction)
     detail::visit_law(TangentialLaws{}, contact.tangential,
                       [&](auto tangential) { law += std::string("/") + tangential.tag; });
-  k->description += fmt::format("{}{}{}", k->description.empty() ? "" : " + ", law,
-                                walls ? " + walls" : "");
+  k->description +=
+      fmt::format("{}{}{}", k->description.empty() ? "" : " + ", law, walls ? " + walls" : "");
   return k;
 }
 

@@ -24,8 +24,8 @@ struct ForceInput {
 struct ForceOutput {
   std::vector<Vec3>& f;
   std::vector<Vec3>& t;
-  std::vector<Vec3>& pair_shear;   // per listed pair
-  std::vector<PlaneWall>& walls;   // their `shear` and `force`
+  std::vector<Vec3>& pair_shear;  // per listed pair
+  std::vector<PlaneWall>& walls;  // their `shear` and `force`
 };
 
 class ForceKernels {
@@ -42,17 +42,20 @@ class ForceKernels {
   Loop walls[2] = {nullptr, nullptr};
   bool friction = false;
   bool bond_failure = false;
-  std::string description;            // e.g. "bonds(failure) + hertz/friction + walls"
+  std::string description;  // e.g. "bonds(failure) + hertz/friction + walls"
 
   int materials = 0;
-  std::vector<ContactPair> pairs;     // materials × materials
+  std::vector<ContactPair> pairs;  // materials × materials
   int pair_index(int a, int b) const { return a * materials + b; }
   const ContactPair& pair(int a, int b) const { return pairs[pair_index(a, b)]; }
 
-  struct Breaking { size_t bond; double ratio[4]; };
-  std::vector<Breaking> breaking;     // bonds that reached the criterion this step
+  struct Breaking {
+    size_t bond;
+    double ratio[4];
+  };
+  std::vector<Breaking> breaking;  // bonds that reached the criterion this step
 
-  int threads = 1;                    // integration.threads resolved (parallel::thread_count)
+  int threads = 1;  // integration.threads resolved (parallel::thread_count)
   parallel::Scatter scatter;
   // What each thread of a loop sums on its own, combined in thread order after the loop.
   struct Part {
@@ -60,9 +63,9 @@ class ForceKernels {
     Vec3 wall_force = Vec3::Zero();
     std::vector<Breaking> breaking;
   };
-  std::vector<Part> parts;            // one per thread
+  std::vector<Part> parts;  // one per thread
   void clear_parts();
-  void combine_parts(Energies* E);    // energies into *E (if not null), breaking bonds appended
+  void combine_parts(Energies* E);  // energies into *E (if not null), breaking bonds appended
 };
 
 }  // namespace fibredem

@@ -16,19 +16,21 @@ fibrecfd::VoidFractionGrid make_grid(const Scene& s, const FluidGrid& g, double 
       throw Error(fmt::format("coupling: the DEM domain is {} in {} but the fluid mesh is {}",
                               s.domain.periodic[a] ? "periodic" : "closed", axis[a],
                               g.periodic[a] ? "cyclic" : "closed"));
-    if (g.periodic[a] && (std::abs(s.domain.lo[a] - g.lo[a]) > tol ||
-                          std::abs(s.domain.hi[a] - g.hi[a]) > tol))
-      throw Error(fmt::format("coupling: periodic in {}, the DEM domain [{}, {}] m must equal the "
-                              "fluid mesh [{}, {}] m",
-                              axis[a], s.domain.lo[a], s.domain.hi[a], g.lo[a], g.hi[a]));
+    if (g.periodic[a] &&
+        (std::abs(s.domain.lo[a] - g.lo[a]) > tol || std::abs(s.domain.hi[a] - g.hi[a]) > tol))
+      throw Error(
+          fmt::format("coupling: periodic in {}, the DEM domain [{}, {}] m must equal the "
+                      "fluid mesh [{}, {}] m",
+                      axis[a], s.domain.lo[a], s.domain.hi[a], g.lo[a], g.hi[a]));
     if (s.domain.lo[a] < g.lo[a] - tol || s.domain.hi[a] > g.hi[a] + tol)
-      throw Error(fmt::format("coupling: the DEM domain [{}, {}] m in {} reaches outside the "
-                              "fluid mesh [{}, {}] m",
-                              s.domain.lo[a], s.domain.hi[a], axis[a], g.lo[a], g.hi[a]));
+      throw Error(
+          fmt::format("coupling: the DEM domain [{}, {}] m in {} reaches outside the "
+                      "fluid mesh [{}, {}] m",
+                      s.domain.lo[a], s.domain.hi[a], axis[a], g.lo[a], g.hi[a]));
   }
   const Vec3 lo(g.lo[0], g.lo[1], g.lo[2]), hi(g.hi[0], g.hi[1], g.hi[2]);
-  const double edge = ((hi - lo).array() / Eigen::Array3d(g.cells[0], g.cells[1], g.cells[2]))
-                          .maxCoeff();
+  const double edge =
+      ((hi - lo).array() / Eigen::Array3d(g.cells[0], g.cells[1], g.cells[2])).maxCoeff();
   return fibrecfd::VoidFractionGrid(lo, hi, g.cells, g.periodic, width_factor * edge);
 }
 
@@ -43,7 +45,8 @@ GridCoupling::GridCoupling(const Scene& s, const FluidGrid& grid, const FluidDra
 
 void GridCoupling::set_fluid_velocity(std::vector<double> u, const Scene& s) {
   if (u.size() != 3 * u_.size())
-    throw Error(fmt::format("coupling: {} fluid velocity values for {} cells", u.size(), u_.size()));
+    throw Error(
+        fmt::format("coupling: {} fluid velocity values for {} cells", u.size(), u_.size()));
   for (size_t c = 0; c < u_.size(); ++c) u_[c] = Vec3(u[3 * c], u[3 * c + 1], u[3 * c + 2]);
   sites_.clear();
   std::fill(bond_slot_.begin(), bond_slot_.end(), -1);
@@ -94,10 +97,12 @@ void GridCoupling::fill_spin() {
         hi[a] = std::min(hi[a] + 1, n[a] - 1);
       }
       const int span = grid_.periodic(a) ? 2 : hi[a] - lo[a];
-      const Vec3 du = u_[grid_.index({hi[0], hi[1], hi[2]})] - u_[grid_.index({lo[0], lo[1], lo[2]})];
+      const Vec3 du =
+          u_[grid_.index({hi[0], hi[1], hi[2]})] - u_[grid_.index({lo[0], lo[1], lo[2]})];
       grad.col(a) = span > 0 ? Vec3(du / (span * dx[a])) : Vec3::Zero();
     }
-    spin_[c] = 0.5 * Vec3(grad(2, 1) - grad(1, 2), grad(0, 2) - grad(2, 0), grad(1, 0) - grad(0, 1));
+    spin_[c] =
+        0.5 * Vec3(grad(2, 1) - grad(1, 2), grad(0, 2) - grad(2, 0), grad(1, 0) - grad(0, 1));
   }
 }
 
@@ -105,9 +110,9 @@ void GridCoupling::apply(Scene& s, double dt) {
   drag_.apply(
       s, [this](const FluidDrag::Site& x) { return site(x).fluid; },
       [this, dt](const FluidDrag::Site& x, const Vec3& f, double beta) {
-        Site& y = site(x);
-        y.impulse += f * dt;
-        y.beta_dt += beta * dt;
+    Site& y = site(x);
+    y.impulse += f * dt;
+    y.beta_dt += beta * dt;
       });
   drag_.apply_rotation(s, [this, &s](size_t i) { return bead_spin_[s.beads.gid[i]]; });
 }
@@ -132,7 +137,7 @@ ExchangeFields GridCoupling::exchange(const Scene& s, double interval, const Exc
   std::vector<Vec3> source(n, Vec3::Zero());
   if (what.momentum)
     for (const Site& x : sites_) {
-      grid_.spread(x.point, x.beta_dt * per_volume / interval, k_sl);          // (C4)
+      grid_.spread(x.point, x.beta_dt * per_volume / interval, k_sl);           // (C4)
       grid_.spread(x.point, Vec3(-x.impulse * per_volume / interval), source);  // (C3)
     }
   out.drag_coefficient = std::move(k_sl);

@@ -37,9 +37,13 @@ class Saver {
     h5::append_broken_bonds(f_, join(at_, name), v.data(), v.size());
   }
   template <class T>
-  void operator()(const char* name, const std::vector<T>& v) { f_.write(join(at_, name), v); }
+  void operator()(const char* name, const std::vector<T>& v) {
+    f_.write(join(at_, name), v);
+  }
   template <class T>
-  void operator()(const char* name, const T& v) { f_.set_attribute(at_, name, v); }
+  void operator()(const char* name, const T& v) {
+    f_.set_attribute(at_, name, v);
+  }
 
  private:
   h5::File& f_;
@@ -65,9 +69,13 @@ class Loader {
     v = h5::read_broken_bonds(f_, join(at_, name));
   }
   template <class T>
-  void operator()(const char* name, std::vector<T>& v) { v = f_.read<T>(join(at_, name)); }
+  void operator()(const char* name, std::vector<T>& v) {
+    v = f_.read<T>(join(at_, name));
+  }
   template <class T>
-  void operator()(const char* name, T& v) { v = f_.attribute<T>(at_, name); }
+  void operator()(const char* name, T& v) {
+    v = f_.attribute<T>(at_, name);
+  }
 
  private:
   const h5::File& f_;
@@ -82,7 +90,8 @@ class Describer {
   using Kind = layout::Kind;
   void enter(const std::string& group) {
     at_ = group;
-    for (size_t k; (k = at_.find("/0")) != std::string::npos && (k + 2 == at_.size() || at_[k + 2] == '/');)
+    for (size_t k;
+         (k = at_.find("/0")) != std::string::npos && (k + 2 == at_.size() || at_[k + 2] == '/');)
       at_.replace(k + 1, 1, "<k>");
     if (at_ == "/" || known(at_, "")) return;
     const bool listed = at_.find("<k>") != std::string::npos;
@@ -95,20 +104,33 @@ class Describer {
     list.resize(1);
   }
   void operator()(const char* name, std::vector<BrokenBond>&) {
-    for (Item& i : layout::broken_bond_items(kFile, join(at_, name))) items_.push_back(std::move(i));
+    for (Item& i : layout::broken_bond_items(kFile, join(at_, name)))
+      items_.push_back(std::move(i));
   }
   template <class T>
   void operator()(const char* name, std::vector<T>&) {
     using R = h5::Row<T>;
-    items_.push_back({kFile, Kind::Dataset, join(at_, name), "", scalar<typename R::Scalar>(),
-                      R::n == 1 ? "rows" : fmt::format("rows × {}", R::n), "", "", {}, when()});
+    items_.push_back({kFile,
+                      Kind::Dataset,
+                      join(at_, name),
+                      "",
+                      scalar<typename R::Scalar>(),
+                      R::n == 1 ? "rows" : fmt::format("rows × {}", R::n),
+                      "",
+                      "",
+                      {},
+                      when()});
   }
   template <class T>
   void operator()(const char* name, T&) {
-    if constexpr (std::is_same_v<T, Vec3>) attribute(name, "double", "3");
-    else if constexpr (std::is_same_v<T, std::string>) attribute(name, "string", "scalar");
-    else if constexpr (std::is_enum_v<T> || std::is_same_v<T, bool>) attribute(name, "int32", "scalar");
-    else attribute(name, scalar<T>(), "scalar");
+    if constexpr (std::is_same_v<T, Vec3>)
+      attribute(name, "double", "3");
+    else if constexpr (std::is_same_v<T, std::string>)
+      attribute(name, "string", "scalar");
+    else if constexpr (std::is_enum_v<T> || std::is_same_v<T, bool>)
+      attribute(name, "int32", "scalar");
+    else
+      attribute(name, scalar<T>(), "scalar");
   }
   std::vector<Item> items() && { return std::move(items_); }
 
@@ -117,9 +139,12 @@ class Describer {
   static constexpr const char* kListed = "the list has items";
   template <class S>
   static std::string scalar() {
-    if constexpr (std::is_same_v<S, double>) return "double";
-    else if constexpr (std::is_same_v<S, int32_t>) return "int32";
-    else return "int64";
+    if constexpr (std::is_same_v<S, double>)
+      return "double";
+    else if constexpr (std::is_same_v<S, int32_t>)
+      return "int32";
+    else
+      return "int64";
   }
   std::string when() const { return at_.find("<k>") != std::string::npos ? kListed : ""; }
   bool known(const std::string& path, const std::string& name) const {
@@ -163,60 +188,113 @@ void visit(Io& io, Sc& scene, C& contact, I& integration, N& neighbors) {
 
   auto& b = scene.beads;
   io.enter("/beads");
-  io("x", b.x); io("v", b.v); io("f", b.f); io("w", b.w); io("t", b.t); io("q", b.q);
-  io("radius", b.radius); io("mass", b.mass); io("inertia", b.inertia);
-  io("inv_mass", b.inv_mass); io("inv_inertia", b.inv_inertia);
-  io("gid", b.gid); io("fibre", b.fibre); io("position_in_fibre", b.position_in_fibre);
-  io("chain", b.chain); io("material", b.material);
+  io("x", b.x);
+  io("v", b.v);
+  io("f", b.f);
+  io("w", b.w);
+  io("t", b.t);
+  io("q", b.q);
+  io("radius", b.radius);
+  io("mass", b.mass);
+  io("inertia", b.inertia);
+  io("inv_mass", b.inv_mass);
+  io("inv_inertia", b.inv_inertia);
+  io("gid", b.gid);
+  io("fibre", b.fibre);
+  io("position_in_fibre", b.position_in_fibre);
+  io("chain", b.chain);
+  io("material", b.material);
 
   auto& bd = scene.bonds;
   io.enter("/bonds");
-  io("i", bd.i); io("j", bd.j); io("gid", bd.gid); io("type", bd.type);
-  io("length0", bd.length0); io("d_i", bd.d_i); io("q0", bd.q0);
+  io("i", bd.i);
+  io("j", bd.j);
+  io("gid", bd.gid);
+  io("type", bd.type);
+  io("length0", bd.length0);
+  io("d_i", bd.d_i);
+  io("q0", bd.q0);
 
   items(io, "/bond_types", scene.bond_types, [&io](auto& t) {
-    io("name", t.name); io("kn", t.kn); io("ks", t.ks); io("kb", t.kb); io("kt", t.kt);
-    io("damping", t.damping); io("Fr0", t.Fr0); io("Fs0", t.Fs0); io("Gb0", t.Gb0);
-    io("Gt0", t.Gt0); io("fibre_bond", t.fibre_bond); io("strength_scale", t.strength_scale);
+    io("name", t.name);
+    io("kn", t.kn);
+    io("ks", t.ks);
+    io("kb", t.kb);
+    io("kt", t.kt);
+    io("damping", t.damping);
+    io("Fr0", t.Fr0);
+    io("Fs0", t.Fs0);
+    io("Gb0", t.Gb0);
+    io("Gt0", t.Gt0);
+    io("fibre_bond", t.fibre_bond);
+    io("strength_scale", t.strength_scale);
   });
   items(io, "/materials", scene.materials, [&io](auto& m) {
-    io("name", m.name); io("density", m.density); io("youngs_modulus", m.youngs_modulus);
-    io("shear_modulus", m.shear_modulus); io("poisson_ratio", m.poisson_ratio);
-    io("transverse_modulus", m.transverse_modulus); io("shear_coefficient", m.shear_coefficient);
-    io("restitution", m.restitution); io("friction", m.friction);
-    io("bond_damping", m.bond_damping); io("normal_strength", m.normal_strength);
-    io("shear_strength", m.shear_strength); io("bending_strength", m.bending_strength);
+    io("name", m.name);
+    io("density", m.density);
+    io("youngs_modulus", m.youngs_modulus);
+    io("shear_modulus", m.shear_modulus);
+    io("poisson_ratio", m.poisson_ratio);
+    io("transverse_modulus", m.transverse_modulus);
+    io("shear_coefficient", m.shear_coefficient);
+    io("restitution", m.restitution);
+    io("friction", m.friction);
+    io("bond_damping", m.bond_damping);
+    io("normal_strength", m.normal_strength);
+    io("shear_strength", m.shear_strength);
+    io("bending_strength", m.bending_strength);
     io("twist_strength", m.twist_strength);
   });
   items(io, "/walls", scene.walls, [&io](auto& w) {
-    io("name", w.name); io("point", w.point); io("normal", w.normal); io("velocity", w.velocity);
-    io("material", w.material); io("force", w.force); io("shear", w.shear);
-    io("pattern", w.pattern.kind); io("pattern_height", w.pattern.height);
-    io("pattern_radius", w.pattern.radius); io("pattern_pitch", w.pattern.pitch);
+    io("name", w.name);
+    io("point", w.point);
+    io("normal", w.normal);
+    io("velocity", w.velocity);
+    io("material", w.material);
+    io("force", w.force);
+    io("shear", w.shear);
+    io("pattern", w.pattern.kind);
+    io("pattern_height", w.pattern.height);
+    io("pattern_radius", w.pattern.radius);
+    io("pattern_pitch", w.pattern.pitch);
   });
 
   io.enter("/contact");
-  io("normal", contact.normal); io("friction", contact.friction);
+  io("normal", contact.normal);
+  io("friction", contact.friction);
   io("tangential", contact.tangential);
-  io("exclusion_bonds", contact.exclusion_bonds); io("skin", contact.skin);
+  io("exclusion_bonds", contact.exclusion_bonds);
+  io("skin", contact.skin);
 
   auto& in = integration;
   io.enter("/integration");
-  io("scheme", in.scheme); io("dt", in.dt); io("auto_dt", in.auto_dt); io("safety", in.safety);
-  io("global_damping", in.global_damping); io("local_damping", in.local_damping);
-  io("check_every", in.check_every); io("max_step_fraction", in.max_step_fraction);
+  io("scheme", in.scheme);
+  io("dt", in.dt);
+  io("auto_dt", in.auto_dt);
+  io("safety", in.safety);
+  io("global_damping", in.global_damping);
+  io("local_damping", in.local_damping);
+  io("check_every", in.check_every);
+  io("max_step_fraction", in.max_step_fraction);
   io("sort_every", in.sort_every);
 
   auto& nl = neighbors;
   io.enter("/neighbors");
-  io("i", nl.i); io("j", nl.j); io("shear", nl.shear); io("x_ref", nl.x_ref);
-  io("skin", nl.skin); io("builds", nl.builds);
+  io("i", nl.i);
+  io("j", nl.j);
+  io("shear", nl.shear);
+  io("x_ref", nl.x_ref);
+  io("skin", nl.skin);
+  io("builds", nl.builds);
 
   auto& bk = scene.book;
   io.enter("/book");
-  io("max_drift2", bk.max_drift2); io("last_sort_step", bk.last_sort_step);
-  io("next_chain", bk.next_chain); io("next_fibre", bk.next_fibre);
-  io("next_bond_gid", bk.next_bond_gid); io("next_bead_gid", bk.next_bead_gid);
+  io("max_drift2", bk.max_drift2);
+  io("last_sort_step", bk.last_sort_step);
+  io("next_chain", bk.next_chain);
+  io("next_fibre", bk.next_fibre);
+  io("next_bond_gid", bk.next_bond_gid);
+  io("next_bead_gid", bk.next_bead_gid);
   io("bonded_pairs", bk.bonded_pairs);
 }
 
@@ -241,15 +319,24 @@ void validate_values(const h5::File& f, const Scene& scene, const ContactSetting
     return true;
   };
   const Beads& b = scene.beads;
-  const std::pair<const char*, bool> arrays[] = {
-      {"/beads/x", finite(b.x)}, {"/beads/v", finite(b.v)}, {"/beads/f", finite(b.f)},
-      {"/beads/w", finite(b.w)}, {"/beads/t", finite(b.t)}, {"/beads/q", finite(b.q)},
-      {"/beads/radius", finite(b.radius)}, {"/beads/mass", finite(b.mass)},
-      {"/beads/inertia", finite(b.inertia)}, {"/beads/inv_mass", finite(b.inv_mass)},
-      {"/beads/inv_inertia", finite(b.inv_inertia)}, {"/bonds/length0", finite(scene.bonds.length0)},
-      {"/bonds/d_i", finite(scene.bonds.d_i)}, {"/bonds/q0", finite(scene.bonds.q0)},
-      {"/neighbors/shear", finite(neighbors.shear)}, {"/neighbors/x_ref", finite(neighbors.x_ref)}};
-  for (const auto& [name, ok] : arrays) expect(ok, fmt::format("{} holds a value that is not finite", name));
+  const std::pair<const char*, bool> arrays[] = {{"/beads/x", finite(b.x)},
+                                                 {"/beads/v", finite(b.v)},
+                                                 {"/beads/f", finite(b.f)},
+                                                 {"/beads/w", finite(b.w)},
+                                                 {"/beads/t", finite(b.t)},
+                                                 {"/beads/q", finite(b.q)},
+                                                 {"/beads/radius", finite(b.radius)},
+                                                 {"/beads/mass", finite(b.mass)},
+                                                 {"/beads/inertia", finite(b.inertia)},
+                                                 {"/beads/inv_mass", finite(b.inv_mass)},
+                                                 {"/beads/inv_inertia", finite(b.inv_inertia)},
+                                                 {"/bonds/length0", finite(scene.bonds.length0)},
+                                                 {"/bonds/d_i", finite(scene.bonds.d_i)},
+                                                 {"/bonds/q0", finite(scene.bonds.q0)},
+                                                 {"/neighbors/shear", finite(neighbors.shear)},
+                                                 {"/neighbors/x_ref", finite(neighbors.x_ref)}};
+  for (const auto& [name, ok] : arrays)
+    expect(ok, fmt::format("{} holds a value that is not finite", name));
   expect(std::isfinite(scene.time) && scene.step >= 0, "/ time or step is not a time or a step");
   expect(std::isfinite(integration.dt) && integration.dt > 0, "/integration/dt is not a time step");
   expect(scene.gravity.allFinite(), "/ gravity is not finite");
@@ -260,8 +347,8 @@ void validate_values(const h5::File& f, const Scene& scene, const ContactSetting
   for (size_t i = 0; i < b.size(); ++i) {
     for (int a = 0; a < 3; ++a) {
       const double L = scene.domain.hi[a] - scene.domain.lo[a];  // wrap() keeps them in [lo, hi)
-      expect(!scene.domain.periodic[a] ||
-                 (b.x[i][a] >= scene.domain.lo[a] - 1e-9 * L && b.x[i][a] <= scene.domain.hi[a] + 1e-9 * L),
+      expect(!scene.domain.periodic[a] || (b.x[i][a] >= scene.domain.lo[a] - 1e-9 * L &&
+                                           b.x[i][a] <= scene.domain.hi[a] + 1e-9 * L),
              fmt::format("/beads/x row {} lies outside the periodic box", i));
     }
     expect(b.radius[i] > 0 && b.mass[i] > 0 && b.inertia[i] > 0 && b.inv_mass[i] >= 0 &&
@@ -284,7 +371,8 @@ void validate_values(const h5::File& f, const Scene& scene, const ContactSetting
   for (const PlaneWall& w : scene.walls)
     expect(w.point.allFinite() && w.normal.allFinite() && w.velocity.allFinite() &&
                std::fabs(w.normal.norm() - 1) < 1e-6,
-           "wall '" + w.name + "' has a point, normal or velocity that is not finite or a unit normal");
+           "wall '" + w.name +
+               "' has a point, normal or velocity that is not finite or a unit normal");
 }
 
 // The array lengths and indices a file could get wrong and the force loops would trust.
@@ -300,15 +388,15 @@ void validate(const h5::File& f, const Scene& scene, const ContactSettings& cont
   };
   const Beads& b = scene.beads;
   const size_t N = b.size(), M = scene.bonds.size(), P = neighbors.size();
-  for (size_t n : {b.v.size(), b.f.size(), b.w.size(), b.t.size(), b.radius.size(), b.mass.size(),
-                   b.inertia.size(), b.inv_mass.size(), b.inv_inertia.size(), b.gid.size(),
-                   b.fibre.size(), b.position_in_fibre.size(), b.chain.size(), b.material.size(),
-                   neighbors.x_ref.size()})
+  for (size_t n :
+       {b.v.size(), b.f.size(), b.w.size(), b.t.size(), b.radius.size(), b.mass.size(),
+        b.inertia.size(), b.inv_mass.size(), b.inv_inertia.size(), b.gid.size(), b.fibre.size(),
+        b.position_in_fibre.size(), b.chain.size(), b.material.size(), neighbors.x_ref.size()})
     expect(n == N, "the /beads arrays and /neighbors/x_ref differ in length");
   expect(b.q.empty() ? M == 0 : b.q.size() == N, "/beads/q has the wrong length");
   const Bonds& bd = scene.bonds;
-  for (size_t n : {bd.j.size(), bd.gid.size(), bd.type.size(), bd.length0.size(), bd.d_i.size(),
-                   bd.q0.size()})
+  for (size_t n :
+       {bd.j.size(), bd.gid.size(), bd.type.size(), bd.length0.size(), bd.d_i.size(), bd.q0.size()})
     expect(n == M, "the /bonds arrays differ in length");
   expect(within(bd.i, N) && within(bd.j, N), "/bonds/i or /bonds/j is out of range");
   expect(within(bd.type, scene.bond_types.size()), "/bonds/type is out of range");
@@ -323,8 +411,8 @@ void validate(const h5::File& f, const Scene& scene, const ContactSettings& cont
   expect(one_of(integration.scheme, {Scheme::SymplecticEuler, Scheme::VelocityVerlet}),
          "/integration/scheme is not a scheme");
   for (const PlaneWall& w : scene.walls) {
-    expect(one_of(w.pattern.kind, {WallPattern::Kind::None, WallPattern::Kind::Bumps,
-                                   WallPattern::Kind::Ridges}),
+    expect(one_of(w.pattern.kind,
+                  {WallPattern::Kind::None, WallPattern::Kind::Bumps, WallPattern::Kind::Ridges}),
            "the pattern of wall '" + w.name + "' is not a pattern");
     expect(w.material >= 0 && static_cast<size_t>(w.material) < scene.materials.size(),
            "the material of wall '" + w.name + "' is out of range");
@@ -336,7 +424,6 @@ void validate(const h5::File& f, const Scene& scene, const ContactSettings& cont
   expect(within(neighbors.i, N) && within(neighbors.j, N), "/neighbors/i or j is out of range");
   validate_values(f, scene, contact, integration, neighbors);
 }
-
 
 // The record beside the state (Provenance) under /provenance; absent from a file written
 // without one.

@@ -10,9 +10,18 @@
 
 namespace fibredem::h5 {
 
-template <> hid_t native<double>() { return H5T_NATIVE_DOUBLE; }
-template <> hid_t native<int32_t>() { return H5T_NATIVE_INT32; }
-template <> hid_t native<int64_t>() { return H5T_NATIVE_INT64; }
+template <>
+hid_t native<double>() {
+  return H5T_NATIVE_DOUBLE;
+}
+template <>
+hid_t native<int32_t>() {
+  return H5T_NATIVE_INT32;
+}
+template <>
+hid_t native<int64_t>() {
+  return H5T_NATIVE_INT64;
+}
 
 namespace {
 
@@ -64,8 +73,8 @@ File File::edit(const std::string& path) {
   if (H5Fis_hdf5(path.c_str()) <= 0)
     throw Error(fmt::format("HDF5 file '{}': missing, unreadable or not an HDF5 file", path));
   const Handle fapl = memory_access();
-  const hid_t id = fapl.get() < 0 ? H5I_INVALID_HID
-                                  : H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl.get());
+  const hid_t id =
+      fapl.get() < 0 ? H5I_INVALID_HID : H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl.get());
   if (id < 0)
     throw Error(fmt::format("HDF5 file '{}': cannot be opened (truncated or damaged?)", path));
   return File(path, id);
@@ -83,14 +92,17 @@ hid_t File::check(hid_t id, const std::string& what) const {
 void File::check_declared(const std::string& object, const std::string& attribute) const {
   if (layout_ && !layout::declared(*layout_, object, attribute))
     fail(attribute.empty()
-             ? fmt::format("'{}' is not in the output layout (dem/src/io/output_layout.cpp): not written", object)
+             ? fmt::format(
+                   "'{}' is not in the output layout (dem/src/io/output_layout.cpp): not written",
+                   object)
              : fmt::format("attribute '{}' of '{}' is not in the output layout "
-                           "(dem/src/io/output_layout.cpp): not written", attribute, object));
+                           "(dem/src/io/output_layout.cpp): not written",
+                           attribute, object));
 }
 
 bool File::exists(const std::string& object) const {
   // H5Lexists needs every parent to exist, so walk the path one component at a time.
-  for (size_t end = object.find('/', 1); ; end = object.find('/', end + 1)) {
+  for (size_t end = object.find('/', 1);; end = object.find('/', end + 1)) {
     const std::string part = object.substr(0, end);
     if (part != "/" && H5Lexists(file_.get(), part.c_str(), H5P_DEFAULT) <= 0) return false;
     if (end == std::string::npos) return true;
@@ -108,7 +120,8 @@ void File::group(const std::string& path) {
   check_declared(path);
   const Handle lcpl = with_parents();
   const Handle g(check(H5Gcreate2(file_.get(), path.c_str(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT),
-                      "cannot create group '" + path + "'"), H5Gclose);
+                       "cannot create group '" + path + "'"),
+                 H5Gclose);
 }
 
 void File::remove(const std::string& object) {
@@ -195,14 +208,15 @@ std::vector<std::string> File::members(const std::string& group) const {
     return 0;
   };
   check(H5Literate_by_name(file_.get(), group.c_str(), H5_INDEX_NAME, H5_ITER_INC, nullptr, add,
-                            &names, H5P_DEFAULT),
+                           &names, H5P_DEFAULT),
         "cannot list group '" + group + "'");
   return names;
 }
 
 bool File::is_group(const std::string& object) const {
   const Handle o(check(H5Oopen(file_.get(), object.c_str(), H5P_DEFAULT),
-                       "cannot open '" + object + "'"), H5Oclose);
+                       "cannot open '" + object + "'"),
+                 H5Oclose);
   return H5Iget_type(o.get()) == H5I_GROUP;
 }
 
@@ -232,7 +246,8 @@ void File::truncate(const std::string& dataset, size_t rows) {
 Handle File::open_dataset(const std::string& path) const {
   if (!exists(path)) fail("missing dataset '" + path + "'");
   return Handle(check(H5Dopen2(file_.get(), path.c_str(), H5P_DEFAULT),
-                      "cannot open dataset '" + path + "'"), H5Dclose);
+                      "cannot open dataset '" + path + "'"),
+                H5Dclose);
 }
 
 size_t File::shape(const Handle& dataset, const std::string& path, int cols) const {
@@ -270,7 +285,7 @@ void File::read_dataset(const Handle& dataset, const std::string& path, hid_t ty
 }
 
 Handle File::create_dataset(const std::string& path, hid_t type, size_t rows, int cols,
-                           bool extendible) {
+                            bool extendible) {
   check_declared(path);
   const std::string what = "cannot create dataset '" + path + "'";
   const int rank = cols == 1 ? 1 : 2;
@@ -282,11 +297,13 @@ Handle File::create_dataset(const std::string& path, hid_t type, size_t rows, in
   const Handle dcpl(check(H5Pcreate(H5P_DATASET_CREATE), what), H5Pclose);
   if (extendible) check(H5Pset_chunk(dcpl.get(), rank, chunk), what);
   return Handle(check(H5Dcreate2(file_.get(), path.c_str(), type, space.get(), lcpl.get(),
-                                 dcpl.get(), H5P_DEFAULT), what), H5Dclose);
+                                 dcpl.get(), H5P_DEFAULT),
+                      what),
+                H5Dclose);
 }
 
-void File::write_raw(const std::string& path, hid_t type, const void* data, size_t rows,
-                     int cols, bool extendible) {
+void File::write_raw(const std::string& path, hid_t type, const void* data, size_t rows, int cols,
+                     bool extendible) {
   const std::string what = "cannot write dataset '" + path + "'";
   if (!extendible) {
     const Handle d = create_dataset(path, type, rows, cols, false);
@@ -328,7 +345,9 @@ void File::write_text(const std::string& path, const std::string& text) {
   const Handle type(check(string_type(text.size() + 1), what), H5Tclose);
   const Handle space(check(H5Screate(H5S_SCALAR), what), H5Sclose);
   const Handle d(check(H5Dcreate2(file_.get(), path.c_str(), type.get(), space.get(), H5P_DEFAULT,
-                                  H5P_DEFAULT, H5P_DEFAULT), what), H5Dclose);
+                                  H5P_DEFAULT, H5P_DEFAULT),
+                       what),
+                 H5Dclose);
   check(H5Dwrite(d.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, text.c_str()), what);
 }
 
@@ -345,9 +364,11 @@ void File::put_attribute(const std::string& object, const std::string& name, hid
   if (H5Aexists(obj.get(), name.c_str()) > 0) check(H5Adelete(obj.get(), name.c_str()), what);
   const hsize_t n = count;
   const Handle space(check(count == 1 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &n, nullptr),
-                           what), H5Sclose);
-  const Handle a(check(H5Acreate2(obj.get(), name.c_str(), type, space.get(), H5P_DEFAULT,
-                                  H5P_DEFAULT), what), H5Aclose);
+                           what),
+                     H5Sclose);
+  const Handle a(
+      check(H5Acreate2(obj.get(), name.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT), what),
+      H5Aclose);
   check(H5Awrite(a.get(), type, buf), what);
 }
 
@@ -357,12 +378,13 @@ void File::set_attribute(const std::string& object, const std::string& name, con
 }
 
 Handle File::open_attribute(const std::string& object, const std::string& name,
-                           size_t count) const {
+                            size_t count) const {
   if (!has_attribute(object, name))
     fail(fmt::format("missing attribute '{}' of '{}'", name, object));
   Handle a(check(H5Aopen_by_name(file_.get(), object.c_str(), name.c_str(), H5P_DEFAULT,
                                  H5P_DEFAULT),
-                 fmt::format("cannot open attribute '{}' of '{}'", name, object)), H5Aclose);
+                 fmt::format("cannot open attribute '{}' of '{}'", name, object)),
+           H5Aclose);
   const std::string what = fmt::format("cannot read attribute '{}' of '{}'", name, object);
   const Handle space(check(H5Aget_space(a.get()), what), H5Sclose);
   if (H5Sget_simple_extent_npoints(space.get()) != static_cast<hssize_t>(count))
@@ -370,8 +392,8 @@ Handle File::open_attribute(const std::string& object, const std::string& name,
   return a;
 }
 
-void File::get_attribute(const std::string& object, const std::string& name, hid_t type,
-                         void* buf, size_t count) const {
+void File::get_attribute(const std::string& object, const std::string& name, hid_t type, void* buf,
+                         size_t count) const {
   const Handle a = open_attribute(object, name, count);
   check(H5Aread(a.get(), type, buf),
         fmt::format("cannot read attribute '{}' of '{}'", name, object));

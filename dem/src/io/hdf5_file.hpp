@@ -58,7 +58,10 @@ struct Row<Quat> {  // columns w, x, y, z
   using Scalar = double;
   static constexpr int n = 4;
   static void put(const Quat& q, double* p) {
-    p[0] = q.w(); p[1] = q.x(); p[2] = q.y(); p[3] = q.z();
+    p[0] = q.w();
+    p[1] = q.x();
+    p[2] = q.y();
+    p[3] = q.z();
   }
   static void get(const double* p, Quat& q) { q = Quat(p[0], p[1], p[2], p[3]); }
 };
@@ -66,15 +69,21 @@ template <class S>
 struct Row<std::pair<S, S>> {
   using Scalar = S;
   static constexpr int n = 2;
-  static void put(const std::pair<S, S>& v, S* p) { p[0] = v.first; p[1] = v.second; }
+  static void put(const std::pair<S, S>& v, S* p) {
+    p[0] = v.first;
+    p[1] = v.second;
+  }
   static void get(const S* p, std::pair<S, S>& v) { v = {p[0], p[1]}; }
 };
 
 template <class S>
 hid_t native();  // the H5T_NATIVE_* type of a scalar
-template <> hid_t native<double>();
-template <> hid_t native<int32_t>();
-template <> hid_t native<int64_t>();
+template <>
+hid_t native<double>();
+template <>
+hid_t native<int32_t>();
+template <>
+hid_t native<int64_t>();
 
 class File {
  public:
@@ -94,8 +103,8 @@ class File {
   void link_external(const std::string& link, const std::string& file);
   std::vector<std::string> members(const std::string& group) const;  // its links, by name
   bool is_group(const std::string& object) const;
-  size_t rows(const std::string& dataset) const;                     // its first dimension
-  void truncate(const std::string& dataset, size_t rows);            // an extendible one
+  size_t rows(const std::string& dataset) const;           // its first dimension
+  void truncate(const std::string& dataset, size_t rows);  // an extendible one
   bool has_attribute(const std::string& object, const std::string& name) const;
   // Writes the file whole to <path>.part and renames it over <path>, so a stopped process leaves
   // the old or the new file, never a part. With `sync` (else when kSyncInterval has passed
@@ -165,8 +174,10 @@ class File {
   // Bools and enums are stored as int32.
   template <class T>
   static auto stored(const T& v) {
-    if constexpr (std::is_enum_v<T> || std::is_same_v<T, bool>) return static_cast<int32_t>(v);
-    else return v;
+    if constexpr (std::is_enum_v<T> || std::is_same_v<T, bool>)
+      return static_cast<int32_t>(v);
+    else
+      return v;
   }
   hid_t check(hid_t id, const std::string& what) const;
   void check_declared(const std::string& object, const std::string& attribute = "") const;

@@ -33,7 +33,8 @@ std::string stem_with(const std::string& path, const std::string& extension) {
 void remove_or_fail(const std::filesystem::path& p) {
   std::error_code ec;
   std::filesystem::remove_all(p, ec);
-  if (ec) throw Error(fmt::format("cannot remove the earlier result {}: {}", p.string(), ec.message()));
+  if (ec)
+    throw Error(fmt::format("cannot remove the earlier result {}: {}", p.string(), ec.message()));
 }
 
 }  // namespace
@@ -43,8 +44,8 @@ OutputFile::OutputFile(const std::string& path, const std::string& resolved_para
   // The stage's earlier results go first, so no file left over can pass for this run's.
   for (const std::string& old : {path, stem_with(path, ".xdmf"), stem_with(path, ".snapshots")})
     remove_or_fail(old);
-  impl_.reset(new Impl{h5::File::create(path), stem_with(path, ".xdmf"),
-                       stem_with(path, ".snapshots"), {}, 0});
+  impl_.reset(new Impl{
+      h5::File::create(path), stem_with(path, ".xdmf"), stem_with(path, ".snapshots"), {}, 0});
   h5::File& f = impl_->file;
   f.follow(layout::File::Results);
   unsigned major = 0, minor = 0, release = 0;
@@ -56,8 +57,8 @@ OutputFile::OutputFile(const std::string& path, const std::string& resolved_para
 }
 
 OutputFile::OutputFile(const std::string& path, const System& s, Continue) : path_(path) {
-  impl_.reset(new Impl{h5::File::edit(path), stem_with(path, ".xdmf"),
-                       stem_with(path, ".snapshots"), {}, 0});
+  impl_.reset(new Impl{
+      h5::File::edit(path), stem_with(path, ".xdmf"), stem_with(path, ".snapshots"), {}, 0});
   h5::File& f = impl_->file;
   f.follow(layout::File::Results);
   if (!f.has_attribute("/", "fibrenet_output_format"))
@@ -66,13 +67,16 @@ OutputFile::OutputFile(const std::string& path, const System& s, Continue) : pat
   size_t rows = 0;
   if (f.exists("/timeseries/step")) {
     const auto steps = f.read<int64_t>("/timeseries/step");
-    rows = static_cast<size_t>(std::upper_bound(steps.begin(), steps.end(), s.scene().step) - steps.begin());
+    rows = static_cast<size_t>(std::upper_bound(steps.begin(), steps.end(), s.scene().step) -
+                               steps.begin());
   }
   const std::function<void(const std::string&)> cut = [&](const std::string& group) {
     for (const std::string& name : f.members(group)) {
       const std::string item = group + "/" + name;
-      if (f.is_group(item)) cut(item);
-      else f.truncate(item, rows);
+      if (f.is_group(item))
+        cut(item);
+      else
+        f.truncate(item, rows);
     }
   };
   cut("/timeseries");
@@ -87,8 +91,8 @@ OutputFile::OutputFile(const std::string& path, const System& s, Continue) : pat
       remove_or_fail(std::filesystem::path(impl_->snapshot_dir) / (name + ".h5"));
       continue;
     }
-    impl_->snapshots.push_back({name, file, f.attribute<double>(g, "time"),
-                                f.rows(g + "/position"), f.rows(g + "/bonds/gid")});
+    impl_->snapshots.push_back({name, file, f.attribute<double>(g, "time"), f.rows(g + "/position"),
+                                f.rows(g + "/bonds/gid")});
   }
   f.commit(false);
   xdmf::write(impl_->xdmf_path, impl_->snapshots);
@@ -116,7 +120,8 @@ void OutputFile::write_snapshot(const System& s) {
   f.write("/radius", b.radius);
   f.write("/fibre", b.fibre);
   f.write("/global_id", b.gid);
-  if (s.scene().bonds.size() == 0) {  // the XDMF file's vertex cells: ParaView's Xdmf3 reader needs them
+  if (s.scene().bonds.size() ==
+      0) {  // the XDMF file's vertex cells: ParaView's Xdmf3 reader needs them
     std::vector<int32_t> vertices(b.size());
     for (size_t i = 0; i < vertices.size(); ++i) vertices[i] = static_cast<int32_t>(i);
     f.write("/vertices", vertices);
@@ -155,24 +160,24 @@ void OutputFile::append_timeseries(System& s) {
   s.check_stability();
   h5::File& f = impl_->file;
   const Energies E = s.energies();
-  const std::pair<const char*, double> values[] = {
-      {"time", s.scene().time},
-      {"kinetic", E.kinetic},
-      {"rotational", E.rotational},
-      {"bond_normal", E.bond_normal},
-      {"bond_shear", E.bond_shear},
-      {"bond_bending", E.bond_bending},
-      {"bond_twist", E.bond_twist},
-      {"contact_normal", E.contact_normal},
-      {"contact_tangential", E.contact_tangential},
-      {"wall", E.wall},
-      {"potential", E.potential},
-      {"total", E.total()}};
+  const std::pair<const char*, double> values[] = {{"time", s.scene().time},
+                                                   {"kinetic", E.kinetic},
+                                                   {"rotational", E.rotational},
+                                                   {"bond_normal", E.bond_normal},
+                                                   {"bond_shear", E.bond_shear},
+                                                   {"bond_bending", E.bond_bending},
+                                                   {"bond_twist", E.bond_twist},
+                                                   {"contact_normal", E.contact_normal},
+                                                   {"contact_tangential", E.contact_tangential},
+                                                   {"wall", E.wall},
+                                                   {"potential", E.potential},
+                                                   {"total", E.total()}};
   for (const auto& [name, v] : values)
     if (!std::isfinite(v))
-      throw Error(fmt::format("{}: the time-series value '{}' at step {} is {}: the state is not "
-                              "physical (an unstable step?); the row is not written",
-                              path_, name, s.scene().step, v));
+      throw Error(
+          fmt::format("{}: the time-series value '{}' at step {} is {}: the state is not "
+                      "physical (an unstable step?); the row is not written",
+                      path_, name, s.scene().step, v));
   append_broken_bonds(s);
   for (const auto& [name, v] : values) f.append(std::string("/timeseries/") + name, &v, 1);
   const std::pair<const char*, int64_t> counts[] = {
@@ -200,7 +205,8 @@ void OutputFile::append_broken_bonds(const System& s) {
   // A test that puts its specimen back shortens the log to the specimen's: the file keeps the
   // bonds that broke in the test.
   if (n < done) return;
-  h5::append_broken_bonds(impl_->file, "/broken_bonds", s.scene().broken_bonds.data() + done, n - done);
+  h5::append_broken_bonds(impl_->file, "/broken_bonds", s.scene().broken_bonds.data() + done,
+                          n - done);
   impl_->broken_written = n;
 }
 
@@ -223,16 +229,23 @@ void OutputFile::write_structure(const System& s) {
     if (s.scene().beads.fibre[i] == s.scene().beads.fibre[j]) continue;
     if (s.scene().overlap(i, j) > 0) ++contacts;
   }
-  for (size_t k = 0; k < s.scene().bonds.size(); ++k) bonds += !s.scene().bond_types[s.scene().bonds.type[k]].fibre_bond;
+  for (size_t k = 0; k < s.scene().bonds.size(); ++k)
+    bonds += !s.scene().bond_types[s.scene().bonds.type[k]].fibre_bond;
   Curve c;
   const double per_fibre = r.fibres > 0 ? 2.0 / r.fibres : 0;
-  c.attributes = {{"fibres", static_cast<double>(r.fibres)}, {"beads", static_cast<double>(r.beads)},
-                  {"length_mean", r.length_mean}, {"length_sd", r.length_sd},
-                  {"shape_factor", r.shape_factor_mean}, {"basis_weight", r.basis_weight},
-                  {"thickness", r.thickness}, {"density", r.density},
-                  {"relative_density", r.relative_density}, {"anisotropy", r.anisotropy},
+  c.attributes = {{"fibres", static_cast<double>(r.fibres)},
+                  {"beads", static_cast<double>(r.beads)},
+                  {"length_mean", r.length_mean},
+                  {"length_sd", r.length_sd},
+                  {"shape_factor", r.shape_factor_mean},
+                  {"basis_weight", r.basis_weight},
+                  {"thickness", r.thickness},
+                  {"density", r.density},
+                  {"relative_density", r.relative_density},
+                  {"anisotropy", r.anisotropy},
                   {"principal_angle", r.principal_angle},
-                  {"contacts_per_fibre", per_fibre * contacts}, {"bonds_per_fibre", per_fibre * bonds}};
+                  {"contacts_per_fibre", per_fibre * contacts},
+                  {"bonds_per_fibre", per_fibre * bonds}};
   c.columns = {{"orientation", {r.a_xx, r.a_xy, r.a_xy, r.a_yy}}};
   write_curve(c, "structure");
 }

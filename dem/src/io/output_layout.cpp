@@ -15,39 +15,64 @@ const Stages kZd = {"zd_compression"};
 const Stages kTensile = {"tensile"};
 const Stages kTests = {"zd_compression", "tensile"};
 
-Item group(File f, std::string path, std::string meaning, Stages stages = kAll, std::string when = "") {
-  return {f, Kind::Group, std::move(path), "", "", "", "", std::move(meaning), std::move(stages),
+Item group(File f, std::string path, std::string meaning, Stages stages = kAll,
+           std::string when = "") {
+  return {f,
+          Kind::Group,
+          std::move(path),
+          "",
+          "",
+          "",
+          "",
+          std::move(meaning),
+          std::move(stages),
           std::move(when)};
 }
 Item data(File f, std::string path, std::string type, std::string shape, std::string unit,
           std::string meaning, Stages stages = kAll, std::string when = "") {
-  return {f, Kind::Dataset, std::move(path), "", std::move(type), std::move(shape), std::move(unit),
-          std::move(meaning), std::move(stages), std::move(when)};
+  return {f,
+          Kind::Dataset,
+          std::move(path),
+          "",
+          std::move(type),
+          std::move(shape),
+          std::move(unit),
+          std::move(meaning),
+          std::move(stages),
+          std::move(when)};
 }
 Item attr(File f, std::string object, std::string name, std::string type, std::string unit,
           std::string meaning, Stages stages = kAll, std::string when = "") {
-  return {f, Kind::Attribute, std::move(object), std::move(name), std::move(type), "scalar",
-          std::move(unit), std::move(meaning), std::move(stages), std::move(when)};
+  return {f,        Kind::Attribute, std::move(object),  std::move(name),   std::move(type),
+          "scalar", std::move(unit), std::move(meaning), std::move(stages), std::move(when)};
 }
 
 void results(std::vector<Item>& v) {
   const File R = File::Results;
   v.push_back(attr(R, "/", "fibrenet_output_format", "int32", "", "layout version (1)"));
   v.push_back(attr(R, "/", "hdf5_version", "string", "", "HDF5 library that wrote the file"));
-  v.push_back(data(R, "/parameters", "string", "scalar", "", "the resolved case (TOML), as understood"));
+  v.push_back(
+      data(R, "/parameters", "string", "scalar", "", "the resolved case (TOML), as understood"));
   v.push_back(group(R, "/snapshots", "links to the snapshots"));
   v.push_back({R, Kind::Link, "/snapshots/<NNNNNN>", "", "", "", "",
                "snapshot NNNNNN (000000, 000001, … in write order): an external link to the root "
                "group of `<stage>.snapshots/NNNNNN.h5` (h5py, h5dump and ParaView follow it; keep "
-               "the folder beside the file)", kAll, ""});
+               "the folder beside the file)",
+               kAll, ""});
 
-  v.push_back(group(R, "/timeseries", "one row per `append_timeseries`; every series but a wall's of equal length"));
+  v.push_back(group(R, "/timeseries",
+                    "one row per `append_timeseries`; every series but a wall's of equal length"));
   const std::pair<const char*, const char*> energies[] = {
-      {"kinetic", "translational kinetic energy"}, {"rotational", "rotational kinetic energy"},
-      {"bond_normal", "bond stretching energy"}, {"bond_shear", "bond shear energy"},
-      {"bond_bending", "bond bending energy"}, {"bond_twist", "bond twist energy"},
-      {"contact_normal", "contact normal energy"}, {"contact_tangential", "contact tangential (spring) energy"},
-      {"wall", "wall contact energy"}, {"potential", "gravitational potential energy"},
+      {"kinetic", "translational kinetic energy"},
+      {"rotational", "rotational kinetic energy"},
+      {"bond_normal", "bond stretching energy"},
+      {"bond_shear", "bond shear energy"},
+      {"bond_bending", "bond bending energy"},
+      {"bond_twist", "bond twist energy"},
+      {"contact_normal", "contact normal energy"},
+      {"contact_tangential", "contact tangential (spring) energy"},
+      {"wall", "wall contact energy"},
+      {"potential", "gravitational potential energy"},
       {"total", "the sum (`System::energies()`)"}};
   v.push_back(data(R, "/timeseries/time", "double", "T", "s", "simulated time"));
   for (const auto& [name, meaning] : energies)
@@ -57,8 +82,11 @@ void results(std::vector<Item>& v) {
   v.push_back(data(R, "/timeseries/broken", "int64", "T", "", "bonds broken so far"));
   const std::string walls = "the scene has walls";
   v.push_back(group(R, "/timeseries/walls", "one group per wall", kAll, walls));
-  v.push_back(group(R, "/timeseries/walls/<wall>", "the wall's name, or `wall<k>` (its index) when it has none", kAll, walls));
-  const char* rows = "; a row per time-series row while the wall exists (a platen added or removed in the stage has fewer)";
+  v.push_back(group(R, "/timeseries/walls/<wall>",
+                    "the wall's name, or `wall<k>` (its index) when it has none", kAll, walls));
+  const char* rows =
+      "; a row per time-series row while the wall exists (a platen added or removed in the stage "
+      "has fewer)";
   v.push_back(data(R, "/timeseries/walls/<wall>/force", "double", "rows × 3", "N",
                    std::string("force of the beads on the wall") + rows, kAll, walls));
   v.push_back(data(R, "/timeseries/walls/<wall>/position", "double", "rows × 3", "m",
@@ -67,8 +95,10 @@ void results(std::vector<Item>& v) {
   for (Item& i : broken_bond_items(R, "/broken_bonds")) v.push_back(std::move(i));
 
   // Each stage's /curve (OutputFile::write_curve, rewritten whole): 1-D columns of equal length.
-  v.push_back(group(R, "/curve", "a stage's recorded table, one column per dataset", {"press", "emboss", "zd_compression", "tensile"}));
-  const auto column = [&](const char* name, const char* unit, const char* meaning, const Stages& s) {
+  v.push_back(group(R, "/curve", "a stage's recorded table, one column per dataset",
+                    {"press", "emboss", "zd_compression", "tensile"}));
+  const auto column =
+      [&](const char* name, const char* unit, const char* meaning, const Stages& s) {
     v.push_back(data(R, std::string("/curve/") + name, "double", "P", unit, meaning, s));
   };
   const auto figure = [&](const char* name, const char* unit, const char* meaning, const Stages& s,
@@ -81,10 +111,12 @@ void results(std::vector<Item>& v) {
   figure("pressed_thickness", "m", "gap when the platen stopped", kPressing);
   figure("pressure_at_hold", "Pa", "pressure at the end of the hold", kPressing);
   figure("thickness_after", "m", "thickness from the height profile at the stage's end", kPressing);
-  figure("set_energy", "J", "strain energy released by setting the bond shapes (`set_shape`)", kPressing);
+  figure("set_energy", "J", "strain energy released by setting the bond shapes (`set_shape`)",
+         kPressing);
   figure("spring_back", "—", "(thickness after − pressed) / pressed; 0 without release", kPressing);
 
-  column("strain", "—", "engineering strain 1 − h/h_0 (ZD); grip stretch / gauge length (tension)", kTests);
+  column("strain", "—", "engineering strain 1 − h/h_0 (ZD); grip stretch / gauge length (tension)",
+         kTests);
   column("thickness", "m", "platen gap h", kZd);
   column("density", "kg/m³", "basis weight / h", kZd);
   column("stress", "Pa", "top platen force / area", kZd);
@@ -113,24 +145,32 @@ void results(std::vector<Item>& v) {
   figure("density", "kg/m³", "basis weight / thickness", kTensile);
   figure("width", "m", "sheet width (y)", kTensile);
   figure("gauge_length", "m", "distance between the grip faces", kTensile);
-  figure("bond_strength_scale", "—", "strength factor of the fibre–fibre bonds (thesis τ_b)", kTensile);
+  figure("bond_strength_scale", "—", "strength factor of the fibre–fibre bonds (thesis τ_b)",
+         kTensile);
   // tensile_fit.hpp; also on a curve stopped by an error, for its points so far
-  figure("modulus", "Pa", "E: slope of the least-squares line σ_0 + E ε over the fit window", kTensile);
+  figure("modulus", "Pa", "E: slope of the least-squares line σ_0 + E ε over the fit window",
+         kTensile);
   figure("intercept", "Pa", "σ_0: the line's stress at zero strain", kTensile);
-  figure("fit_strain", "—", "the fit window's end: the strain of its last point (the points up "
-         "to a quarter of the strain at peak stress, at least 3)", kTensile);
+  figure("fit_strain", "—",
+         "the fit window's end: the strain of its last point (the points up "
+         "to a quarter of the strain at peak stress, at least 3)",
+         kTensile);
   figure("strength", "Pa", "σ_c: the peak stress", kTensile);
   figure("strain_at_failure", "—", "ε_c: the strain at the peak stress", kTensile);
   figure("elastic_strain_at_failure", "—", "(σ_c − σ_0) / E", kTensile);
   figure("inelastic_strain_at_failure", "—", "ε_c − (σ_c − σ_0) / E", kTensile);
-  figure("stopped_by_error", "—", "1: the loading stopped on an error, the curve holds the points "
-         "recorded up to it", kTests, "the loading failed");
+  figure("stopped_by_error", "—",
+         "1: the loading stopped on an error, the curve holds the points "
+         "recorded up to it",
+         kTests, "the loading failed");
 
   // OutputFile::write_structure; definitions in docs/forming.md.
-  v.push_back(group(R, "/structure", "the network figures at the stage's end (docs/forming.md)", kForming));
+  v.push_back(
+      group(R, "/structure", "the network figures at the stage's end (docs/forming.md)", kForming));
   v.push_back(data(R, "/structure/orientation", "double", "4", "—",
                    "a_xx, a_xy, a_yx, a_yy: the in-plane orientation tensor of the fibre segments, "
-                   "row-major 2×2 (a_yx = a_xy)", kForming));
+                   "row-major 2×2 (a_yx = a_xy)",
+                   kForming));
   const auto network = [&](const char* name, const char* unit, const char* meaning) {
     v.push_back(attr(R, "/structure", name, "double", unit, meaning, kForming));
   };
@@ -144,7 +184,8 @@ void results(std::vector<Item>& v) {
   network("density", "kg/m³", "basis weight / thickness");
   network("relative_density", "—", "density / the fibre material's density");
   network("anisotropy", "—", "major / minor eigenvalue of the orientation tensor");
-  network("principal_angle", "rad", "direction of the major eigenvector from x (MD), in (−π/2, π/2]");
+  network("principal_angle", "rad",
+          "direction of the major eigenvector from x (MD), in (−π/2, π/2]");
   network("contacts_per_fibre", "—", "2 × overlapping bead pairs of different fibres / fibres");
   network("bonds_per_fibre", "—", "2 × fibre–fibre bonds / fibres");
 }
@@ -153,22 +194,28 @@ void snapshot(std::vector<Item>& v) {
   const File S = File::Snapshot;
   v.push_back(attr(S, "/", "time", "double", "s", "simulated time"));
   v.push_back(attr(S, "/", "step", "int64", "", "step"));
-  v.push_back(data(S, "/position", "double", "N × 3", "m", "bead centres (wrapped into the periodic box)"));
+  v.push_back(
+      data(S, "/position", "double", "N × 3", "m", "bead centres (wrapped into the periodic box)"));
   v.push_back(data(S, "/velocity", "double", "N × 3", "m/s", "bead velocities"));
   v.push_back(data(S, "/angular_velocity", "double", "N × 3", "rad/s", "bead angular velocities"));
-  v.push_back(data(S, "/orientation", "double", "N × 4", "—", "unit quaternion w, x, y, z (body → world)",
-                   kAll, "the beads have orientations (the scene has bonds)"));
+  v.push_back(data(S, "/orientation", "double", "N × 4", "—",
+                   "unit quaternion w, x, y, z (body → world)", kAll,
+                   "the beads have orientations (the scene has bonds)"));
   v.push_back(data(S, "/radius", "double", "N", "m", "bead radii"));
   v.push_back(data(S, "/fibre", "int32", "N", "", "fibre id (−1: a loose sphere)"));
   v.push_back(data(S, "/global_id", "int64", "N", "", "bead id, stable across sorting"));
-  v.push_back(data(S, "/vertices", "int32", "N", "", "0, 1, …, N − 1: the vertex cells of the XDMF file "
-                   "(ParaView's Xdmf3 reader needs them)", kAll, "the snapshot has no bonds"));
+  v.push_back(data(S, "/vertices", "int32", "N", "",
+                   "0, 1, …, N − 1: the vertex cells of the XDMF file "
+                   "(ParaView's Xdmf3 reader needs them)",
+                   kAll, "the snapshot has no bonds"));
   v.push_back(group(S, "/bonds", "the bonds now"));
-  v.push_back(data(S, "/bonds/pairs", "int32", "M × 2", "", "the two beads of each bond, as row indices into this file's bead arrays"));
+  v.push_back(data(S, "/bonds/pairs", "int32", "M × 2", "",
+                   "the two beads of each bond, as row indices into this file's bead arrays"));
   v.push_back(data(S, "/bonds/gid", "int64", "M", "", "bond id"));
   v.push_back(data(S, "/bonds/type", "int32", "M", "", "bond type index"));
   v.push_back(group(S, "/contacts", "the bead pairs of the neighbour list that overlap now"));
-  v.push_back(data(S, "/contacts/pairs", "int32", "C × 2", "", "the two beads (row indices, as bonds)"));
+  v.push_back(
+      data(S, "/contacts/pairs", "int32", "C × 2", "", "the two beads (row indices, as bonds)"));
   v.push_back(data(S, "/contacts/overlap", "double", "C", "m", "δ = a_i + a_j − |x_i − x_j| > 0"));
 }
 
@@ -200,18 +247,25 @@ bool matches(const std::string& pattern, const std::string& path) {
 
 const char* file_name(File f) {
   switch (f) {
-    case File::Results: return "results";
-    case File::Snapshot: return "snapshot";
-    case File::Checkpoint: return "checkpoint";
+    case File::Results:
+      return "results";
+    case File::Snapshot:
+      return "snapshot";
+    case File::Checkpoint:
+      return "checkpoint";
   }
   return "";
 }
 const char* kind_name(Kind k) {
   switch (k) {
-    case Kind::Group: return "group";
-    case Kind::Dataset: return "dataset";
-    case Kind::Attribute: return "attribute";
-    case Kind::Link: return "link";
+    case Kind::Group:
+      return "group";
+    case Kind::Dataset:
+      return "dataset";
+    case Kind::Attribute:
+      return "attribute";
+    case Kind::Link:
+      return "link";
   }
   return "";
 }
@@ -222,19 +276,23 @@ std::string cell(std::string text) {  // a '|' would end a Markdown table cell
 }
 
 std::string markdown_table(File file, bool with_stages) {
-  std::string out = with_stages ? "| path | type | shape | unit | stages | meaning |\n|---|---|---|---|---|---|\n"
-                                : "| path | type | shape | unit | meaning |\n|---|---|---|---|---|\n";
+  std::string out =
+      with_stages ? "| path | type | shape | unit | stages | meaning |\n|---|---|---|---|---|---|\n"
+                  : "| path | type | shape | unit | meaning |\n|---|---|---|---|---|\n";
   for (const Item& i : items()) {
     if (i.file != file) continue;
     const std::string where = i.kind == Kind::Attribute
                                   ? fmt::format("`{}` attribute `{}`", i.path, i.attribute)
-                                  : fmt::format("`{}`{}", i.path, i.kind == Kind::Group  ? " (group)"
-                                                                 : i.kind == Kind::Link ? " (link)"
-                                                                                        : "");
+                                  : fmt::format("`{}`{}", i.path,
+                                                i.kind == Kind::Group  ? " (group)"
+                                                : i.kind == Kind::Link ? " (link)"
+                                                                       : "");
     const std::string meaning = i.when.empty() ? i.meaning
-                                : i.meaning.empty() ? "only when " + i.when
-                                                    : fmt::format("{}; only when {}", i.meaning, i.when);
-    const std::string stages = i.stages.empty() ? "all" : fmt::format("{}", fmt::join(i.stages, ", "));
+                                : i.meaning.empty()
+                                    ? "only when " + i.when
+                                    : fmt::format("{}; only when {}", i.meaning, i.when);
+    const std::string stages =
+        i.stages.empty() ? "all" : fmt::format("{}", fmt::join(i.stages, ", "));
     out += fmt::format("| {} | {} | {} | {} |", where, i.type, i.shape, i.unit);
     if (with_stages) out += fmt::format(" {} |", stages);
     out += fmt::format(" {} |\n", cell(meaning));
@@ -271,9 +329,10 @@ std::string reference(bool markdown) {
   if (!markdown) {
     std::string out;
     for (const Item& i : items())
-      out += fmt::format("{}\t{}\t{}\t{}\t{}\t{}\t{}\t{}\t{}\n", file_name(i.file), kind_name(i.kind),
-                         i.path, i.attribute.empty() ? "-" : i.attribute, i.type.empty() ? "-" : i.type,
-                         i.shape.empty() ? "-" : i.shape, i.unit.empty() ? "-" : i.unit,
+      out += fmt::format("{}\t{}\t{}\t{}\t{}\t{}\t{}\t{}\t{}\n", file_name(i.file),
+                         kind_name(i.kind), i.path, i.attribute.empty() ? "-" : i.attribute,
+                         i.type.empty() ? "-" : i.type, i.shape.empty() ? "-" : i.shape,
+                         i.unit.empty() ? "-" : i.unit,
                          i.stages.empty() ? "*" : fmt::format("{}", fmt::join(i.stages, ",")),
                          i.when.empty() ? "-" : i.when);
     return out;
@@ -284,7 +343,8 @@ std::string reference(bool markdown) {
       "hand. The writers refuse an object the table does not declare. A shape letter is a "
       "length that varies between files, the same letter the same length within a file (N "
       "beads, M bonds, C contacts, B broken bonds, T time-series rows, P points of a curve; "
-      "`rows` is a length free for each array); \"stages\" are the stage types whose files hold the item.\n\n"
+      "`rows` is a length free for each array); \"stages\" are the stage types whose files hold "
+      "the item.\n\n"
       "### The results file `<stage>.h5`\n\n{}\n"
       "### A snapshot file `<stage>.snapshots/NNNNNN.h5` (every stage)\n\n{}\n"
       "### A checkpoint `<stage>.checkpoint.h5`, `<stage>.partial.checkpoint.h5` (every stage)\n\n"

@@ -27,21 +27,26 @@ void write(const std::string& xdmf_path, const std::vector<Snapshot>& snapshots)
       "  <Grid Name=\"fibres\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
   for (const Snapshot& s : snapshots) {
     const std::string topology =
-        s.bonds > 0
-            ? fmt::format("<Topology TopologyType=\"Polyline\" NodesPerElement=\"2\" "
+        s.bonds > 0 ? fmt::format(
+                          "<Topology TopologyType=\"Polyline\" NodesPerElement=\"2\" "
                           "NumberOfElements=\"{}\">\n     {}\n    </Topology>",
                           s.bonds, data_item(s.file, "/bonds/pairs", s.bonds, 2, true))
-            : fmt::format("<Topology TopologyType=\"Polyvertex\" NodesPerElement=\"1\" "
+                    : fmt::format(
+                          "<Topology TopologyType=\"Polyvertex\" NodesPerElement=\"1\" "
                           "NumberOfElements=\"{}\">\n     {}\n    </Topology>",
                           s.beads, data_item(s.file, "/vertices", s.beads, 1, true));
     xml += fmt::format(
         "   <Grid Name=\"{}\" GridType=\"Uniform\">\n    <Time Value=\"{:.17g}\"/>\n    {}\n"
         "    <Geometry GeometryType=\"XYZ\">\n     {}\n    </Geometry>\n",
         s.name, s.time, topology, data_item(s.file, "/position", s.beads, 3, false));
-    const struct { const char* name; const char* type; int cols; bool integer; } attributes[] = {
-        {"radius", "Scalar", 1, false},
-        {"fibre", "Scalar", 1, true},
-        {"velocity", "Vector", 3, false}};
+    const struct {
+      const char* name;
+      const char* type;
+      int cols;
+      bool integer;
+    } attributes[] = {{"radius", "Scalar", 1, false},
+                      {"fibre", "Scalar", 1, true},
+                      {"velocity", "Vector", 3, false}};
     for (const auto& a : attributes)
       xml += fmt::format(
           "    <Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"Node\">\n     {}\n"

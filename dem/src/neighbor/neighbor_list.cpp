@@ -45,9 +45,8 @@ struct CellGrid {
 
 }  // namespace
 
-void NeighborList::build(const Beads& beads, const Domain& domain,
-                         const ContactExclusion& excluded, bool keep_history,
-                         std::vector<int>* cell_order, int threads) {
+void NeighborList::build(const Beads& beads, const Domain& domain, const ContactExclusion& excluded,
+                         bool keep_history, std::vector<int>* cell_order, int threads) {
   const size_t N = beads.size();
   // Active history by the pair's lower bead index (the list names the current beads; a sort may
   // have swapped i and j), oriented from the lower to the higher: first[a]..first[a+1] in `carried`.
@@ -67,7 +66,8 @@ void NeighborList::build(const Beads& beads, const Domain& domain,
     for (size_t k = 0; k < i.size(); ++k)
       if (shear[k].squaredNorm() > 0) {
         const bool flip = i[k] > j[k];
-        carried[fill[std::min(i[k], j[k])]++] = {std::max(i[k], j[k]), flip ? Vec3(-shear[k]) : shear[k]};
+        carried[fill[std::min(i[k], j[k])]++] = {std::max(i[k], j[k]),
+                                                 flip ? Vec3(-shear[k]) : shear[k]};
       }
   }
 
@@ -81,8 +81,8 @@ void NeighborList::build(const Beads& beads, const Domain& domain,
   std::vector<Eigen::Vector4d> image(N), at(N);
   for (size_t b = 0; b < N; ++b) {
     Vec3 x = beads.x[b];
-    cell_of[b] = (grid.coord(x[2], 2) * grid.n[1] + grid.coord(x[1], 1)) * grid.n[0] +
-                 grid.coord(x[0], 0);
+    cell_of[b] =
+        (grid.coord(x[2], 2) * grid.n[1] + grid.coord(x[1], 1)) * grid.n[0] + grid.coord(x[0], 0);
     image[b] << x, beads.radius[b];
     ++head[cell_of[b] + 1];
   }
@@ -102,7 +102,10 @@ void NeighborList::build(const Beads& beads, const Domain& domain,
   for (int k = 0; k < 3; ++k) {
     count[k] = std::min(3, grid.n[k]);
     for (int d = 0; d < count[k]; ++d) offsets[k][d] = d - 1;
-    if (grid.n[k] == 2) { offsets[k][0] = 0; offsets[k][1] = 1; }
+    if (grid.n[k] == 2) {
+      offsets[k][0] = 0;
+      offsets[k][1] = 1;
+    }
     if (grid.n[k] == 1) offsets[k][0] = 0;
   }
   // With at least 3 cells in every direction each pair of cells is visited once: the 13 forward
@@ -117,10 +120,12 @@ void NeighborList::build(const Beads& beads, const Domain& domain,
     bool operator==(const Neighbour& o) const { return cell == o.cell; }
   };
   // The pairs of the cells [first, last) in cell order, appended to I, J.
-  auto search = [&](int first, int last, std::vector<int32_t>& I, std::vector<int32_t>& J) FIBREDEM_LOOP_BODY {
+  auto search = [&](int first, int last, std::vector<int32_t>& I, std::vector<int32_t>& J)
+                    FIBREDEM_LOOP_BODY {
     std::vector<Neighbour> stencil;
     std::vector<int> near;
-    int cc[3] = {first % grid.n[0], (first / grid.n[0]) % grid.n[1], first / (grid.n[0] * grid.n[1])};
+    int cc[3] = {first % grid.n[0], (first / grid.n[0]) % grid.n[1],
+                 first / (grid.n[0] * grid.n[1])};
     auto next = [&] {  // cc of the next cell, x fastest
       if (++cc[0] < grid.n[0]) return;
       cc[0] = 0;
@@ -139,7 +144,10 @@ void NeighborList::build(const Beads& beads, const Domain& domain,
             Eigen::Vector4d shift = Eigen::Vector4d::Zero();
             bool inside = true;
             for (int k = 0; k < 3; ++k) {
-              if (grid.n[k] <= 2) { o[k] = (cc[k] + (o[k] - cc[k]) + grid.n[k]) % grid.n[k]; continue; }
+              if (grid.n[k] <= 2) {
+                o[k] = (cc[k] + (o[k] - cc[k]) + grid.n[k]) % grid.n[k];
+                continue;
+              }
               if (o[k] < 0 || o[k] >= grid.n[k]) {
                 if (!grid.periodic[k]) inside = false;
                 shift[k] = o[k] < 0 ? -grid.length[k] : grid.length[k];
@@ -183,7 +191,8 @@ void NeighborList::build(const Beads& beads, const Domain& domain,
   parallel::for_threads(parallel::threads_for(N, threads), [&](int t, int T) {
     auto first_cell = [&](int u) {
       if (u == T) return grid.cells();
-      return static_cast<int>(std::lower_bound(head.begin(), head.end(), static_cast<int>(N * u / T)) - head.begin());
+      return static_cast<int>(
+          std::lower_bound(head.begin(), head.end(), static_cast<int>(N * u / T)) - head.begin());
     };
     search(t == 0 ? 0 : first_cell(t), first_cell(t + 1), t == 0 ? i : more_i[t - 1],
            t == 0 ? j : more_j[t - 1]);
@@ -196,7 +205,8 @@ void NeighborList::build(const Beads& beads, const Domain& domain,
   if (keep_history) {
     shear.assign(i.size(), Vec3::Zero());
     if (!carried.empty())
-      parallel::for_chunks(i.size(), threads, [&](int, size_t begin, size_t end) FIBREDEM_LOOP_BODY {
+      parallel::for_chunks(i.size(), threads,
+                           [&](int, size_t begin, size_t end) FIBREDEM_LOOP_BODY {
         for (size_t k = begin; k < end; ++k)  // i[k] < j[k]
           for (int c = first[i[k]]; c < first[i[k] + 1]; ++c)
             if (carried[c].other == j[k]) {

@@ -76,7 +76,8 @@ double max_over_chunks(size_t n, int threads, Body&& body) {
 class Scatter {
  public:
   template <class Body>
-  void run(size_t n, int threads, std::vector<Vec3>& force, std::vector<Vec3>* torque, Body&& body) {
+  void run(size_t n, int threads, std::vector<Vec3>& force, std::vector<Vec3>* torque,
+           Body&& body) {
     Vec3* const tq0 = torque ? torque->data() : nullptr;
     threads = threads_for(n, threads);
     if (threads <= 1) {

@@ -49,7 +49,8 @@ class Bond final : public Stage {
   void run(StageRun& run) override {
     System& s = run.system();
     const BondingResult r = create_fibre_bonds(s, c_, spec_);
-    summary_ = fmt::format("{} fibre–fibre bonds from {} candidate contacts", r.created, r.candidates);
+    summary_ =
+        fmt::format("{} fibre–fibre bonds from {} candidate contacts", r.created, r.candidates);
     run.log(summary_);
     run.advance(run.planned_steps());  // let the bonded network settle
     run.output().write_structure(s);
@@ -70,27 +71,32 @@ std::unique_ptr<Stage> make(Section& keys) { return std::make_unique<Bond>(keys)
 }  // namespace
 
 StageType bond_stage() {
-  return {"bond",
-          "Fibre–fibre bonds at contacts of the network by a criterion, then the bonded network "
-          "settles for the stage's duration.",
-          {"fibres"},
-          {"bonded network"},
-          {choice_key("criterion", criteria(), "which contacts bond"),
-           {"fraction", T::Quantity, dim::none, "1", "criterion = fraction: share bonded", B::Fraction},
-           {"min_force", T::Quantity, dim::force, "0", "criterion = force: least elastic contact force", B::NonNegative},
-           {"gap", T::Quantity, dim::length, "0", "criterion = gap: largest surface gap", B::NonNegative},
-           {"seed", T::Integer, dim::none, "1", "random seed (criterion = fraction)"},
-           {"youngs_modulus", T::Quantity, dim::pressure, kRequired, "bond modulus E_b", B::Positive},
-           {"shear_modulus", T::Quantity, dim::pressure, fmt::format("= youngs_modulus / (2 (1 + {}))", kBondPoissonRatio),
-            fmt::format("bond shear modulus G_b (isotropic, ν = {})", kBondPoissonRatio), B::Positive},
-           {"radius", T::Quantity, dim::length, "0", "bonded radius r_b (area π r_b²); 0: the bead radius", B::NonNegative},
-           {"normal_strength", T::Quantity, dim::force, "inf", "F_r0", B::Positive},
-           {"shear_strength", T::Quantity, dim::force, "inf", "F_s0", B::Positive},
-           {"bending_strength", T::Quantity, dim::moment, "inf", "Γ_b0", B::Positive},
-           {"twist_strength", T::Quantity, dim::moment, "inf", "Γ_t0", B::Positive},
-           {"strength_scale", T::Quantity, dim::none, "1", "factor on all four strengths", B::Positive},
-           {"damping", T::Quantity, dim::none, "0", "damping ratio ζ of the bonds", B::NonNegative}},
-          make};
+  return {
+      "bond",
+      "Fibre–fibre bonds at contacts of the network by a criterion, then the bonded network "
+      "settles for the stage's duration.",
+      {"fibres"},
+      {"bonded network"},
+      {choice_key("criterion", criteria(), "which contacts bond"),
+       {"fraction", T::Quantity, dim::none, "1", "criterion = fraction: share bonded", B::Fraction},
+       {"min_force", T::Quantity, dim::force, "0", "criterion = force: least elastic contact force",
+        B::NonNegative},
+       {"gap", T::Quantity, dim::length, "0", "criterion = gap: largest surface gap",
+        B::NonNegative},
+       {"seed", T::Integer, dim::none, "1", "random seed (criterion = fraction)"},
+       {"youngs_modulus", T::Quantity, dim::pressure, kRequired, "bond modulus E_b", B::Positive},
+       {"shear_modulus", T::Quantity, dim::pressure,
+        fmt::format("= youngs_modulus / (2 (1 + {}))", kBondPoissonRatio),
+        fmt::format("bond shear modulus G_b (isotropic, ν = {})", kBondPoissonRatio), B::Positive},
+       {"radius", T::Quantity, dim::length, "0",
+        "bonded radius r_b (area π r_b²); 0: the bead radius", B::NonNegative},
+       {"normal_strength", T::Quantity, dim::force, "inf", "F_r0", B::Positive},
+       {"shear_strength", T::Quantity, dim::force, "inf", "F_s0", B::Positive},
+       {"bending_strength", T::Quantity, dim::moment, "inf", "Γ_b0", B::Positive},
+       {"twist_strength", T::Quantity, dim::moment, "inf", "Γ_t0", B::Positive},
+       {"strength_scale", T::Quantity, dim::none, "1", "factor on all four strengths", B::Positive},
+       {"damping", T::Quantity, dim::none, "0", "damping ratio ζ of the bonds", B::NonNegative}},
+      make};
 }
 
 }  // namespace fibredem

@@ -18,9 +18,10 @@ using B = Parameter::Bound;
 
 // The flows the stage may take: true for the CFD solver's.
 const std::vector<Option<bool>>& flows() {
-  static const std::vector<Option<bool>> all = {
-      {"embedded", "a uniform embedded flow, the fluid_* keys", false},
-      {"coupled", "the CFD flow of fibreFoam", true}};
+  static const std::vector<Option<bool>> all = {{"embedded",
+                                                 "a uniform embedded flow, the fluid_* keys",
+                                                 false},
+                                                {"coupled", "the CFD flow of fibreFoam", true}};
   return all;
 }
 
@@ -62,7 +63,8 @@ class Deposit final : public Stage {
     } catch (const std::invalid_argument& e) {
       throw Error(fmt::format("deposit: the fluid coupling refused its input: {}", e.what()));
     } catch (const std::out_of_range& e) {
-      throw Error(fmt::format("deposit: a bead or fibre segment left the fluid mesh: {}", e.what()));
+      throw Error(
+          fmt::format("deposit: a bead or fibre segment left the fluid mesh: {}", e.what()));
     }
     run.output().write_structure(run.system());
   }
@@ -89,12 +91,14 @@ class Deposit final : public Stage {
     GridCoupling coupling(s.scene(), fluid.grid(), drag, kernel_width_);
     // (C6) the DEM step divides the fluid step and is not above the DEM's own step or a fifth of
     // the shortest drag relaxation time (explicit drag).
-    const double dt_fluid = fluid.time_step(), dt_dem = s.dt(), tau = drag.relaxation_time(s.scene());
+    const double dt_fluid = fluid.time_step(), dt_dem = s.dt(),
+                 tau = drag.relaxation_time(s.scene());
     const auto substeps = static_cast<int64_t>(std::ceil(dt_fluid / std::min(dt_dem, 0.2 * tau)));
     s.set_dt(dt_fluid / static_cast<double>(substeps));
-    fluid.message(fmt::format("fibreFoam: DEM step {:.4g} s = fluid step / {} (DEM critical step "
-                              "× safety {:.4g} s, shortest drag relaxation time {:.4g} s)",
-                              s.dt(), substeps, dt_dem, tau));
+    fluid.message(
+        fmt::format("fibreFoam: DEM step {:.4g} s = fluid step / {} (DEM critical step "
+                    "× safety {:.4g} s, shortest drag relaxation time {:.4g} s)",
+                    s.dt(), substeps, dt_dem, tau));
     const int64_t fluid_steps = (run.planned_steps() + substeps - 1) / substeps;
     s.push_force_hook([&coupling](Scene& scene, double dt) { coupling.apply(scene, dt); });
     Settling settling(run, *this);
@@ -137,34 +141,37 @@ std::unique_ptr<Stage> make(Section& keys) { return std::make_unique<Deposit>(ke
 
 StageType deposit_stage() {
   const EmbeddedFlow f;
-  return {"deposit",
-          "Fibres settle onto the wire under gravity and the drag of a uniform flow toward it (or "
-          "of fibreFoam's flow); "
-          "ends when the kinetic energy has fallen to settled_fraction of its peak, else at the "
-          "duration.",
-          {"beads"},
-          {"network"},
-          {choice_key("fluid", flows(), "the flow"),
-           {"kernel_width", T::Quantity, dim::none,
-            fmt::format("{}", fibrecfd::VoidFractionGrid::kDefaultWidthFactor),
-            "coupled: half-width of the void-fraction kernel in largest cell edges (> 0.5)",
-            B::Positive},
-           {"fluid_velocity", T::Vector, dim::velocity, "[0, 0, 0]", "velocity of the fluid (toward the wire)"},
-           {"fluid_density", T::Quantity, dim::density, fmt::format("{}", f.density), "fluid density (air 1.2, water 998 kg/m³)", B::NonNegative},
-           {"fluid_viscosity", T::Quantity, dim::pressure * dim::time, fmt::format("{}", f.viscosity),
-            "dynamic viscosity (air 1.8e-5, water 1.0e-3 Pa s)", B::Positive},
-           choice_key("drag", fibre_drag_laws(), "fibre drag law"),
-           choice_key("sphere_drag", fibrecfd::sphere_drag_laws(),
-                      "the law of loose beads (fibrecfd/sphere_drag.hpp; the dense ones see a void "
-                      "fraction below 1 only when coupled)"),
-           {"buoyancy", T::Boolean, dim::none, "true", "buoyancy −ρ_f V g on each bead"},
-           {"rotational_drag", T::Boolean, dim::none, "false",
-            "each bead's rotational Stokes drag 8πμa³(Ω − ω), Ω half the fluid's vorticity"},
-           {"settled_fraction", T::Quantity, dim::none, "1e-3",
-            "the stage ends when the kinetic energy falls below this share of its peak", B::Fraction},
-           {"min_duration", T::Quantity, dim::time, "0", "the stage runs at least this long",
-            B::NonNegative}},
-          make};
+  return {
+      "deposit",
+      "Fibres settle onto the wire under gravity and the drag of a uniform flow toward it (or "
+      "of fibreFoam's flow); "
+      "ends when the kinetic energy has fallen to settled_fraction of its peak, else at the "
+      "duration.",
+      {"beads"},
+      {"network"},
+      {choice_key("fluid", flows(), "the flow"),
+       {"kernel_width", T::Quantity, dim::none,
+        fmt::format("{}", fibrecfd::VoidFractionGrid::kDefaultWidthFactor),
+        "coupled: half-width of the void-fraction kernel in largest cell edges (> 0.5)",
+        B::Positive},
+       {"fluid_velocity", T::Vector, dim::velocity, "[0, 0, 0]",
+        "velocity of the fluid (toward the wire)"},
+       {"fluid_density", T::Quantity, dim::density, fmt::format("{}", f.density),
+        "fluid density (air 1.2, water 998 kg/m³)", B::NonNegative},
+       {"fluid_viscosity", T::Quantity, dim::pressure * dim::time, fmt::format("{}", f.viscosity),
+        "dynamic viscosity (air 1.8e-5, water 1.0e-3 Pa s)", B::Positive},
+       choice_key("drag", fibre_drag_laws(), "fibre drag law"),
+       choice_key("sphere_drag", fibrecfd::sphere_drag_laws(),
+                  "the law of loose beads (fibrecfd/sphere_drag.hpp; the dense ones see a void "
+                  "fraction below 1 only when coupled)"),
+       {"buoyancy", T::Boolean, dim::none, "true", "buoyancy −ρ_f V g on each bead"},
+       {"rotational_drag", T::Boolean, dim::none, "false",
+        "each bead's rotational Stokes drag 8πμa³(Ω − ω), Ω half the fluid's vorticity"},
+       {"settled_fraction", T::Quantity, dim::none, "1e-3",
+        "the stage ends when the kinetic energy falls below this share of its peak", B::Fraction},
+       {"min_duration", T::Quantity, dim::time, "0", "the stage runs at least this long",
+        B::NonNegative}},
+      make};
 }
 
 }  // namespace fibredem

@@ -18,32 +18,43 @@ using B = Parameter::Bound;
 // programs, not case files).
 const std::vector<Option<LengthDistribution::Kind>>& length_distributions() {
   using K = LengthDistribution::Kind;
-  static const std::vector<Option<K>> all = {
-      {"fixed", "every fibre `length`", K::Fixed},
-      {"normal", "of mean `length` and standard deviation `length_sd`", K::Normal},
-      {"lognormal", "likewise", K::LogNormal}};
+  static const std::vector<Option<K>> all = {{"fixed", "every fibre `length`", K::Fixed},
+                                             {"normal",
+                                              "of mean `length` and standard deviation `length_sd`",
+                                              K::Normal},
+                                             {"lognormal", "likewise", K::LogNormal}};
   return all;
 }
 
 TableSchema furnish_schema() {
   const Furnish f;
-  return {"stages.furnish", "[[stages.furnish]]", "One furnish of a generate stage.",
+  return {"stages.furnish",
+          "[[stages.furnish]]",
+          "One furnish of a generate stage.",
           {{"name", T::Text, dim::none, "\"\"", "a label"},
            {"material", T::Text, dim::none, kRequired, "the fibres' material (a [materials.NAME])"},
-           {"fraction", T::Quantity, dim::none, "1", "share of the fibre mass (mixed furnishes)", B::Positive},
-           {"width", T::Quantity, dim::length, fmt::format("{}", f.width), "fibre width (diameter)", B::Positive},
-           {"length", T::Quantity, dim::length, kRequired, "mean fibre (contour) length", B::Positive},
-           {"length_sd", T::Quantity, dim::length, "0", "standard deviation of the length", B::NonNegative},
+           {"fraction", T::Quantity, dim::none, "1", "share of the fibre mass (mixed furnishes)",
+            B::Positive},
+           {"width", T::Quantity, dim::length, fmt::format("{}", f.width), "fibre width (diameter)",
+            B::Positive},
+           {"length", T::Quantity, dim::length, kRequired, "mean fibre (contour) length",
+            B::Positive},
+           {"length_sd", T::Quantity, dim::length, "0", "standard deviation of the length",
+            B::NonNegative},
            choice_key("length_distribution", length_distributions(), "the length distribution"),
            {"length_min", T::Quantity, dim::length, "0", "shortest length kept", B::NonNegative},
            {"length_max", T::Quantity, dim::length, "inf", "longest length kept", B::Positive},
-           {"shape_factor", T::Quantity, dim::none, "1", "curl: end-to-end / contour length, 0.5–1", B::Positive},
+           {"shape_factor", T::Quantity, dim::none, "1", "curl: end-to-end / contour length, 0.5–1",
+            B::Positive},
            {"kinks", T::Integer, dim::none, "0", "kinks per fibre"},
            {"kink_angle", T::Quantity, dim::angle, "0", "angle of each kink", B::NonNegative},
            {"twist", T::Quantity, dim::angle * dim::length.power(-1), "0", "twist about the axis"},
-           {"anisotropy", T::Quantity, dim::none, "1", "MD/CD ratio ⟨cos²φ⟩/⟨sin²φ⟩ (1: isotropic)", B::Positive},
-           {"inclination_sd", T::Quantity, dim::angle, "0", "spread of the out-of-plane angle", B::NonNegative},
-           {"bead_spacing", T::Quantity, dim::length, "0", "bead spacing ℓ ≤ 2a (0: 2a)", B::NonNegative}}};
+           {"anisotropy", T::Quantity, dim::none, "1", "MD/CD ratio ⟨cos²φ⟩/⟨sin²φ⟩ (1: isotropic)",
+            B::Positive},
+           {"inclination_sd", T::Quantity, dim::angle, "0", "spread of the out-of-plane angle",
+            B::NonNegative},
+           {"bead_spacing", T::Quantity, dim::length, "0", "bead spacing ℓ ≤ 2a (0: 2a)",
+            B::NonNegative}}};
 }
 
 class Generate final : public Stage {
@@ -92,11 +103,12 @@ class Generate final : public Stage {
     for (size_t k = 0; k < materials_.size(); ++k)
       if (material_id(scene, k) < 0) {
         std::vector<std::string> names;
-        for (const Material& m : scene.scene().materials) names.push_back(fmt::format("\"{}\"", m.name));
-        throw Error(fmt::format("[[stages.furnish]] {} (line {}) names material \"{}\", which "
-                                "the case does not define; its materials: {}",
-                                k, material_lines_[k], excerpt(materials_[k]),
-                                fmt::join(names, ", ")));
+        for (const Material& m : scene.scene().materials)
+          names.push_back(fmt::format("\"{}\"", m.name));
+        throw Error(
+            fmt::format("[[stages.furnish]] {} (line {}) names material \"{}\", which "
+                        "the case does not define; its materials: {}",
+                        k, material_lines_[k], excerpt(materials_[k]), fmt::join(names, ", ")));
       }
   }
 
@@ -121,10 +133,10 @@ class Generate final : public Stage {
       s.set_up();
     }
     const NetworkReport r = report_network(s);
-    summary_ = fmt::format("{} fibres, {} beads, mean length {:.4g} m, shape factor {:.3f}, "
-                           "basis weight {:.4g} g/m², orientation a_xx {:.3f}",
-                           r.fibres, r.beads, r.length_mean, r.shape_factor_mean,
-                           1e3 * r.basis_weight, r.a_xx);
+    summary_ = fmt::format(
+        "{} fibres, {} beads, mean length {:.4g} m, shape factor {:.3f}, "
+        "basis weight {:.4g} g/m², orientation a_xx {:.3f}",
+        r.fibres, r.beads, r.length_mean, r.shape_factor_mean, 1e3 * r.basis_weight, r.a_xx);
     run.log(summary_);
     run.output().write_structure(s);
     run.advance(run.planned_steps());
@@ -158,12 +170,17 @@ StageType generate_stage() {
           "(periodic in x and y); then the scene moves for the stage's duration (may be short).",
           {},
           {"beads", "fibres"},
-          {{"basis_weight", T::Quantity, dim::areal_density, "0", "target basis weight (or fibre_count)", B::NonNegative},
+          {{"basis_weight", T::Quantity, dim::areal_density, "0",
+            "target basis weight (or fibre_count)", B::NonNegative},
            {"fibre_count", T::Integer, dim::none, "0", "number of fibres (or basis_weight)"},
-           {"slab_bottom", T::Quantity, dim::length, kRequired, "bottom of the slab the fibres are placed in"},
-           {"slab_top", T::Quantity, dim::length, kRequired, "top of the slab (its height sets the consistency)"},
-           {"seed", T::Integer, dim::none, "1", "random seed: the same seed gives the same network"},
-           {"max_tries", T::Integer, dim::none, "10000", "positions tried per fibre before the slab counts as too dense"},
+           {"slab_bottom", T::Quantity, dim::length, kRequired,
+            "bottom of the slab the fibres are placed in"},
+           {"slab_top", T::Quantity, dim::length, kRequired,
+            "top of the slab (its height sets the consistency)"},
+           {"seed", T::Integer, dim::none, "1",
+            "random seed: the same seed gives the same network"},
+           {"max_tries", T::Integer, dim::none, "10000",
+            "positions tried per fibre before the slab counts as too dense"},
            {"furnish", T::Tables, dim::none, kRequired, "the furnishes, [[stages.furnish]]"}},
           make};
 }

@@ -11,8 +11,10 @@ struct LoadingKeys {
   double strain_rate, max_strain, record_strain, mass_scaling;
   bool restore;
   explicit LoadingKeys(Section& k)
-      : strain_rate(k.quantity("strain_rate")), max_strain(k.quantity("max_strain")),
-        record_strain(k.quantity("record_strain")), mass_scaling(k.quantity("mass_scaling")),
+      : strain_rate(k.quantity("strain_rate")),
+        max_strain(k.quantity("max_strain")),
+        record_strain(k.quantity("record_strain")),
+        mass_scaling(k.quantity("mass_scaling")),
         restore(k.boolean("restore")) {}
 
   // The declarations, with each test's defaults; `extra` follows them.
@@ -22,10 +24,14 @@ struct LoadingKeys {
     using B = Parameter::Bound;
     std::vector<Parameter> keys = {
         {"strain_rate", T::Quantity, dim::rate, rate, "engineering strain rate", B::Positive},
-        {"max_strain", T::Quantity, dim::none, max_strain, "strain at which loading stops", B::Positive},
-        {"record_strain", T::Quantity, dim::none, record, "strain between recorded points", B::Positive},
-        {"mass_scaling", T::Quantity, dim::none, "1", "factor on all masses during the test (quasi-static speed-up)", B::Positive},
-        {"restore", T::Boolean, dim::none, "true", "test a copy: the next stage gets the network as it was before the test"}};
+        {"max_strain", T::Quantity, dim::none, max_strain, "strain at which loading stops",
+         B::Positive},
+        {"record_strain", T::Quantity, dim::none, record, "strain between recorded points",
+         B::Positive},
+        {"mass_scaling", T::Quantity, dim::none, "1",
+         "factor on all masses during the test (quasi-static speed-up)", B::Positive},
+        {"restore", T::Boolean, dim::none, "true",
+         "test a copy: the next stage gets the network as it was before the test"}};
     keys.insert(keys.end(), extra.begin(), extra.end());
     return keys;
   }

@@ -29,19 +29,24 @@ using B = Parameter::Bound;
 
 // The emboss platen's patterns (fibredem/state/wall.hpp).
 const std::vector<Option<WallPattern::Kind>>& patterns() {
-  static const std::vector<Option<WallPattern::Kind>> all = {
-      {"bumps", "on a square lattice", WallPattern::Kind::Bumps},
-      {"ridges", "along y", WallPattern::Kind::Ridges}};
+  static const std::vector<Option<WallPattern::Kind>> all = {{"bumps", "on a square lattice",
+                                                              WallPattern::Kind::Bumps},
+                                                             {"ridges", "along y",
+                                                              WallPattern::Kind::Ridges}};
   return all;
 }
 
 class Press final : public Stage {
  public:
   Press(Section& k, bool emboss)
-      : thickness_(k.quantity("target_thickness")), pressure_(k.quantity("target_pressure")),
-        speed_(k.quantity("speed")), hold_(k.quantity("hold")), release_(k.boolean("release")),
+      : thickness_(k.quantity("target_thickness")),
+        pressure_(k.quantity("target_pressure")),
+        speed_(k.quantity("speed")),
+        hold_(k.quantity("hold")),
+        release_(k.boolean("release")),
         release_speed_(k.quantity("release_speed")),
-        relax_(k.quantity("relax")), set_shape_(k.boolean("set_shape")) {
+        relax_(k.quantity("relax")),
+        set_shape_(k.boolean("set_shape")) {
     if (thickness_ > 0 && pressure_ > 0)
       k.fail("target_thickness", "give either target_thickness or target_pressure, not both");
     if (emboss) {
@@ -50,7 +55,8 @@ class Press final : public Stage {
       pattern_.radius = k.quantity("pattern_radius");
       pattern_.pitch = k.quantity("pattern_pitch");
       if (2 * pattern_.radius > pattern_.pitch)
-        k.fail("pattern_radius", "bumps or ridges wider than the pitch overlap: use a radius ≤ pitch / 2");
+        k.fail("pattern_radius",
+               "bumps or ridges wider than the pitch overlap: use a radius ≤ pitch / 2");
     }
   }
 
@@ -58,8 +64,9 @@ class Press final : public Stage {
     check_sheet_box(scene.scene().domain);
     check_floor(scene);
     if (thickness_ == 0 && pressure_ == 0 && top_platen(scene) < 0)
-      throw Error("give target_thickness or target_pressure (only a press that releases a platen "
-                  "held by an earlier press, one with release = false, may have neither)");
+      throw Error(
+          "give target_thickness or target_pressure (only a press that releases a platen "
+          "held by an earlier press, one with release = false, may have neither)");
   }
   // Released, the platen is gone; else it stays, held for the next press.
   void leave(System& scene) const override {
@@ -76,8 +83,10 @@ class Press final : public Stage {
     int top = top_platen(s);  // held by an earlier press (release = false): pressed on as it is
     if (top < 0) {
       if (thickness_ > 0 && thickness_ >= g.top - z0)
-        throw Error(fmt::format("press: target_thickness {:.4g} m is not below the network's "
-                                "thickness {:.4g} m", thickness_, g.top - z0));
+        throw Error(
+            fmt::format("press: target_thickness {:.4g} m is not below the network's "
+                        "thickness {:.4g} m",
+                        thickness_, g.top - z0));
       top = add_top_platen(s, g.top + pattern_.height, -speed_, floor);
       s.edit().walls[top].pattern = pattern_;
     } else {
@@ -86,7 +95,9 @@ class Press final : public Stage {
     const double tip = s.scene().walls[top].pattern.height;
     s.set_up();
     // Steps per recorded point: the platen moves 0.2 % of the sheet's thickness.
-    auto chunk = [&](double v) { return std::max<int64_t>(1, std::llround(2e-3 * (g.top - z0) / v / s.dt())); };
+    auto chunk = [&](double v) {
+      return std::max<int64_t>(1, std::llround(2e-3 * (g.top - z0) / v / s.dt()));
+    };
     int64_t budget = run.planned_steps();
     auto gap = [&] { return s.scene().walls[top].point.z() - tip - z0; };  // at the tips
     auto pressure = [&] { return s.scene().walls[top].force.z() / g.area; };
@@ -112,8 +123,10 @@ class Press final : public Stage {
       advance(std::llround(relax_ / s.dt()));
     }
     const NetworkReport r = report_network(s);
-    curve_.attributes = {{"pressed_thickness", pressed}, {"pressure_at_hold", peak},
-                         {"thickness_after", r.thickness}, {"set_energy", released},
+    curve_.attributes = {{"pressed_thickness", pressed},
+                         {"pressure_at_hold", peak},
+                         {"thickness_after", r.thickness},
+                         {"set_energy", released},
                          {"spring_back", release_ ? (r.thickness - pressed) / pressed : 0}};
     run.log(fmt::format("pressed to {:.4g} m at {:.4g} Pa; thickness after {:.4g} m", pressed, peak,
                         r.thickness));
@@ -132,14 +145,21 @@ class Press final : public Stage {
 };
 
 std::vector<Parameter> press_keys() {
-  return {{"target_thickness", T::Quantity, dim::length, "0", "gap to press to (or target_pressure; neither: release a held platen)", B::NonNegative},
-          {"target_pressure", T::Quantity, dim::pressure, "0", "platen pressure to press to (or target_thickness)", B::NonNegative},
-          {"speed", T::Quantity, dim::velocity, "0.1", "platen speed", B::Positive},
-          {"hold", T::Quantity, dim::time, "0", "time held at the target", B::NonNegative},
-          {"release", T::Boolean, dim::none, "true", "lift the platen off afterwards"},
-          {"release_speed", T::Quantity, dim::velocity, "0.1", "speed of the lift-off: the sheet follows the platen up and leaves it at this speed", B::Positive},
-          {"relax", T::Quantity, dim::time, "0", "time left to spring back after release", B::NonNegative},
-          {"set_shape", T::Boolean, dim::none, "false", "the pressed shape becomes the fibres' stress-free shape before the release (plastic set)"}};
+  return {
+      {"target_thickness", T::Quantity, dim::length, "0",
+       "gap to press to (or target_pressure; neither: release a held platen)", B::NonNegative},
+      {"target_pressure", T::Quantity, dim::pressure, "0",
+       "platen pressure to press to (or target_thickness)", B::NonNegative},
+      {"speed", T::Quantity, dim::velocity, "0.1", "platen speed", B::Positive},
+      {"hold", T::Quantity, dim::time, "0", "time held at the target", B::NonNegative},
+      {"release", T::Boolean, dim::none, "true", "lift the platen off afterwards"},
+      {"release_speed", T::Quantity, dim::velocity, "0.1",
+       "speed of the lift-off: the sheet follows the platen up and leaves it at this speed",
+       B::Positive},
+      {"relax", T::Quantity, dim::time, "0", "time left to spring back after release",
+       B::NonNegative},
+      {"set_shape", T::Boolean, dim::none, "false",
+       "the pressed shape becomes the fibres' stress-free shape before the release (plastic set)"}};
 }
 
 std::unique_ptr<Stage> make_press(Section& keys) { return std::make_unique<Press>(keys, false); }
@@ -148,23 +168,32 @@ std::unique_ptr<Stage> make_emboss(Section& keys) { return std::make_unique<Pres
 }  // namespace
 
 StageType press_stage() {
-  return {"press",
-          "A flat platen pressed onto the network to a thickness or a pressure, held, released "
-          "(or kept for a bond stage and released by the next press); the duration bounds the stage.",
-          {"fibres"}, {}, press_keys(), make_press};
+  return {
+      "press",
+      "A flat platen pressed onto the network to a thickness or a pressure, held, released "
+      "(or kept for a bond stage and released by the next press); the duration bounds the stage.",
+      {"fibres"},
+      {},
+      press_keys(),
+      make_press};
 }
 
 StageType emboss_stage() {
   std::vector<Parameter> keys = press_keys();
-  keys.insert(keys.end(),
-              {choice_key("pattern", patterns(), "the pattern"),
-               {"pattern_height", T::Quantity, dim::length, kRequired, "height H of the bumps or ridges", B::Positive},
-               {"pattern_radius", T::Quantity, dim::length, kRequired, "radius R of a bump (half-width of a ridge)", B::Positive},
-               {"pattern_pitch", T::Quantity, dim::length, kRequired, "lattice pitch", B::Positive}});
+  keys.insert(keys.end(), {choice_key("pattern", patterns(), "the pattern"),
+                           {"pattern_height", T::Quantity, dim::length, kRequired,
+                            "height H of the bumps or ridges", B::Positive},
+                           {"pattern_radius", T::Quantity, dim::length, kRequired,
+                            "radius R of a bump (half-width of a ridge)", B::Positive},
+                           {"pattern_pitch", T::Quantity, dim::length, kRequired, "lattice pitch",
+                            B::Positive}});
   return {"emboss",
           "A patterned platen (bumps or ridges, profile H(1 − (r/R)²)²) pressed onto the network, "
           "held and released like press; target_thickness is the gap at the pattern's tips.",
-          {"fibres"}, {}, keys, make_emboss};
+          {"fibres"},
+          {},
+          keys,
+          make_emboss};
 }
 
 }  // namespace fibredem

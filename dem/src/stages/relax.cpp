@@ -53,10 +53,12 @@ StageType relax_stage() {
           {},
           {{"tolerance", T::Quantity, dim::none, fmt::format("{}", d.tolerance),
             "converged when every free bead's force (and torque / radius) is below tolerance × "
-            "force_scale", B::Positive},
+            "force_scale",
+            B::Positive},
            {"force_scale", T::Quantity, dim::force, "0",
             "the force the tolerance is relative to; 0: the largest force on a bead or wall at "
-            "the start", B::NonNegative}},
+            "the start",
+            B::NonNegative}},
           make};
 }
 

@@ -19,24 +19,28 @@ StageType zd_compression_stage();
 StageType tensile_stage();
 
 const std::vector<StageType>& stage_types() {
-  static const std::vector<StageType> all = {generate_stage(), dynamics_stage(), relax_stage(), deposit_stage(), press_stage(), emboss_stage(), bond_stage(),
-                                             zd_compression_stage(), tensile_stage()};
+  static const std::vector<StageType> all = {generate_stage(), dynamics_stage(),
+                                             relax_stage(),    deposit_stage(),
+                                             press_stage(),    emboss_stage(),
+                                             bond_stage(),     zd_compression_stage(),
+                                             tensile_stage()};
   return all;
 }
 
 const TableSchema& stage_common_schema() {
   using T = Parameter::Type;
   using B = Parameter::Bound;
-  static const TableSchema schema = {"stages",
-       "[[stages]]",
-       "One stage of the chain; the keys every stage type has.",
-       {{"type", T::Text, dim::none, kRequired, "the stage type", B::None, names_of(stage_types())},
-        {"name", T::Text, dim::none, "= type, or type_2, type_3, … when repeated",
-         "names the files DIR/<name>.h5, DIR/<name>.checkpoint.h5 and --from NAME"},
-        {"duration", T::Quantity, dim::time, "= one of duration, steps", "simulated time",
-         B::Positive},
-        {"steps", T::Integer, dim::none, "= one of duration, steps", "number of steps",
-         B::Positive}}};
+  static const TableSchema schema = {
+      "stages",
+      "[[stages]]",
+      "One stage of the chain; the keys every stage type has.",
+      {{"type", T::Text, dim::none, kRequired, "the stage type", B::None, names_of(stage_types())},
+       {"name", T::Text, dim::none, "= type, or type_2, type_3, … when repeated",
+        "names the files DIR/<name>.h5, DIR/<name>.checkpoint.h5 and --from NAME"},
+       {"duration", T::Quantity, dim::time, "= one of duration, steps", "simulated time",
+        B::Positive},
+       {"steps", T::Integer, dim::none, "= one of duration, steps", "number of steps",
+        B::Positive}}};
   return schema;
 }
 
@@ -97,9 +101,8 @@ std::vector<PlannedStage> plan_stages(const toml::array& entries,
     p.name = s.text("name", names[plan.size()]);
     if (p.name.empty() || p.name.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstu"
                                                    "vwxyz0123456789_-") != std::string::npos)
-      s.fail("name",
-             fmt::format("\"{}\" must be letters, digits, '_' and '-' (it names files)",
-                         excerpt(p.name)));
+      s.fail("name", fmt::format("\"{}\" must be letters, digits, '_' and '-' (it names files)",
+                                 excerpt(p.name)));
     for (const PlannedStage& q : plan)
       if (q.name == p.name) s.fail("name", fmt::format("two stages are named \"{}\"", p.name));
     if (s.has("duration") == s.has("steps"))

@@ -26,7 +26,9 @@ using B = Parameter::Bound;
 class Tensile final : public Stage {
  public:
   explicit Tensile(Section& k)
-      : load_(k), grip_(k.quantity("grip_length")), drop_(k.quantity("stop_drop")),
+      : load_(k),
+        grip_(k.quantity("grip_length")),
+        drop_(k.quantity("stop_drop")),
         relax_(k.quantity("relax")) {}
 
   void check(const System& scene) const override {
@@ -34,7 +36,8 @@ class Tensile final : public Stage {
     const double L = scene.scene().domain.length().x();
     if (2 * grip_ >= L)
       throw Error(fmt::format("grip_length {} leaves no gauge in a sample {} long",
-                              format_quantity(grip_, dim::length), format_quantity(L, dim::length)));
+                              format_quantity(grip_, dim::length),
+                              format_quantity(L, dim::length)));
   }
   // Not restored, the sheet stays cut open in x and free of walls.
   void leave(System& scene) const override {
@@ -48,7 +51,8 @@ class Tensile final : public Stage {
     System& s = run.system();
     Specimen specimen(s, load_.restore);
     const SampleGeometry g = sample_geometry(s);  // area and basis weight
-    const Domain box = s.scene().domain;  // the sheet's periodic box, before the cut and the room to stretch
+    const Domain box =
+        s.scene().domain;  // the sheet's periodic box, before the cut and the room to stretch
     const double L = s.scene().domain.length().x(), width = s.scene().domain.length().y();
     const double grip = grip_ > 0 ? grip_ : 0.1 * L;
     cut_open_in_x(s);
@@ -64,7 +68,8 @@ class Tensile final : public Stage {
     const double gauge = right_face - left_face, speed = load_.strain_rate * gauge;
     for (size_t i = 0; i < s.scene().beads.size(); ++i) {
       const double x = s.scene().beads.x[i].x();
-      if (x < s.edit().domain.lo.x() + grip || x > s.edit().domain.hi.x() - grip) s.edit().beads.make_kinematic(static_cast<int>(i));
+      if (x < s.edit().domain.lo.x() + grip || x > s.edit().domain.hi.x() - grip)
+        s.edit().beads.make_kinematic(static_cast<int>(i));
       if (x > s.scene().domain.hi.x() - grip) right.push_back(static_cast<int>(i));
     }
     // Room for the sample to stretch beyond the box end.
@@ -79,34 +84,44 @@ class Tensile final : public Stage {
     run.advance(rest);
     budget -= rest;
     for (size_t i = 0; i < s.scene().beads.size(); ++i)
-      s.edit().beads.v[i] = Vec3(speed * std::clamp((s.edit().beads.x[i].x() - left_face) / gauge, 0.0, 1.0), 0, 0);
+      s.edit().beads.v[i] =
+          Vec3(speed * std::clamp((s.edit().beads.x[i].x() - left_face) / gauge, 0.0, 1.0), 0, 0);
 
     double scale = 1;  // the fibre–fibre bonds' strength factor (thesis τ_b), for sweeps
     for (const BondType& t : s.scene().bond_types)
       if (!t.fibre_bond) scale = t.strength_scale;
     const double thickness = thickness_from_height_profile(s, box);  // as the network report's
     const double area = width * thickness;
-    curve_.attributes = {{"basis_weight", g.basis_weight}, {"thickness", thickness},
-                         {"density", g.basis_weight / thickness}, {"width", width},
-                         {"gauge_length", gauge}, {"strain_rate", load_.strain_rate}, {"mass_scaling", load_.mass_scaling},
+    curve_.attributes = {{"basis_weight", g.basis_weight},
+                         {"thickness", thickness},
+                         {"density", g.basis_weight / thickness},
+                         {"width", width},
+                         {"gauge_length", gauge},
+                         {"strain_rate", load_.strain_rate},
+                         {"mass_scaling", load_.mass_scaling},
                          {"bond_strength_scale", scale}};
-    const int64_t chunk = std::max<int64_t>(1, std::llround(load_.record_strain * gauge / speed / s.dt()));
+    const int64_t chunk =
+        std::max<int64_t>(1, std::llround(load_.record_strain * gauge / speed / s.dt()));
     double peak = 0;
     const double t0 = s.scene().time;
-    load_keeping_the_curve(run, curve_, [&] {
+    load_keeping_the_curve(
+        run, curve_,
+        [&] {
       for (;;) {
         const double strain = speed * (s.scene().time - t0) / gauge;
         double force = 0;  // the sample pulls the right grip back: −Σ f_x on its beads
         for (int i : right) force -= s.scene().beads.f[i].x();
         const double stress = force / area;
         record(s, strain, stress);
-        if (strain > 0) peak = std::max(peak, stress);  // not a residual stress of the sheet at rest
+        if (strain > 0)
+          peak = std::max(peak, stress);  // not a residual stress of the sheet at rest
         if (strain >= load_.max_strain || budget <= 0 || (peak > 0 && stress < drop_ * peak)) break;
         const int64_t n = std::min(chunk, budget);  // not beyond the duration
         run.advance(n);
         budget -= n;
       }
-    }, [this] { summarise(); });
+        },
+        [this] { summarise(); });
     summarise();
     run.output().write_curve(curve_);
     if (!specimen.put_back()) s.edit().scale_mass(1 / load_.mass_scaling);
@@ -123,7 +138,8 @@ class Tensile final : public Stage {
   static void cut_open_in_x(System& s) {
     const double L = s.scene().domain.length().x();
     for (size_t k = s.scene().bonds.size(); k-- > 0;)
-      if (std::fabs(s.scene().beads.x[s.scene().bonds.j[k]].x() - s.scene().beads.x[s.scene().bonds.i[k]].x()) > 0.5 * L)
+      if (std::fabs(s.scene().beads.x[s.scene().bonds.j[k]].x() -
+                    s.scene().beads.x[s.scene().bonds.i[k]].x()) > 0.5 * L)
         s.edit().remove_bond(k);
     s.edit().domain.periodic[0] = false;
   }
@@ -131,7 +147,8 @@ class Tensile final : public Stage {
   void record(System& s, double strain, double stress) {
     const Energies E = s.energies();
     double fibre = 0, joint = 0;
-    for (const BrokenBond& b : s.scene().broken_bonds) (s.scene().bond_types[b.type].fibre_bond ? fibre : joint) += 1;
+    for (const BrokenBond& b : s.scene().broken_bonds)
+      (s.scene().bond_types[b.type].fibre_bond ? fibre : joint) += 1;
     curve_.add_row({{"time", s.scene().time},
                     {"strain", strain},
                     {"stress", stress},
@@ -149,8 +166,10 @@ class Tensile final : public Stage {
   void summarise() {
     const TensileFit r = fit_tensile(curve_.column("strain"), curve_.column("stress"));
     curve_.attributes.insert(curve_.attributes.end(),
-                             {{"modulus", r.modulus}, {"intercept", r.intercept},
-                              {"fit_strain", r.fit_strain}, {"strength", r.strength},
+                             {{"modulus", r.modulus},
+                              {"intercept", r.intercept},
+                              {"fit_strain", r.fit_strain},
+                              {"strength", r.strength},
                               {"strain_at_failure", r.strain_at_failure},
                               {"elastic_strain_at_failure", r.elastic_strain},
                               {"inelastic_strain_at_failure", r.inelastic_strain}});
@@ -173,9 +192,13 @@ StageType tensile_stage() {
           {},
           LoadingKeys::declare(
               "5", "0.3", "0.002",
-              {{"grip_length", T::Quantity, dim::length, "0", "length of each grip; 0: a tenth of the sample", B::NonNegative},
-               {"stop_drop", T::Quantity, dim::none, "0.3", "stop once the stress falls below this share of its peak", B::Fraction},
-               {"relax", T::Quantity, dim::time, "0", "time the free sheet rests between the still grips before the pull", B::NonNegative}}),
+              {{"grip_length", T::Quantity, dim::length, "0",
+                "length of each grip; 0: a tenth of the sample", B::NonNegative},
+               {"stop_drop", T::Quantity, dim::none, "0.3",
+                "stop once the stress falls below this share of its peak", B::Fraction},
+               {"relax", T::Quantity, dim::time, "0",
+                "time the free sheet rests between the still grips before the pull",
+                B::NonNegative}}),
           make};
 }
 

@@ -39,12 +39,17 @@ class ZdCompression final : public Stage {
     s.set_up();
 
     const double fibre_density = s.scene().materials[s.scene().beads.material[0]].density;
-    curve_.attributes = {{"basis_weight", g.basis_weight}, {"area", g.area},
-                         {"initial_thickness", h0}, {"fibre_density", fibre_density},
-                         {"transverse_modulus", s.scene().materials[s.scene().beads.material[0]].transverse_modulus},
-                         {"strain_rate", load_.strain_rate}, {"mass_scaling", load_.mass_scaling}};
+    curve_.attributes = {{"basis_weight", g.basis_weight},
+                         {"area", g.area},
+                         {"initial_thickness", h0},
+                         {"fibre_density", fibre_density},
+                         {"transverse_modulus",
+                          s.scene().materials[s.scene().beads.material[0]].transverse_modulus},
+                         {"strain_rate", load_.strain_rate},
+                         {"mass_scaling", load_.mass_scaling}};
     const double speed = load_.strain_rate * h0;
-    const int64_t chunk = std::max<int64_t>(1, std::llround(load_.record_strain * h0 / speed / s.dt()));
+    const int64_t chunk =
+        std::max<int64_t>(1, std::llround(load_.record_strain * h0 / speed / s.dt()));
     auto strain = [&] { return 1 - (s.scene().walls[top].point.z() - z0) / h0; };
     int64_t budget = run.planned_steps();  // the duration bounds the stage
     auto step = [&] {
@@ -82,24 +87,25 @@ class ZdCompression final : public Stage {
     const Energies E = s.energies();
     const ClusterStats c = contact_clusters(s, floor, top);
     const double strain_energy = E.strain();
-    curve_.add_row({{"time", s.scene().time},
-                    {"strain", 1 - h / h0},
-                    {"thickness", h},
-                    {"density", g.basis_weight / h},
-                    {"stress", s.scene().walls[top].force.z() / g.area},
-                    {"floor_stress", -s.scene().walls[floor].force.z() / g.area},
-                    {"energy_normal", E.bond_normal},
-                    {"energy_shear", E.bond_shear},
-                    {"energy_bending", E.bond_bending},
-                    {"energy_twist", E.bond_twist},
-                    {"energy_contact", E.contact_normal + E.contact_tangential},
-                    {"energy_wall", E.wall},
-                    {"kinetic", E.kinetic + E.rotational},
-                    {"kinetic_to_strain", strain_energy > 0 ? (E.kinetic + E.rotational) / strain_energy : 0},
-                    {"contacts_per_fibre", c.contacts_per_fibre},
-                    {"clusters", static_cast<double>(c.clusters)},
-                    {"bridging_clusters", static_cast<double>(c.bridging)},
-                    {"bridging_energy_share", c.bridging_energy_share()}});
+    curve_.add_row(
+        {{"time", s.scene().time},
+         {"strain", 1 - h / h0},
+         {"thickness", h},
+         {"density", g.basis_weight / h},
+         {"stress", s.scene().walls[top].force.z() / g.area},
+         {"floor_stress", -s.scene().walls[floor].force.z() / g.area},
+         {"energy_normal", E.bond_normal},
+         {"energy_shear", E.bond_shear},
+         {"energy_bending", E.bond_bending},
+         {"energy_twist", E.bond_twist},
+         {"energy_contact", E.contact_normal + E.contact_tangential},
+         {"energy_wall", E.wall},
+         {"kinetic", E.kinetic + E.rotational},
+         {"kinetic_to_strain", strain_energy > 0 ? (E.kinetic + E.rotational) / strain_energy : 0},
+         {"contacts_per_fibre", c.contacts_per_fibre},
+         {"clusters", static_cast<double>(c.clusters)},
+         {"bridging_clusters", static_cast<double>(c.bridging)},
+         {"bridging_energy_share", c.bridging_energy_share()}});
   }
 
   LoadingKeys load_;

@@ -41,12 +41,22 @@ static void reorder(std::vector<T>& a, const std::vector<int>& order) {
 }
 
 void Beads::permute(const std::vector<int>& order) {
-  reorder(x, order); reorder(v, order); reorder(f, order);
-  reorder(w, order); reorder(t, order); reorder(q, order);
-  reorder(radius, order); reorder(mass, order); reorder(inertia, order);
-  reorder(inv_mass, order); reorder(inv_inertia, order);
-  reorder(gid, order); reorder(fibre, order); reorder(position_in_fibre, order);
-  reorder(chain, order); reorder(material, order);
+  reorder(x, order);
+  reorder(v, order);
+  reorder(f, order);
+  reorder(w, order);
+  reorder(t, order);
+  reorder(q, order);
+  reorder(radius, order);
+  reorder(mass, order);
+  reorder(inertia, order);
+  reorder(inv_mass, order);
+  reorder(inv_inertia, order);
+  reorder(gid, order);
+  reorder(fibre, order);
+  reorder(position_in_fibre, order);
+  reorder(chain, order);
+  reorder(material, order);
 }
 
 }  // namespace fibredem

@@ -38,8 +38,13 @@ static void erase_at(std::vector<T>& a, size_t k) {
 }
 
 void Bonds::remove(size_t k) {
-  erase_at(i, k); erase_at(j, k); erase_at(gid, k); erase_at(type, k);
-  erase_at(length0, k); erase_at(d_i, k); erase_at(q0, k);
+  erase_at(i, k);
+  erase_at(j, k);
+  erase_at(gid, k);
+  erase_at(type, k);
+  erase_at(length0, k);
+  erase_at(d_i, k);
+  erase_at(q0, k);
 }
 
 void Bonds::remap(const std::vector<int>& new_index_of_old) {

@@ -21,7 +21,7 @@ int Scene::add_bond_type(const BondType& t) {
 }
 
 int Scene::add_fibre(const std::vector<Vec3>& centres, double radius, int material,
-                      bool mass_correction) {
+                     bool mass_correction) {
   if (centres.empty()) throw Error("a fibre needs at least one bead");
   if (material < 0 || material >= static_cast<int>(materials.size()))
     throw Error(fmt::format("fibre material {} does not exist", material));
@@ -32,8 +32,10 @@ int Scene::add_fibre(const std::vector<Vec3>& centres, double radius, int materi
   for (size_t k = 0; k + 1 < n; ++k) {
     seg[k] = (centres[k + 1] - centres[k]).norm();
     if (!within_bead_spacing(seg[k], radius))
-      throw Error(fmt::format("bead spacing {:.4g} m between beads {} and {} of a fibre must be in "
-                              "(0, 2a = {:.4g} m]", seg[k], k, k + 1, 2 * radius));
+      throw Error(
+          fmt::format("bead spacing {:.4g} m between beads {} and {} of a fibre must be in "
+                      "(0, 2a = {:.4g} m]",
+                      seg[k], k, k + 1, 2 * radius));
     mean += seg[k] / static_cast<double>(n - 1);
   }
   const int fibre = book.next_fibre++;
@@ -65,7 +67,8 @@ int Scene::add_fibre(const std::vector<Vec3>& centres, double radius, int materi
       const BondType& bt = bond_types[t];
       if (bt.fibre_bond && bt.name == m.name &&
           std::fabs(bt.kn - m.youngs_modulus * kPi * radius * radius / mean) <= 1e-9 * bt.kn &&
-          std::fabs(bt.kb - m.youngs_modulus * kPi * std::pow(radius, 4) / 4 / mean) <= 1e-9 * bt.kb)
+          std::fabs(bt.kb - m.youngs_modulus * kPi * std::pow(radius, 4) / 4 / mean) <=
+              1e-9 * bt.kb)
         type = static_cast<int>(t);
     }
     if (type < 0) {
@@ -78,7 +81,8 @@ int Scene::add_fibre(const std::vector<Vec3>& centres, double radius, int materi
       bt.Gt0 = m.twist_strength;
       type = add_bond_type(bt);
     }
-    for (size_t k = 0; k + 1 < n; ++k) add_bond(first + static_cast<int>(k), first + static_cast<int>(k) + 1, type);
+    for (size_t k = 0; k + 1 < n; ++k)
+      add_bond(first + static_cast<int>(k), first + static_cast<int>(k) + 1, type);
   }
   return fibre;
 }
@@ -89,7 +93,9 @@ void Scene::add_bond(int i, int j, int type) {
   bonds.add(i, j, book.next_bond_gid++, type, r0, beads.q[i], beads.q[j]);
   if (!bond_types[type].fibre_bond) {
     auto key = ordered_pair(beads.gid[i], beads.gid[j]);
-    book.bonded_pairs.insert(std::lower_bound(book.bonded_pairs.begin(), book.bonded_pairs.end(), key), key);
+    book.bonded_pairs.insert(std::lower_bound(book.bonded_pairs.begin(), book.bonded_pairs.end(),
+                                              key),
+                             key);
   }
 }
 
@@ -121,7 +127,8 @@ void Scene::remove_bond(size_t n) {
   bonds.remove(n);
   if (fibre_bond) {
     // The fibre splits: the beads after the cut form a new chain, free to touch the others.
-    const int chain = beads.chain[i], split = std::max(beads.position_in_fibre[i], beads.position_in_fibre[j]);
+    const int chain = beads.chain[i],
+              split = std::max(beads.position_in_fibre[i], beads.position_in_fibre[j]);
     const int fresh = book.next_chain++;
     for (size_t k = 0; k < beads.size(); ++k)
       if (beads.chain[k] == chain && beads.position_in_fibre[k] >= split) beads.chain[k] = fresh;

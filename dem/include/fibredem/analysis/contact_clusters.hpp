@@ -13,7 +13,9 @@ struct ClusterStats {
   size_t contacts = 0;            // touching fibre–fibre pairs
   double contacts_per_fibre = 0;  // 2 × contacts / fibres
   double bridging_share() const { return clusters ? double(bridging) / clusters : 0; }
-  double bridging_energy_share() const { return contact_energy > 0 ? bridging_energy / contact_energy : 0; }
+  double bridging_energy_share() const {
+    return contact_energy > 0 ? bridging_energy / contact_energy : 0;
+  }
 };
 
 // Edges: touching pairs of beads of different fibres (from the neighbour list). A bead belongs to

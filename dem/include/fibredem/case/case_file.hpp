@@ -21,7 +21,7 @@ struct OutputSchedule {
 struct Case {
   std::string file;
   toml::table document;  // the case as written: its lines name the keys of later errors
-  System system;  // the scene as built, not yet set up
+  System system;         // the scene as built, not yet set up
   OutputSchedule output;
   std::vector<PlannedStage> stages;
   // The case as understood: every key, in SI, defaults filled in ("auto" stays "auto": the time
@@ -72,8 +72,8 @@ std::vector<Vec3> resample_polyline(const std::vector<Vec3>& polyline, double sp
 // file is whole on disk after each write, so an Error or a stop loses nothing written.
 struct RunOptions {
   std::string output_dir = ".";
-  std::string from;     // a stage name; empty: the first
-  bool resume = false;  // go on with the stage that left a partial checkpoint
+  std::string from;              // a stage name; empty: the first
+  bool resume = false;           // go on with the stage that left a partial checkpoint
   FluidSolver* fluid = nullptr;  // the CFD solver for stages that need one (fibreFoam)
 };
 void run_case(Case c, const RunOptions& options, std::FILE* progress = stderr);

@@ -9,9 +9,9 @@ namespace fibredem {
 struct BondingCriterion {
   enum class Kind { AllContacts, RandomFraction, MinimumForce, WithinGap };
   Kind kind = Kind::AllContacts;
-  double fraction = 1.0;   // RandomFraction: share of the candidate contacts bonded
-  double min_force = 0;    // MinimumForce: elastic normal contact force ≥ this [N]
-  double gap = 0;          // WithinGap: surface gap ≤ this (touching pairs have gap < 0) [m]
+  double fraction = 1.0;  // RandomFraction: share of the candidate contacts bonded
+  double min_force = 0;   // MinimumForce: elastic normal contact force ≥ this [N]
+  double gap = 0;         // WithinGap: surface gap ≤ this (touching pairs have gap < 0) [m]
   uint64_t seed = 1;
 };
 
@@ -20,7 +20,7 @@ struct BondingCriterion {
 // `strength_scale` multiplies all four strengths (the thesis varies them by one factor).
 struct FibreBondSpec {
   double youngs_modulus = 0, shear_modulus = 0, shear_coefficient = 0.9;
-  double radius = 0;                 // bond radius r_b [m]; 0: the smaller bead radius
+  double radius = 0;                      // bond radius r_b [m]; 0: the smaller bead radius
   double kn = 0, ks = 0, kb = 0, kt = 0;  // absolute stiffness; used when kn > 0
   double Fr0 = kInfinity, Fs0 = kInfinity, Gb0 = kInfinity, Gt0 = kInfinity;
   double strength_scale = 1.0;
@@ -38,7 +38,9 @@ BondingResult create_fibre_bonds(System& s, const BondingCriterion& criterion,
                                  const FibreBondSpec& spec);
 
 // Elastic normal force and energy of a contact of overlap δ under the scene's law.
-struct ContactElastic { double force = 0, energy = 0; };
+struct ContactElastic {
+  double force = 0, energy = 0;
+};
 ContactElastic contact_elastic(const System& s, int i, int j, double delta);
 
 }  // namespace fibredem

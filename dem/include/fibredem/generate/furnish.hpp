@@ -16,8 +16,8 @@ class System;
 class Random {
  public:
   explicit Random(uint64_t seed) : engine_(seed) {}
-  double uniform();   // [0, 1), 53 random bits
-  double normal();    // standard normal (Marsaglia polar method)
+  double uniform();  // [0, 1), 53 random bits
+  double normal();   // standard normal (Marsaglia polar method)
  private:
   std::mt19937_64 engine_;
   double spare_ = 0;
@@ -28,26 +28,26 @@ class Random {
 struct LengthDistribution {
   enum class Kind { Fixed, Normal, LogNormal, Table };
   Kind kind = Kind::Fixed;
-  double mean = 2e-3;            // [m] Fixed: the length; Normal, LogNormal: the mean of L
-  double sd = 0;                 // [m] Normal, LogNormal: the standard deviation of L itself
-  std::vector<double> lengths;   // [m] Table: the lengths that occur ...
-  std::vector<double> weights;   //     ... and their relative frequencies by number
+  double mean = 2e-3;               // [m] Fixed: the length; Normal, LogNormal: the mean of L
+  double sd = 0;                    // [m] Normal, LogNormal: the standard deviation of L itself
+  std::vector<double> lengths;      // [m] Table: the lengths that occur ...
+  std::vector<double> weights;      //     ... and their relative frequencies by number
   double min = 0, max = kInfinity;  // [m] truncation; the lower bound is at least 2 beads (ℓ)
 };
 
 struct Furnish {
   std::string name;
-  int material = 0;              // index into the materials; its density is the wall density
-  double fraction = 1;           // share of the fibre mass when several furnishes are mixed
-  double width = 30e-6;          // fibre diameter [m]; bead radius a = width / 2
+  int material = 0;      // index into the materials; its density is the wall density
+  double fraction = 1;   // share of the fibre mass when several furnishes are mixed
+  double width = 30e-6;  // fibre diameter [m]; bead radius a = width / 2
   LengthDistribution length;
-  double shape_factor = 1;       // curl: end-to-end / contour length, in [0.5, 1]
-  int kinks = 0;                 // kinks per fibre
-  double kink_angle = 0;         // [rad], in [0, π)
-  double twist = 0;              // [rad/m] about the fibre axis (bead-orientation field)
-  double anisotropy = 1;         // in-plane ⟨cos²φ⟩/⟨sin²φ⟩, φ from x = MD; 1 = isotropic
-  double inclination_sd = 0;     // standard deviation of the inclination out of the plane [rad]
-  double bead_spacing = 0;       // ℓ [m], ≤ 2a; 0 = 2a
+  double shape_factor = 1;    // curl: end-to-end / contour length, in [0.5, 1]
+  int kinks = 0;              // kinks per fibre
+  double kink_angle = 0;      // [rad], in [0, π)
+  double twist = 0;           // [rad/m] about the fibre axis (bead-orientation field)
+  double anisotropy = 1;      // in-plane ⟨cos²φ⟩/⟨sin²φ⟩, φ from x = MD; 1 = isotropic
+  double inclination_sd = 0;  // standard deviation of the inclination out of the plane [rad]
+  double bead_spacing = 0;    // ℓ [m], ≤ 2a; 0 = 2a
 };
 
 struct FormingSpec {
@@ -57,7 +57,7 @@ struct FormingSpec {
   int fibre_count = 0;                  // ... a number of fibres (exactly one of the two > 0)
   std::vector<Furnish> furnishes;
   uint64_t seed = 1;
-  int max_tries = 10000;                // random positions tried per fibre before giving up
+  int max_tries = 10000;  // random positions tried per fibre before giving up
   // The slab: [0, size_x] × [0, size_y] × [z0, z1], periodic in x and y.
   Domain domain() const;
 };
@@ -67,10 +67,10 @@ struct GeneratedFibre {
   std::vector<Quat> orientations;  // per bead: body x along the tangent, turned by the twist
   double radius = 0;               // a [m]
   int material = 0;
-  int furnish = 0;                 // index into FormingSpec::furnishes
-  double spacing() const;          // ℓ [m]
-  double contour_length() const;   // (n − 1) ℓ [m]
-  double volume() const;           // π a² (n − 1) ℓ [m³]; the mass is ρ × volume
+  int furnish = 0;                // index into FormingSpec::furnishes
+  double spacing() const;         // ℓ [m]
+  double contour_length() const;  // (n − 1) ℓ [m]
+  double volume() const;          // π a² (n − 1) ℓ [m³]; the mass is ρ × volume
 };
 
 // One fibre of the furnish with its centroid at the origin, oriented, checked free of

@@ -6,20 +6,20 @@
 namespace fibredem {
 
 struct NetworkReport {
-  int fibres = 0;                    // unbroken chains of beads
+  int fibres = 0;  // unbroken chains of beads
   int64_t beads = 0;
-  double length_mean = 0;            // contour length Σ|x_{k+1} − x_k| [m]
-  double length_sd = 0;              // [m]
-  double shape_factor_mean = 0;      // ⟨end-to-end / contour length⟩
+  double length_mean = 0;        // contour length Σ|x_{k+1} − x_k| [m]
+  double length_sd = 0;          // [m]
+  double shape_factor_mean = 0;  // ⟨end-to-end / contour length⟩
   // 2D orientation tensor of the segments' projections on the xy plane, weighted by projected
   // length: a_xx = ⟨cos²φ⟩, a_xy = ⟨sin φ cos φ⟩, a_yy = ⟨sin²φ⟩ (φ from x = MD).
   double a_xx = 0, a_xy = 0, a_yy = 0;
-  double anisotropy = 1;             // major / minor eigenvalue of the tensor (1 = isotropic)
-  double principal_angle = 0;        // direction of the major eigenvector from x [rad]
-  double basis_weight = 0;           // fibre mass / (L_x L_y) [kg/m²]
-  double thickness = 0;              // from the height profile [m]
-  double density = 0;                // basis_weight / thickness [kg/m³]
-  double relative_density = 0;       // density / wall density
+  double anisotropy = 1;        // major / minor eigenvalue of the tensor (1 = isotropic)
+  double principal_angle = 0;   // direction of the major eigenvector from x [rad]
+  double basis_weight = 0;      // fibre mass / (L_x L_y) [kg/m²]
+  double thickness = 0;         // from the height profile [m]
+  double density = 0;           // basis_weight / thickness [kg/m³]
+  double relative_density = 0;  // density / wall density
 };
 
 // Mean over a cells × cells grid of xy columns of the highest bead top (z + a) in the column,

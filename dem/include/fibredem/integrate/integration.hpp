@@ -8,29 +8,30 @@ namespace fibredem {
 enum class Scheme { SymplecticEuler, VelocityVerlet };
 // The schemes as the case key integration.scheme names them.
 inline const std::vector<Option<Scheme>>& schemes() {
-  static const std::vector<Option<Scheme>> all = {
-      {"symplectic_euler", "as ESyS", Scheme::SymplecticEuler},
-      {"velocity_verlet", "", Scheme::VelocityVerlet}};
+  static const std::vector<Option<Scheme>> all = {{"symplectic_euler", "as ESyS",
+                                                   Scheme::SymplecticEuler},
+                                                  {"velocity_verlet", "", Scheme::VelocityVerlet}};
   return all;
 }
 
 struct IntegrationSettings {
   Scheme scheme = Scheme::SymplecticEuler;
-  double dt = 0;                 // [s]; 0: safety × critical step (then auto_dt is set)
-  bool auto_dt = false;          // dt follows the critical step at every set-up
-  double safety = 0.25;          // fraction of the critical step used when dt is automatic
-  double global_damping = 0;     // α [1/s]: F −= α m v, T −= α I ω (mass-proportional, as ESyS)
-  double local_damping = 0;      // α_l: F_k −= α_l |F_k| sign(v_k) (Cundall non-viscous)
-  int check_every = 100;         // steps between stability checks
-  double max_step_fraction = 0.2;  // a bead moving more than this × its radius in one step is unstable
-  int sort_every = 1000;         // steps between spatial sorts (0: never)
-  int threads = 0;               // OpenMP threads; 0: OMP_NUM_THREADS if set, else 1
+  double dt = 0;              // [s]; 0: safety × critical step (then auto_dt is set)
+  bool auto_dt = false;       // dt follows the critical step at every set-up
+  double safety = 0.25;       // fraction of the critical step used when dt is automatic
+  double global_damping = 0;  // α [1/s]: F −= α m v, T −= α I ω (mass-proportional, as ESyS)
+  double local_damping = 0;   // α_l: F_k −= α_l |F_k| sign(v_k) (Cundall non-viscous)
+  int check_every = 100;      // steps between stability checks
+  double max_step_fraction =
+      0.2;                // a bead moving more than this × its radius in one step is unstable
+  int sort_every = 1000;  // steps between spatial sorts (0: never)
+  int threads = 0;        // OpenMP threads; 0: OMP_NUM_THREADS if set, else 1
 };
 
 // The critical step and the interaction that sets it.
 struct TimeStepEstimate {
   double dt_critical = kInfinity;
-  std::string limited_by;        // e.g. "bond 12 (beads 3–4), bending mode"
+  std::string limited_by;  // e.g. "bond 12 (beads 3–4), bending mode"
   int64_t bead_gid = -1;
 };
 

@@ -14,11 +14,11 @@ struct RelaxSettings {
   double force_scale = 0;
   int64_t max_iterations = 1000000;  // force evaluations before an Error
   // FIRE parameters (Bitzek et al. 2006, their standard values).
-  int n_min = 5;            // N_min: steps with P > 0 before dt grows and α shrinks
-  double f_inc = 1.1;       // dt ← min(f_inc dt, dt_max)
-  double f_dec = 0.5;       // on P ≤ 0: dt ← f_dec dt, v ← 0, α ← α_start
+  int n_min = 5;       // N_min: steps with P > 0 before dt grows and α shrinks
+  double f_inc = 1.1;  // dt ← min(f_inc dt, dt_max)
+  double f_dec = 0.5;  // on P ≤ 0: dt ← f_dec dt, v ← 0, α ← α_start
   double alpha_start = 0.1;
-  double f_alpha = 0.99;    // α ← f_α α
+  double f_alpha = 0.99;  // α ← f_α α
   // dt_0 [s]; 0: a tenth of the estimated critical step dt_c, so that dt_max is dt_c (a larger
   // dt_max lets the stiffest modes grow between the uphill checks, and FIRE stalls).
   double dt_start = 0;
@@ -27,8 +27,8 @@ struct RelaxSettings {
 
 struct RelaxResult {
   int64_t force_evaluations = 0;
-  double residual = 0;      // the largest residual force (or torque / radius) at the end [N]
-  double force_scale = 0;   // the scale the tolerance was relative to [N]
+  double residual = 0;     // the largest residual force (or torque / radius) at the end [N]
+  double force_scale = 0;  // the scale the tolerance was relative to [N]
 };
 
 // Relaxes the set-up system to a force balance by FIRE in pseudo-time: time and step do not

@@ -55,12 +55,12 @@ class System {
   // strain energy released [J].
   double set_bond_shapes();
 
-  void set_up();                       // must be called before stepping (and after changes)
+  void set_up();  // must be called before stepping (and after changes)
   // After the scene and settings were restored from a checkpoint: chooses the kernels and takes
   // the saved neighbour list (with its history); the saved forces stay, so the run continues bit
   // for bit.
   void resume(NeighborList saved);
-  void run(int64_t steps);             // advances; throws Error on instability
+  void run(int64_t steps);  // advances; throws Error on instability
   void step_once();
   TimeStepEstimate estimate_time_step() const;
   // Throws Error naming the bead, the stiffest interaction and a safe dt if the state is
@@ -69,7 +69,7 @@ class System {
   // By mode, at the current state: the force loops evaluated with energy tallies (as LAMMPS'
   // eflag) on scratch copies of the forces and histories they update.
   Energies energies() const;
-  void compute_forces();               // forces and torques of the current state
+  void compute_forces();  // forces and torques of the current state
   // One pseudo-time step of an energy minimiser (relax(), relaxation.hpp): kicks every bead by
   // dt F/m and dt T/I with the current forces, drifts it by dt and rebuilds the neighbour list
   // when due (without sorting, so bead indices stay); walls, time and step do not advance.

@@ -24,10 +24,10 @@ enum class TangentialLaw { Luding, Liggghts };
 
 struct ContactSettings {
   NormalLaw normal = NormalLaw::Hertz;
-  bool friction = true;          // tangential spring with Coulomb limit
+  bool friction = true;  // tangential spring with Coulomb limit
   TangentialLaw tangential = TangentialLaw::Luding;
-  int exclusion_bonds = 2;       // beads of one chain within this many bonds never touch
-  double skin = -1;              // Verlet skin [m]; <0: kSkinPerRadius × smallest bead radius
+  int exclusion_bonds = 2;  // beads of one chain within this many bonds never touch
+  double skin = -1;         // Verlet skin [m]; <0: kSkinPerRadius × smallest bead radius
   // The default skin in bead radii: the list is rebuilt once a bead moved half of it, 0.15 a
   // (LAMMPS' default skin is 0.3 σ in reduced units).
   static constexpr double kSkinPerRadius = 0.3;
@@ -35,11 +35,11 @@ struct ContactSettings {
 
 // Parameters of one pair of materials, precomputed at set-up.
 struct ContactPair {
-  double Yeff = 0, Geff = 0;     // Hertz: 1/Y* = Σ(1−ν²)/E_t, 1/G* = Σ 2(2−ν)(1+ν)/E_t
-  double beta = 0;               // ln e / sqrt(ln² e + π²)
-  double Et_eff = 0;             // linear: harmonic mean of the transverse moduli
-  double kt_over_kn = 0;         // linear: Mindlin ratio 2(1−ν)/(2−ν)
-  double mu = 0;                 // Coulomb coefficient (mean of the two)
+  double Yeff = 0, Geff = 0;  // Hertz: 1/Y* = Σ(1−ν²)/E_t, 1/G* = Σ 2(2−ν)(1+ν)/E_t
+  double beta = 0;            // ln e / sqrt(ln² e + π²)
+  double Et_eff = 0;          // linear: harmonic mean of the transverse moduli
+  double kt_over_kn = 0;      // linear: Mindlin ratio 2(1−ν)/(2−ν)
+  double mu = 0;              // Coulomb coefficient (mean of the two)
   // Damping coefficients: γ = c · d with d = sqrt(sqrt(R* δ) m*) (Hertz) or sqrt(R* m*) (linear).
   double hertz_cn = 0, hertz_ct = 0, linear_cn = 0, linear_ct = 0;
   static ContactPair of(const Material& a, const Material& b);

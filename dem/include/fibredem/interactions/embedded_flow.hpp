@@ -7,14 +7,14 @@
 namespace fibredem {
 
 struct EmbeddedFlow {
-  Vec3 velocity = Vec3::Zero();   // fluid velocity [m/s]
-  double density = 1.2;           // fluid density [kg/m³] (air)
-  double viscosity = 1.8e-5;      // dynamic viscosity [Pa s] (air)
+  Vec3 velocity = Vec3::Zero();  // fluid velocity [m/s]
+  double density = 1.2;          // fluid density [kg/m³] (air)
+  double viscosity = 1.8e-5;     // dynamic viscosity [Pa s] (air)
   FluidDrag::Law drag = FluidDrag::Law::Segment;
   // Loose beads (and all beads with drag = Sphere); the flow is dilute (ε = 1).
   fibrecfd::SphereDragLaw sphere_law = fibrecfd::SphereDragLaw::SchillerNaumann;
-  bool rotation = false;          // rotational Stokes drag of each bead (fluid_drag.hpp, (R1))
-  bool buoyancy = true;           // −ρ_f V g on each bead (V = bead mass / wall density)
+  bool rotation = false;  // rotational Stokes drag of each bead (fluid_drag.hpp, (R1))
+  bool buoyancy = true;   // −ρ_f V g on each bead (V = bead mass / wall density)
 };
 
 // A force hook (System::push_force_hook). Fibre aspect ratios are taken from the scene as it is now.

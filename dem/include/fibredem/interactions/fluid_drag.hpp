@@ -64,8 +64,8 @@ class FluidDrag {
   fibrecfd::SphereDragLaw sphere_law_;
   bool dense_;  // a dense-suspension sphere law
   bool rotation_;
-  std::vector<double> aspect_;                          // per fibre id
-  std::vector<fibrecfd::SlenderResistance> low_re_;     // per fibre id
+  std::vector<double> aspect_;                       // per fibre id
+  std::vector<fibrecfd::SlenderResistance> low_re_;  // per fibre id
 };
 
 // The fibre drag laws as the deposit stage's key `drag` names them (the first is its default).
@@ -104,10 +104,9 @@ void FluidDrag::apply(Scene& s, Fluid&& fluid, Record&& record) const {
     if (k >= 0) {  // segment k, half to each end bead (G7)
       const int bi = s.bonds.i[k], bj = s.bonds.j[k], fibre = b.fibre[bi];
       const Vec3 r = s.domain.minimum_image(b.x[bj] - b.x[bi]);
-      const auto d = fibrecfd::segment_drag(r, r.norm(), b.radius[bi], aspect_[fibre],
-                                            low_re_[fibre],
-                                            fluid(site).u - 0.5 * (b.v[bi] + b.v[bj]), density_,
-                                            viscosity_);
+      const auto d =
+          fibrecfd::segment_drag(r, r.norm(), b.radius[bi], aspect_[fibre], low_re_[fibre],
+                                 fluid(site).u - 0.5 * (b.v[bi] + b.v[bj]), density_, viscosity_);
       b.f[bi] += 0.5 * d.force;
       b.f[bj] += 0.5 * d.force;
       record(site, d.force, d.resistance.trace() / 3);

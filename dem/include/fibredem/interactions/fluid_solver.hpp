@@ -14,7 +14,7 @@ namespace fibredem {
 struct FluidGrid {
   std::array<double, 3> lo{}, hi{};  // [m], the box the cells fill
   std::array<int, 3> cells{};
-  std::array<bool, 3> periodic{};    // cyclic patches
+  std::array<bool, 3> periodic{};  // cyclic patches
   size_t size() const { return size_t(cells[0]) * cells[1] * cells[2]; }
 };
 
@@ -28,10 +28,12 @@ struct Exchange {
 
 // What the DEM hands to the fluid after the sub-steps of one fluid step (SI units).
 struct ExchangeFields {
-  std::vector<double> void_fraction;    // ε [-], 1 − solid volume / cell volume (never clamped)
-  std::vector<double> drag_coefficient; // K_sl [kg/(m³ s)], Σ_b w_bc β_b / V_c, β the bead's secant drag coefficient
-  std::vector<double> drag_source;      // S [N/m³] (3 per cell), −Σ_b w_bc J_b / (Δt V_c), J_b the drag impulse on bead b over the step
-  std::vector<double> velocity_used;    // u [m/s] (3 per cell): the fluid velocity the DEM saw
+  std::vector<double> void_fraction;  // ε [-], 1 − solid volume / cell volume (never clamped)
+  std::vector<double>
+      drag_coefficient;  // K_sl [kg/(m³ s)], Σ_b w_bc β_b / V_c, β the bead's secant drag coefficient
+  std::vector<double>
+      drag_source;  // S [N/m³] (3 per cell), −Σ_b w_bc J_b / (Δt V_c), J_b the drag impulse on bead b over the step
+  std::vector<double> velocity_used;  // u [m/s] (3 per cell): the fluid velocity the DEM saw
 };
 
 class FluidSolver {

@@ -52,8 +52,8 @@ namespace checkpoint {
 // What a checkpoint records beside the state: the case that determined it, and for a checkpoint
 // taken inside a stage (<stage>.partial.checkpoint.h5) how far that stage had gone.
 struct Provenance {
-  std::string case_toml;  // the resolved scene and the stages up to the one that wrote it
-  std::string stage;      // the stage it was taken in; empty at a stage's end
+  std::string case_toml;   // the resolved scene and the stages up to the one that wrote it
+  std::string stage;       // the stage it was taken in; empty at a stage's end
   double stage_start = 0;  // [s] when that stage started
   int64_t steps_done = 0;  // the stage's steps before it
   std::vector<std::pair<std::string, double>> stage_values;  // the stage's own saved values

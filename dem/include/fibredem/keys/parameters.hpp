@@ -64,9 +64,10 @@ Parameter choice_key(std::string key, const std::vector<Entry>& family, const st
   for (size_t k = 0; k < family.size(); ++k)
     meaning += (k == 0 ? "" : ", ") + family[k].name +
                (family[k].meaning.empty() ? "" : " (" + family[k].meaning + ")");
-  return {std::move(key),          Parameter::Type::Text, dim::none,
-          "\"" + family.front().name + "\"", std::move(meaning),
-          Parameter::Bound::None,  names_of(family)};
+  return {std::move(key),     Parameter::Type::Text,
+          dim::none,          "\"" + family.front().name + "\"",
+          std::move(meaning), Parameter::Bound::None,
+          names_of(family)};
 }
 
 // The nearest of `candidates` to a misspelt `word`, or "" when none is close.

@@ -14,18 +14,20 @@ struct ContactExclusion {
   int bonds = 2;
   const std::vector<std::pair<int64_t, int64_t>>* bonded = nullptr;
   bool operator()(const Beads& b, int i, int j) const {
-    if (b.chain[i] == b.chain[j] && std::abs(b.position_in_fibre[i] - b.position_in_fibre[j]) <= bonds)
+    if (b.chain[i] == b.chain[j] &&
+        std::abs(b.position_in_fibre[i] - b.position_in_fibre[j]) <= bonds)
       return true;
     if (bonded == nullptr || bonded->empty()) return false;
-    const auto key = b.gid[i] < b.gid[j] ? std::make_pair(b.gid[i], b.gid[j]) : std::make_pair(b.gid[j], b.gid[i]);
+    const auto key = b.gid[i] < b.gid[j] ? std::make_pair(b.gid[i], b.gid[j])
+                                         : std::make_pair(b.gid[j], b.gid[i]);
     return std::binary_search(bonded->begin(), bonded->end(), key);
   }
 };
 
 struct NeighborList {
-  std::vector<int32_t> i, j;     // pairs, i < j
-  std::vector<Vec3> shear;       // tangential history per pair (friction only)
-  std::vector<Vec3> x_ref;       // positions at the last build
+  std::vector<int32_t> i, j;  // pairs, i < j
+  std::vector<Vec3> shear;    // tangential history per pair (friction only)
+  std::vector<Vec3> x_ref;    // positions at the last build
   double skin = 0;
   int64_t builds = 0;
 

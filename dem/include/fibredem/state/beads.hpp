@@ -6,16 +6,16 @@
 namespace fibredem {
 
 struct Beads {
-  std::vector<Vec3> x, v, f;        // position [m], velocity [m/s], force [N]
-  std::vector<Vec3> w, t;           // angular velocity [rad/s], torque [N m]
-  std::vector<Quat> q;              // orientation (body → world); empty when not needed
-  std::vector<double> radius;       // a [m]
+  std::vector<Vec3> x, v, f;                  // position [m], velocity [m/s], force [N]
+  std::vector<Vec3> w, t;                     // angular velocity [rad/s], torque [N m]
+  std::vector<Quat> q;                        // orientation (body → world); empty when not needed
+  std::vector<double> radius;                 // a [m]
   std::vector<double> mass, inertia;          // m [kg], scalar moment of inertia [kg m^2]
   std::vector<double> inv_mass, inv_inertia;  // 0 for a kinematic (prescribed-motion) bead
-  std::vector<int64_t> gid;         // global id, stable across sorting and ranks
-  std::vector<int32_t> fibre;       // fibre id (a loose sphere is a fibre of one bead)
-  std::vector<int32_t> position_in_fibre;  // bead index along its fibre
-  std::vector<int32_t> chain;       // id of the unbroken chain the bead belongs to (contact exclusion)
+  std::vector<int64_t> gid;                   // global id, stable across sorting and ranks
+  std::vector<int32_t> fibre;                 // fibre id (a loose sphere is a fibre of one bead)
+  std::vector<int32_t> position_in_fibre;     // bead index along its fibre
+  std::vector<int32_t> chain;  // id of the unbroken chain the bead belongs to (contact exclusion)
   std::vector<int32_t> material;
 
   size_t size() const { return x.size(); }

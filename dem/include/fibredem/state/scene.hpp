@@ -26,7 +26,7 @@ struct Scene {
 
   // Counters and sets derived from the history of the scene; a checkpoint saves them.
   struct Bookkeeping {
-    double max_drift2 = 0;          // largest squared displacement since the last list build
+    double max_drift2 = 0;  // largest squared displacement since the last list build
     int64_t last_sort_step = 0;
     int32_t next_chain = 0, next_fibre = 0;
     int64_t next_bond_gid = 0, next_bead_gid = 0;
@@ -55,8 +55,7 @@ struct Scene {
 
   // δ = a_i + a_j − |x_j − x_i| (minimum image): how far beads i and j overlap (< 0: their gap).
   double overlap(int i, int j) const {
-    return beads.radius[i] + beads.radius[j] -
-           domain.minimum_image(beads.x[j] - beads.x[i]).norm();
+    return beads.radius[i] + beads.radius[j] - domain.minimum_image(beads.x[j] - beads.x[i]).norm();
   }
   // δ over the pair's contact radius 2 a_i a_j / (a_i + a_j) (a for equal beads).
   double relative_overlap(int i, int j) const {
