@@ -1,4 +1,4 @@
-"""Parameter sweeps (issue 4, item 4): one `fibrenet run` per value of a case parameter (the
+"""Parameter sweeps: one `fibrenet run` per value of a case parameter (the
 product of the lists when several are set), up to `jobs` at a time, then DIR/sweep.csv (one row
 per run and curve-bearing stage) and DIR/sweep.md (+ .html) with the fitted exponents and the
 sweep figures (thesis Figures 7, 9–12 and 15).

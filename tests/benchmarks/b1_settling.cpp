@@ -1,4 +1,4 @@
-// Benchmark B1, granular settling (issue 6, docs/benchmarks.md): 10,000 spheres (radius 1 mm,
+// Benchmark B1, granular settling (docs/benchmarks.md): 10,000 spheres (radius 1 mm,
 // 2500 kg/m³, E = 5 MPa, ν = 0.45, restitution 0.3, friction 0.5) on a simple-cubic lattice of
 // 2.5 mm (20 × 20 × 25, first layer at z = 1.25 mm, jittered in x and y by up to 0.1 mm, fixed
 // seed) in a 50 × 50 mm box periodic in x and y, falling under gravity onto a flat wall at z = 0;

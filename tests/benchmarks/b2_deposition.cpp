@@ -1,4 +1,4 @@
-// B2 (issue #6): 500 fibres × 20 beads settling under gravity onto a floor, fibre–fibre contacts
+// B2: 500 fibres × 20 beads settling under gravity onto a floor, fibre–fibre contacts
 // with friction (linear k_n = πE_t a/2), periodic in x and y. Prints bead-steps per second by
 // the wall clock and by the process CPU time (all threads), memory per bead and the time split
 // (bench_timing.hpp).

@@ -1,4 +1,4 @@
-// The skips of the force kernels (issue 6, docs/benchmarks.md "Skips"): a scene from a checkpoint
+// The skips of the force kernels (docs/benchmarks.md "Skips"): a scene from a checkpoint
 // (the bond stage's of cases/demo, B1's settled bed), changed by the modifiers given, set up and
 // stepped; prints the kernels chosen, bead-steps per second and the time split
 // (bench_timing.hpp). Comparing a scene with a feature off against the same with it on shows

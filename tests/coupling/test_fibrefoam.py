@@ -1,4 +1,4 @@
-"""Validation of fibreFoam, the coupled CFD-DEM solver (issue #5, docs/coupling.md, "Validation").
+"""Validation of fibreFoam, the coupled CFD-DEM solver (docs/coupling.md, "Validation").
 Each test writes an OpenFOAM case, runs it with `fibrenet run CASE_DIR` and reads the DEM results.
 Environment: FIBRENET (the fibrenet program), FIBRENET_TEST_DIR (where the cases go)."""
 import math
@@ -78,7 +78,7 @@ def tirado(p):
 
 class SphereTerminalVelocity(unittest.TestCase):
     """A glass sphere (a = 50 um) settles in water to the Schiller-Naumann terminal velocity
-    (issue: < 3 %; Re = 0.73, reached after 11 relaxation times)."""
+    (tolerance < 3 %; Re = 0.73, reached after 11 relaxation times)."""
 
     def test_terminal_velocity(self):
         sphere = '[[spheres]]\nmaterial = "solid"\nradius = "50 um"\npositions = [["0.3 mm", "0.7 mm", "60 mm"]]'
@@ -101,7 +101,7 @@ class SphereTerminalVelocity(unittest.TestCase):
 
 class FibreSedimentation(unittest.TestCase):
     """A straight fibre (p = 20) sinks broadside and end-on at the slender-body velocities; their
-    ratio is 2 (ln p + g_t) / (ln p + g_n) (issue: < 5 %)."""
+    ratio is 2 (ln p + g_t) / (ln p + g_n) (tolerance < 5 %)."""
 
     def sink(self, vertical):
         pts = ('[["0.3 mm", "0.2 mm", "60 mm"], ["0.3 mm", "0.2 mm", "61 mm"]]' if vertical else
@@ -140,7 +140,7 @@ class FixedBed(unittest.TestCase):
     """Flow through a fixed bed of 1331 spheres (d = 1 mm, simple cubic, solid fraction 0.403)
     filling a periodic 12 mm cube, driven by a mean pressure gradient G, with the Koch-Hill law:
     the superficial velocity against Kozeny-Carman with Macdonald's inertial term,
-    G = 180 mu U phi^2 / (eps^3 d^2) + 1.8 rho U^2 phi / (eps^3 d) (issue: < 10 %)."""
+    G = 180 mu U phi^2 / (eps^3 d^2) + 1.8 rho U^2 phi / (eps^3 d) (tolerance < 10 %)."""
 
     def test_superficial_velocity(self):
         n, box, d = 11, 12e-3, 1e-3
@@ -190,7 +190,7 @@ min_duration = "30 ms"
 class JefferyOrbit(unittest.TestCase):
     """A rigid fibre (11 beads, p = 10) in the simple shear of a Couette flow (gamma = 10 1/s,
     one-way: the flow is the exact linear profile) tumbles with Jeffery's period
-    T = 4 pi / (gamma sqrt(1 - lambda^2)) (issue: < 5 %). The chain's lambda = A / (A + B) follows
+    T = 4 pi / (gamma sqrt(1 - lambda^2)) (tolerance < 5 %). The chain's lambda = A / (A + B) follows
     from its resistances: A = xi_n l sum s_k^2 of the segments at distances s_k from the centre,
     B = 11 * 8 pi mu a^3 of the beads' rotational drag (R1); Jeffery's equivalent aspect ratio is
     r_e = sqrt((1 + lambda) / (1 - lambda))."""

@@ -220,6 +220,21 @@ TEST(Checkpoint, SavesEveryFieldOfTheStructs) {
         << name << " changed: save its new fields in checkpoint.cpp, then update this size";
 }
 
+// Beads are wrapped into the periodic box at list builds only: between builds one may be up to
+// half the skin past its edge, and such a checkpoint loads; a bead a box length out is refused.
+TEST(Checkpoint, BeadJustPastThePeriodicEdgeLoadsOneFarOutIsRefused) {
+  const std::string path = path_in_temp("fibrenet_test_past_edge.h5");
+  System s = scene(Scheme::SymplecticEuler, false);
+  const double hi = s.scene().domain.hi.x(), skin = s.neighbors().skin;
+  ASSERT_GT(skin, 0);
+  s.drive().beads.x[4].x() = hi + 0.4 * skin;
+  checkpoint::save(path, s);
+  EXPECT_EQ(checkpoint::load(path).scene().beads.x[4].x(), hi + 0.4 * skin);
+  s.drive().beads.x[4].x() = 2 * hi;
+  checkpoint::save(path, s);
+  expect_load_error(path, "lies outside the periodic box");
+}
+
 TEST(Checkpoint, TruncatedFileIsAnError) {
   const std::string path = path_in_temp("fibrenet_test_truncated.h5");
   checkpoint::save(path, scene(Scheme::SymplecticEuler, false));

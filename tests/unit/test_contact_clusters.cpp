@@ -1,4 +1,4 @@
-// The cluster finder on a hand-made contact graph (issue #4: "the cluster finder is right on a
+// The cluster finder on a hand-made contact graph ("the cluster finder is right on a
 // hand-made contact graph").
 #include "fibredem/analysis/contact_clusters.hpp"
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Bonding criteria on a hand-made contact set (issue #3: "the bonding criterion creates exactly
+// Bonding criteria on a hand-made contact set ("the bonding criterion creates exactly
 // the bonds it should on a hand-made contact set").
 #include "fibredem/generate/fibre_bonding.hpp"
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 // The DEM side of the CFD exchange (grid_coupling.hpp): what the fluid receives balances what the
-// beads received, to round-off (issue #5: "drag on beads equals minus the fluid source each step").
+// beads received, to round-off ("drag on beads equals minus the fluid source each step").
 #include "fibredem/interactions/grid_coupling.hpp"
 #include "fibredem/integrate/system.hpp"
 #include <gtest/gtest.h>

@@ -28,7 +28,7 @@ double tip_speed_tolerance(const Beam& b) { return 1e-9; }
 
 }  // namespace
 
-// Timoshenko: δ = P L³ / (3 E I) + P L / (κ G A). Tolerance 0.5 % (issue #2).
+// Timoshenko: δ = P L³ / (3 E I) + P L / (κ G A). Tolerance 0.5 %.
 TEST(Beam, CantileverTipLoadMatchesTimoshenko) {
   Beam b = damped_cantilever();
   const double P = 1e-6;  // N, small deflection (δ/L ~ 1e-3)
@@ -95,8 +95,8 @@ TEST(Beam, FirstBendingFrequency) {
     add_tip_load(pre, Vec3(0, 0, -P), Vec3::Zero());
     pre.s.set_up();
     relax(pre.s, 1e-9, 400000);
-    b.s.edit().beads.x = pre.s.edit().beads.x;
-    b.s.edit().beads.q = pre.s.edit().beads.q;
+    b.s.edit().beads.x = pre.s.scene().beads.x;
+    b.s.edit().beads.q = pre.s.scene().beads.q;
   }
   b.s.set_up();
   const double omega = fibredem::testing::first_bending_frequency(b);

@@ -1,7 +1,7 @@
 // Bond failure (thesis §4.1): max(f_r,0)/F_r0 + |f_s|/F_s0 + |τ_b|/Γ_b0 + |τ_t|/Γ_t0 ≥ 1.
 // A single bond between two kinematic beads is loaded by prescribed motion in one mode at a time
 // (tension, shear, bending by opposite rotations, twist); the load at failure must be within
-// 0.1 % of the strength (issue #2), and the break is logged with its mode ratios.
+// 0.1 % of the strength, and the break is logged with its mode ratios.
 #include "fibredem/integrate/system.hpp"
 #include <gtest/gtest.h>
 

@@ -57,20 +57,20 @@ TEST_P(BondGradient, ForcesAndTorquesAreMinusEnergyGradient) {
     for (int b = 0; b < 2; ++b)
       for (int k = 0; k < 3; ++k) {
         const Vec3 x0 = s.scene().beads.x[b];
-        s.edit().beads.x[b][k] = x0[k] + hx;
+        s.drive().beads.x[b][k] = x0[k] + hx;
         const double ep = strain_energy(s);
-        s.edit().beads.x[b][k] = x0[k] - hx;
+        s.drive().beads.x[b][k] = x0[k] - hx;
         const double em = strain_energy(s);
-        s.edit().beads.x[b] = x0;
+        s.drive().beads.x[b] = x0;
         EXPECT_NEAR(-(ep - em) / (2 * hx), f[b][k], 1e-6 * fscale)
             << "force, bead " << b << " axis " << k;
 
         const Quat q0 = s.scene().beads.q[b];
-        s.edit().beads.q[b] = Quat(Eigen::AngleAxisd(hphi, Vec3::Unit(k))) * q0;
+        s.drive().beads.q[b] = Quat(Eigen::AngleAxisd(hphi, Vec3::Unit(k))) * q0;
         const double rp = strain_energy(s);
-        s.edit().beads.q[b] = Quat(Eigen::AngleAxisd(-hphi, Vec3::Unit(k))) * q0;
+        s.drive().beads.q[b] = Quat(Eigen::AngleAxisd(-hphi, Vec3::Unit(k))) * q0;
         const double rm = strain_energy(s);
-        s.edit().beads.q[b] = q0;
+        s.drive().beads.q[b] = q0;
         EXPECT_NEAR(-(rp - rm) / (2 * hphi), t[b][k], 0.6 * angle * tscale)
             << "torque, bead " << b << " axis " << k;
       }
@@ -88,18 +88,19 @@ TEST(BondGradientExact, BendingAndTwistForLargeRotations) {
     Quat dq =
         s.scene().beads.q[0].conjugate() * s.scene().beads.q[1] * s.scene().bonds.q0[0].conjugate();
     const Quat half = Quat::Identity().slerp(0.5, dq);
-    s.edit().beads.x[1] = s.edit().beads.x[0] + (s.edit().beads.q[0] * half) *
-                                                    s.edit().bonds.d_i[0];  // no stretch or shear
+    s.drive().beads.x[1] =
+        s.scene().beads.x[0] +
+        (s.scene().beads.q[0] * half) * s.scene().bonds.d_i[0];  // no stretch or shear
     s.compute_forces();
     const Vec3 t1 = s.scene().beads.t[1];
     const double h = 1e-7;
     for (int k = 0; k < 3; ++k) {
       const Quat q0 = s.scene().beads.q[1];
-      s.edit().beads.q[1] = Quat(Eigen::AngleAxisd(h, Vec3::Unit(k))) * q0;
+      s.drive().beads.q[1] = Quat(Eigen::AngleAxisd(h, Vec3::Unit(k))) * q0;
       const double rp = strain_energy(s);
-      s.edit().beads.q[1] = Quat(Eigen::AngleAxisd(-h, Vec3::Unit(k))) * q0;
+      s.drive().beads.q[1] = Quat(Eigen::AngleAxisd(-h, Vec3::Unit(k))) * q0;
       const double rm = strain_energy(s);
-      s.edit().beads.q[1] = q0;
+      s.drive().beads.q[1] = q0;
       EXPECT_NEAR(-(rp - rm) / (2 * h), t1[k], 1e-6 * t1.norm()) << "axis " << k;
     }
   }

@@ -52,7 +52,7 @@ TEST(Periodic, FibreAcrossBoundaryBehavesAsInside) {
   System shifted = network(6, 12, Vec3(200e-6, 200e-6, 0), 42, Scheme::VelocityVerlet);
   inside.edit_integration().sort_every = shifted.edit_integration().sort_every = 0;
   inside.set_up();
-  shifted.edit_integration().dt = inside.edit_integration().dt;
+  shifted.edit_integration().dt = inside.integration().dt;
   shifted.set_up();
   int crossing = 0;
   for (size_t k = 0; k + 1 < shifted.scene().beads.size(); ++k)

@@ -1,4 +1,4 @@
-// The process and testing stages, end to end through case files (issues #3 and #4): terminal
+// The process and testing stages, end to end through case files: terminal
 // velocity of a fibre under the embedded drag, pressing to a thickness, restart from a stage,
 // determinism, a single fibre between grips (EA/L) and a bonded joint breaking at its strength.
 #include "fibredem/case/case_file.hpp"
@@ -141,7 +141,7 @@ beads = [["90 um", "100 um", "50 um"], ["110 um", "100 um", "50 um"]]
 
 // A horizontal (broadside) and a vertical (end-on) straight fibre sink in water at the
 // slender-body velocity U = (1 − ρ_f/ρ_p) m g / (ξ L); tolerance 1 %. Their ratio U∥/U⊥ is
-// slender-body theory's 2(ln p + γ_t)/(ln p + γ_n) (issue #5: < 5 %).
+// slender-body theory's 2(ln p + γ_t)/(ln p + γ_n) (< 5 %).
 TEST(EmbeddedFlow, FibreSinksAtSlenderBodyVelocity) {
   double U[2];
   for (int vertical = 0; vertical < 2; ++vertical) {
@@ -566,7 +566,7 @@ pattern_pitch = "300 um"
 }
 
 // ZD compression of a stack of three fibres (2 beads each, touching) between the floor and the
-// platen, slowly and heavily damped (issue #4: the platen stress from the bead–wall forces): the
+// platen, slowly and heavily damped (the platen stress from the bead–wall forces): the
 // platen stress balances the floor's (each summed from its own wall's contacts) within 1 %, and
 // the elastic energy of the contacts and walls equals ½ F δ_total of linear springs loaded
 // quasi-statically within 2 %.

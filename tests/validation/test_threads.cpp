@@ -1,4 +1,4 @@
-// OpenMP threading (issue 6, dem/src/parallel/threads.hpp): a run is the same bit for bit at a
+// OpenMP threading (dem/src/parallel/threads.hpp): a run is the same bit for bit at a
 // given thread count, 1 and 2 threads agree to round-off (docs/benchmarks.md, "Threads"), the
 // neighbour list does not depend on the threads, and integration.threads is a case key.
 #include "fibredem/case/case_file.hpp"

@@ -3,12 +3,18 @@
 
 namespace fibredem {
 
+// The fit window: the initial, linear part of the curve is taken to end at a quarter of the
+// strain at peak stress; at least 3 points, so that a curve with few points before the peak still
+// gets a least-squares line rather than none.
+constexpr double kFitStrain = 0.25;
+constexpr size_t kFitPoints = 3;
+
 TensileFit fit_tensile(const std::vector<double>& e, const std::vector<double>& sig) {
   TensileFit r;
   const size_t ip = std::max_element(sig.begin(), sig.end()) - sig.begin();
   double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
   size_t k = 0;
-  for (; k < e.size() && (k < 3 || e[k] <= 0.25 * e[ip]); ++k) {
+  for (; k < e.size() && (k < kFitPoints || e[k] <= kFitStrain * e[ip]); ++k) {
     n += 1;
     sx += e[k];
     sy += sig[k];

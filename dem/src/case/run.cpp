@@ -241,7 +241,9 @@ System load_checked(const std::string& path, const Case& c, size_t stages,
                     "follow from {} as it is now; run from the first stage it changes "
                     "(or from the start)",
                     option, path, changed, c.file));
-  s.edit_integration().threads = c.system.integration().threads;  // a run setting, not saved state
+  // A run setting, not saved state; the kernels are chosen again for it, on the saved list.
+  s.edit_integration().threads = c.system.integration().threads;
+  s.resume(s.neighbors());
   return s;
 }
 

@@ -144,7 +144,19 @@ double thickness_from_height_profile(const System& system, const Domain& box, in
 }
 
 NetworkReport report_network(const System& system, int height_cells) {
-  return summarise(chains_of(system), system.scene().domain, height_cells);
+  const Scene& s = system.scene();
+  NetworkReport r = summarise(chains_of(system), s.domain, height_cells);
+  int64_t contacts = 0, bonds = 0;
+  const NeighborList& pairs = system.neighbors();
+  for (size_t n = 0; n < pairs.size(); ++n) {
+    const int i = pairs.i[n], j = pairs.j[n];
+    if (s.beads.fibre[i] != s.beads.fibre[j] && s.overlap(i, j) > 0) ++contacts;
+  }
+  for (size_t k = 0; k < s.bonds.size(); ++k) bonds += !s.bond_types[s.bonds.type[k]].fibre_bond;
+  const double per_fibre = r.fibres > 0 ? 2.0 / r.fibres : 0;
+  r.contacts_per_fibre = per_fibre * static_cast<double>(contacts);
+  r.bonds_per_fibre = per_fibre * static_cast<double>(bonds);
+  return r;
 }
 
 NetworkReport report_network(const std::vector<GeneratedFibre>& fibres,

@@ -344,11 +344,15 @@ void validate_values(const h5::File& f, const Scene& scene, const ContactSetting
     expect(std::isfinite(scene.domain.lo[a]) && std::isfinite(scene.domain.hi[a]) &&
                scene.domain.lo[a] < scene.domain.hi[a],
            "/domain lo and hi are not a box");
+  // wrap() puts beads in [lo, hi) at every list build; between builds a bead moves less than half
+  // the skin from where it was, plus one step (less than its radius, or the run was unstable).
+  double reach = 0;
+  for (double radius : b.radius) reach = std::max(reach, radius);
+  reach += std::max(0.0, neighbors.skin);
   for (size_t i = 0; i < b.size(); ++i) {
     for (int a = 0; a < 3; ++a) {
-      const double L = scene.domain.hi[a] - scene.domain.lo[a];  // wrap() keeps them in [lo, hi)
-      expect(!scene.domain.periodic[a] || (b.x[i][a] >= scene.domain.lo[a] - 1e-9 * L &&
-                                           b.x[i][a] <= scene.domain.hi[a] + 1e-9 * L),
+      expect(!scene.domain.periodic[a] || (b.x[i][a] >= scene.domain.lo[a] - reach &&
+                                           b.x[i][a] <= scene.domain.hi[a] + reach),
              fmt::format("/beads/x row {} lies outside the periodic box", i));
     }
     expect(b.radius[i] > 0 && b.mass[i] > 0 && b.inertia[i] > 0 && b.inv_mass[i] >= 0 &&

@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <functional>
-#include <set>
 
 namespace fibredem {
 
@@ -222,17 +221,7 @@ void OutputFile::write_curve(const Curve& c, const std::string& group) {
 
 void OutputFile::write_structure(const System& s) {
   const NetworkReport r = report_network(s);
-  std::set<std::pair<int64_t, int64_t>> joined;  // fibre pairs in contact or bonded
-  int64_t contacts = 0, bonds = 0;
-  for (size_t n = 0; n < s.neighbors().size(); ++n) {
-    const int i = s.neighbors().i[n], j = s.neighbors().j[n];
-    if (s.scene().beads.fibre[i] == s.scene().beads.fibre[j]) continue;
-    if (s.scene().overlap(i, j) > 0) ++contacts;
-  }
-  for (size_t k = 0; k < s.scene().bonds.size(); ++k)
-    bonds += !s.scene().bond_types[s.scene().bonds.type[k]].fibre_bond;
   Curve c;
-  const double per_fibre = r.fibres > 0 ? 2.0 / r.fibres : 0;
   c.attributes = {{"fibres", static_cast<double>(r.fibres)},
                   {"beads", static_cast<double>(r.beads)},
                   {"length_mean", r.length_mean},
@@ -244,8 +233,8 @@ void OutputFile::write_structure(const System& s) {
                   {"relative_density", r.relative_density},
                   {"anisotropy", r.anisotropy},
                   {"principal_angle", r.principal_angle},
-                  {"contacts_per_fibre", per_fibre * contacts},
-                  {"bonds_per_fibre", per_fibre * bonds}};
+                  {"contacts_per_fibre", r.contacts_per_fibre},
+                  {"bonds_per_fibre", r.bonds_per_fibre}};
   c.columns = {{"orientation", {r.a_xx, r.a_xy, r.a_xy, r.a_yy}}};
   write_curve(c, "structure");
 }

@@ -1,4 +1,4 @@
-// OpenMP threading whose results depend only on the thread count (issue 6): a loop runs over a
+// OpenMP threading whose results depend only on the thread count: a loop runs over a
 // fixed partition of its range into contiguous chunks, one per thread, and what the threads add
 // to shared bead arrays goes to per-thread buffers that are added up in thread order. With one
 // thread, or without OpenMP, each loop is the plain serial loop.

@@ -43,8 +43,8 @@ class Specimen {
  public:
   Specimen(System& s, bool restore) : s_(s), restore_(restore), saved_(s) {
     for (size_t i = 0; i < s.scene().beads.size(); ++i) {
-      s.edit().beads.v[i].setZero();
-      s.edit().beads.w[i].setZero();
+      s.drive().beads.v[i].setZero();
+      s.drive().beads.w[i].setZero();
     }
   }
   bool put_back() {

@@ -110,13 +110,13 @@ class Press final : public Stage {
     };
     auto pressing = [&] { return thickness_ > 0 ? gap() > thickness_ : pressure() < pressure_; };
     while (pressing() && advance(chunk(speed_))) {}
-    s.edit().walls[top].velocity.setZero();
+    s.drive().walls[top].velocity.setZero();
     const double pressed = gap();
     advance(std::llround(hold_ / s.dt()));
     const double peak = pressure();
     const double released = set_shape_ ? s.set_bond_shapes() : 0;
     if (release_) {
-      s.edit().walls[top].velocity = Vec3(0, 0, release_speed_);
+      s.drive().walls[top].velocity = Vec3(0, 0, release_speed_);
       while (s.scene().walls[top].force.z() > 0 && advance(chunk(release_speed_))) {}
       s.edit().walls.erase(s.edit().walls.begin() + top);
       s.set_up();

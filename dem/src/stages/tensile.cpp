@@ -84,8 +84,8 @@ class Tensile final : public Stage {
     run.advance(rest);
     budget -= rest;
     for (size_t i = 0; i < s.scene().beads.size(); ++i)
-      s.edit().beads.v[i] =
-          Vec3(speed * std::clamp((s.edit().beads.x[i].x() - left_face) / gauge, 0.0, 1.0), 0, 0);
+      s.drive().beads.v[i] =
+          Vec3(speed * std::clamp((s.scene().beads.x[i].x() - left_face) / gauge, 0.0, 1.0), 0, 0);
 
     double scale = 1;  // the fibre–fibre bonds' strength factor (thesis τ_b), for sweeps
     for (const BondType& t : s.scene().bond_types)
@@ -124,7 +124,10 @@ class Tensile final : public Stage {
         [this] { summarise(); });
     summarise();
     run.output().write_curve(curve_);
-    if (!specimen.put_back()) s.edit().scale_mass(1 / load_.mass_scaling);
+    if (!specimen.put_back()) {
+      s.edit().scale_mass(1 / load_.mass_scaling);
+      s.set_up();
+    }
   }
 
   std::string figure(System& s) const override {

@@ -63,7 +63,7 @@ class ZdCompression final : public Stage {
       record(s, g, z0, h0, top, floor);
       while (strain() < load_.max_strain && step()) {}
       if (unload_) {
-        s.edit().walls[top].velocity = Vec3(0, 0, speed);
+        s.drive().walls[top].velocity = Vec3(0, 0, speed);
         while (strain() > 0 && s.scene().walls[top].force.z() > 0 && step()) {}
       }
     });

@@ -1,5 +1,6 @@
-// Structure figures of a fibre network (issue 3, item 5): counts, length, curl, orientation,
-// basis weight, thickness from the height profile, density. Definitions in docs/forming.md.
+// Structure figures of a fibre network: counts, length, curl, orientation, basis weight,
+// thickness from the height profile, density, contacts and bonds per fibre. Definitions in
+// docs/forming.md.
 #pragma once
 #include "fibredem/generate/furnish.hpp"
 
@@ -20,6 +21,9 @@ struct NetworkReport {
   double thickness = 0;         // from the height profile [m]
   double density = 0;           // basis_weight / thickness [kg/m³]
   double relative_density = 0;  // density / wall density
+  // 2 × (touching pairs of beads of different fibres) / fibres, and the same of fibre–fibre
+  // bonds (a scene's report only; 0 for generated fibres).
+  double contacts_per_fibre = 0, bonds_per_fibre = 0;
 };
 
 // Mean over a cells × cells grid of xy columns of the highest bead top (z + a) in the column,
