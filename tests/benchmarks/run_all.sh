@@ -9,3 +9,4 @@ work=${2:-/tmp/fibrenet-bench}
 "$build/tests/benchmarks/b2_deposition" 2000
 "$here/network_bench.sh" "$build" "$work"
 "$here/skips.sh" "$build" "$work"
+"$here/time_to_solution.sh" "$build"
