@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -68,14 +69,15 @@ double segment_axial_blend_reynolds(double p) {
   return p / (c * c);  // (G6)
 }
 
-SegmentDrag segment_drag(const Vec3& axis, double length, double radius, double fibre_aspect_ratio,
-                         const Vec3& w, double rho, double mu) {
-  return segment_drag(axis, length, radius, fibre_aspect_ratio,
-                      slender_body_resistance(mu, fibre_aspect_ratio), w, rho, mu);
-}
+SegmentLaw segment_law(double mu, double p) { return {p, slender_body_resistance(mu, p)}; }
 
 SegmentDrag segment_drag(const Vec3& axis, double length, double radius, double fibre_aspect_ratio,
-                         const SlenderResistance& sb, const Vec3& w, double rho, double mu) {
+                         const Vec3& w, double rho, double mu) {
+  return segment_drag(axis, length, radius, segment_law(mu, fibre_aspect_ratio), w, rho, mu);
+}
+
+SegmentDrag segment_drag(const Vec3& axis, double length, double radius, const SegmentLaw& law,
+                         const Vec3& w, double rho, double mu) {
   const double axis_norm = axis.norm();
   require(axis_norm > 0.0 && std::isfinite(axis_norm),
           [&] { return "segment axis must be a non-zero vector"; });
@@ -86,33 +88,52 @@ SegmentDrag segment_drag(const Vec3& axis, double length, double radius, double 
   require(rho > 0.0 && std::isfinite(rho),
           [&] { return "density must be > 0, got " + std::to_string(rho); });
   require(w.allFinite(), [&] { return "relative velocity is not finite"; });
-  const double p = fibre_aspect_ratio;
 
-  const Vec3 t = axis / axis_norm;
+  const Vec3 t = axis * (1.0 / axis_norm);
   const Vec3 w_t = w.dot(t) * t;
   const Vec3 w_n = w - w_t;
   const double ut = w_t.norm(), un = w_n.norm();
-  const double re_t = 2.0 * radius * rho * ut / mu;
-  const double re_n = 2.0 * radius * rho * un / mu;
-
-  // (G4): per unit length f_n = 1/2 rho |w_n|^2 (2a) Cd_n, so xi_n = rho a |w_n| Cd_n.
-  double xi_n = sb.xi_n;
-  if (re_n > 0.0)
-    xi_n = std::max(xi_n, rho * radius * un * (1.0 + 10.0 / (std::cbrt(re_n) * std::cbrt(re_n))));
-  // (G5): laminar skin friction on the lateral surface, f_t = 1/2 rho |w_t|^2 (2 pi a) C_f,
-  // C_f = 1.328 / sqrt(Re_L), Re_L = rho |w_t| L / mu = Re_t p (L = 2 a p, the fibre length).
-  double xi_t = sb.xi_t;
-  if (re_t > 0.0) xi_t = std::max(xi_t, 1.328 * kPi * radius * rho * ut / std::sqrt(re_t * p));
-
-  const Mat3 tt = t * t.transpose();
+  const Resistances xi = segment_resistances(law, radius, ut, un, rho, mu);
   SegmentDrag d;
-  d.resistance = length * (xi_t * tt + xi_n * (Mat3::Identity() - tt));  // (G3)
-  d.force = length * (xi_t * w_t + xi_n * w_n);
-  d.xi_t = xi_t;
-  d.xi_n = xi_n;
-  d.re_t = re_t;
-  d.re_n = re_n;
+  d.force = length * (xi.xi_t * w_t + xi.xi_n * w_n);  // (G3)
+  d.axis = t;
+  d.length = length;
+  d.xi_t = xi.xi_t;
+  d.xi_n = xi.xi_n;
+  d.re_t = 2.0 * radius * rho * ut / mu;
+  d.re_n = 2.0 * radius * rho * un / mu;
   return d;
+}
+
+void segment_drag(SegmentBatch& b, double rho, double mu) {
+  int good = rho > 0.0 && std::isfinite(rho);
+  const int n = b.size;
+  for (int m = 0; m < n; ++m) {
+    const double a2 =
+        b.axis[0][m] * b.axis[0][m] + b.axis[1][m] * b.axis[1][m] + b.axis[2][m] * b.axis[2][m];
+    const double w2 = b.w[0][m] * b.w[0][m] + b.w[1][m] * b.w[1][m] + b.w[2][m] * b.w[2][m];
+    constexpr double kMax = std::numeric_limits<double>::max();  // false for inf and NaN
+    good &= (a2 > 0.0) & (a2 <= kMax) & (b.radius[m] > 0.0) & (b.radius[m] <= kMax) & (w2 <= kMax);
+  }
+  if (!good)  // the scalar law names the first bad input
+    for (int m = 0; m < b.size; ++m)
+      segment_drag(Vec3(b.axis[0][m], b.axis[1][m], b.axis[2][m]),
+                   std::sqrt(b.axis[0][m] * b.axis[0][m] + b.axis[1][m] * b.axis[1][m] +
+                             b.axis[2][m] * b.axis[2][m]),
+                   b.radius[m], b.law(m), Vec3(b.w[0][m], b.w[1][m], b.w[2][m]), rho, mu);
+  for (int m = 0; m < n; ++m) {
+    const double ax = b.axis[0][m], ay = b.axis[1][m], az = b.axis[2][m];
+    const double l = std::sqrt(ax * ax + ay * ay + az * az), inv = 1.0 / l;
+    const double tx = ax * inv, ty = ay * inv, tz = az * inv;
+    const double wt = b.w[0][m] * tx + b.w[1][m] * ty + b.w[2][m] * tz;
+    const double nx = b.w[0][m] - wt * tx, ny = b.w[1][m] - wt * ty, nz = b.w[2][m] - wt * tz;
+    const double un = std::sqrt(nx * nx + ny * ny + nz * nz);
+    const Resistances xi = segment_resistances(b.law(m), b.radius[m], std::fabs(wt), un, rho, mu);
+    b.force[0][m] = l * (xi.xi_t * wt * tx + xi.xi_n * nx);  // (G3)
+    b.force[1][m] = l * (xi.xi_t * wt * ty + xi.xi_n * ny);
+    b.force[2][m] = l * (xi.xi_t * wt * tz + xi.xi_n * nz);
+    b.mean_resistance[m] = l * (xi.xi_t + 2.0 * xi.xi_n) / 3.0;
+  }
 }
 
 EndBeadForces split_to_end_beads(const Vec3& f) { return {0.5 * f, 0.5 * f}; }  // (G7)
@@ -125,8 +146,10 @@ Vec3 straight_fibre_drag(const Vec3& axis, int n_segments, double fibre_length, 
           [&] { return "fibre length must be > 0, got " + std::to_string(fibre_length); });
   const double p = fibre_length / (2.0 * radius);
   const double l = fibre_length / n_segments;
+  const SegmentLaw law = segment_law(mu, p);
   Vec3 total = Vec3::Zero();
-  for (int s = 0; s < n_segments; ++s) total += segment_drag(axis, l, radius, p, w, rho, mu).force;
+  for (int s = 0; s < n_segments; ++s)
+    total += segment_drag(axis, l, radius, law, w, rho, mu).force;
   return total;  // (G8)
 }
 

@@ -3,9 +3,11 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <limits>
 #include <stdexcept>
+#include <vector>
 
 #include "fibrecfd/segment_drag.hpp"
 #include "fibrecfd/sphere_drag.hpp"
@@ -167,7 +169,7 @@ TEST(SegmentDrag, ForceIsAnisotropic) {
   const auto d = fibrecfd::segment_drag(Vec3(3.0, 0.0, 0.0), l, kA, kP, w, kRho, kMu);
   EXPECT_GT(w.normalized().cross(d.force.normalized()).norm(), 0.1);
   EXPECT_LT((d.force - (end.force + broad.force)).norm() / d.force.norm(), 1e-12);
-  EXPECT_LT((d.force - d.resistance * w).norm() / d.force.norm(), 1e-14);
+  EXPECT_LT((d.force - d.resistance() * w).norm() / d.force.norm(), 1e-14);
 }
 
 // Rigid straight fibre, p = 50: U_end-on / U_broadside under equal force = F_broad / F_end at equal
@@ -231,6 +233,53 @@ TEST(SegmentDrag, FiniteReBlendIsContinuous) {
   EXPECT_LT(rel(cd, 1.0 + 10.0 * std::pow(10.0, -2.0 / 3.0)), 1e-14);
   const double cd_low = fibrecfd::segment_normal_cd(1e-4, kP);
   EXPECT_LT(rel(cd_low, 8.0 * kPi / (1e-4 * (std::log(kP) + fibrecfd::tirado_gamma_n(kP)))), 1e-14);
+}
+
+// The resistances are the max of both branches, (G4) by segment_normal_cd and (G5) by its formula
+// with the cube root and the square root of the definitions, at every Re from 1e-4 to 1e4 and at
+// the blend points themselves. Tolerance 1e-14 relative.
+TEST(SegmentDrag, ResistancesAreTheMaxOfBothBranches) {
+  const auto law = fibrecfd::segment_law(kMu, kP);
+  std::vector<double> res = {fibrecfd::segment_normal_blend_reynolds(kP),
+                             fibrecfd::segment_axial_blend_reynolds(kP)};
+  for (double r = 1e-4; r < 1e4; r *= 1.01) res.push_back(r);
+  for (double re : res) {
+    const double u = speed_for_re(re);
+    const auto normal =
+        fibrecfd::segment_drag(Vec3::UnitX(), kA, kA, law, Vec3(0, u, 0), kRho, kMu);
+    EXPECT_LT(rel(normal.xi_n, kRho * kA * u * fibrecfd::segment_normal_cd(re, kP)), 1e-14) << re;
+    const auto axial = fibrecfd::segment_drag(Vec3::UnitX(), kA, kA, law, Vec3(u, 0, 0), kRho, kMu);
+    const double skin = 1.328 * kPi * kA * kRho * u / std::sqrt(re * kP);
+    EXPECT_LT(rel(axial.xi_t, std::max(law.low_re.xi_t, skin)), 1e-14) << re;
+  }
+}
+
+// The batch of the force loops gives each segment's force and mean resistance as segment_drag
+// does, to 1e-14 relative, for random axes, lengths, radii, aspect ratios and velocities from
+// creeping flow to Re ~ 1e3; a bad segment anywhere in a batch throws segment_drag's error.
+TEST(SegmentDrag, BatchEqualsOneByOne) {
+  std::srand(3);
+  auto uniform = [](double lo, double hi) { return lo + (hi - lo) * std::rand() / RAND_MAX; };
+  fibrecfd::SegmentBatch batch;
+  std::vector<fibrecfd::SegmentDrag> one;
+  std::vector<fibrecfd::SegmentLaw> laws;
+  for (int m = 0; m < fibrecfd::SegmentBatch::kSize; ++m)
+    laws.push_back(fibrecfd::segment_law(kMu, uniform(2, 200)));
+  for (int m = 0; m < fibrecfd::SegmentBatch::kSize; ++m) {
+    const Vec3 axis = Vec3::Random() * uniform(1e-6, 1e-4);
+    const double a = uniform(5e-6, 2e-5);
+    const Vec3 w = Vec3::Random() * std::pow(10.0, uniform(-6, 1.5));
+    batch.push(axis, a, laws[m], w);
+    one.push_back(fibrecfd::segment_drag(axis, axis.norm(), a, laws[m], w, kRho, kMu));
+  }
+  fibrecfd::segment_drag(batch, kRho, kMu);
+  for (int m = 0; m < batch.size; ++m) {
+    const Vec3 F(batch.force[0][m], batch.force[1][m], batch.force[2][m]);
+    EXPECT_LT((F - one[m].force).norm(), 1e-14 * one[m].force.norm()) << m;
+    EXPECT_LT(rel(batch.mean_resistance[m], one[m].mean_resistance()), 1e-14) << m;
+  }
+  batch.w[1][17] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(fibrecfd::segment_drag(batch, kRho, kMu), std::invalid_argument);
 }
 
 // A straight fibre of N segments has the whole-fibre slender-body drag L xi w, for any N and any

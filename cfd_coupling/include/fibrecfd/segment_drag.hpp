@@ -9,6 +9,10 @@
 // Reynolds number; each is the larger of the two, so the low-Re limit is slender-body exactly.
 #pragma once
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
 
 namespace fibrecfd {
 
@@ -36,13 +40,67 @@ double segment_normal_blend_reynolds(double p);
 // slender-body axial drag: Re_t* = p / (0.332 (ln p + gamma_t))^2 (G6).
 double segment_axial_blend_reynolds(double p);
 
+// What the law needs of one fibre, fixed by μ and p alone.
+struct SegmentLaw {
+  double p;                  // [-], L / (2a) of the whole fibre
+  SlenderResistance low_re;  // (G1)
+};
+// Throws std::invalid_argument for mu <= 0 or p < 2.
+SegmentLaw segment_law(double mu, double p);
+
+namespace detail {
+// x^(-1/3) for a positive, finite, normal x: a first guess from the bits of x (its exponent
+// divided by −3, within 4 %), then four Newton steps r ← r (4 − x r³) / 3 (quadratic, without a
+// division) to round-off: within 1e-15 of 1 / std::cbrt(x) over 1e-12 ≤ x ≤ 1e12. Without a
+// branch or a call, so that loops over segments vectorize.
+inline double inverse_cbrt(double x) {
+  int64_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  bits = INT64_C(0x553ef0ff289dd796) - static_cast<int64_t>(static_cast<double>(bits) * (1.0 / 3));
+  double r;
+  std::memcpy(&r, &bits, sizeof r);
+  r *= (4.0 - x * r * r * r) * (1.0 / 3.0);
+  r *= (4.0 - x * r * r * r) * (1.0 / 3.0);
+  r *= (4.0 - x * r * r * r) * (1.0 / 3.0);
+  r *= (4.0 - x * r * r * r) * (1.0 / 3.0);
+  return r;
+}
+}  // namespace detail
+
+// The resistances per unit length xi_t, xi_n [Pa s] of a segment of radius a at axial and normal
+// relative speeds ut, un: each the larger of slender-body (G1) and its finite-Re branch, normal
+// (G4) xi_n = rho a un (1 + 10 Re_n^(-2/3)), axial (G5) laminar skin friction
+// xi_t = 1.328 pi rho a ut / sqrt(Re_t p) = 1.328 pi sqrt(rho a ut mu / (2 p)).
+struct Resistances {
+  double xi_t, xi_n;
+};
+inline Resistances segment_resistances(const SegmentLaw& law, double radius, double ut, double un,
+                                       double rho, double mu) {
+  const double re_n = 2.0 * radius * rho * un / mu;
+  // Re_n^(-1/3); Re_n + 1e-300 is Re_n itself above 1e-284 and keeps Re_n = 0 finite (white is
+  // then 0), without a branch.
+  const double r = detail::inverse_cbrt(re_n + 1e-300);
+  const double white = rho * radius * un * (1.0 + 10.0 * r * r);
+  const double skin =
+      1.328 * 3.14159265358979323846 * std::sqrt(rho * radius * ut * mu / (2.0 * law.p));
+  return {std::max(law.low_re.xi_t, skin), std::max(law.low_re.xi_n, white)};
+}
+
 struct SegmentDrag {
-  Vec3 force;       // [N], F = resistance * w
-  Mat3 resistance;  // [kg/s], l (xi_t t t^T + xi_n (I - t t^T)); the semi-implicit coefficient
-  double xi_t;      // [Pa s], effective axial resistance per unit length at this w
-  double xi_n;      // [Pa s], effective normal resistance per unit length at this w
-  double re_t;      // [-], 2 a rho |w_t| / mu
-  double re_n;      // [-], 2 a rho |w_n| / mu
+  Vec3 force;     // [N], F = resistance() * w
+  Vec3 axis;      // [-], unit axis t
+  double length;  // [m], l
+  double xi_t;    // [Pa s], effective axial resistance per unit length at this w
+  double xi_n;    // [Pa s], effective normal resistance per unit length at this w
+  double re_t;    // [-], 2 a rho |w_t| / mu
+  double re_n;    // [-], 2 a rho |w_n| / mu
+  // [kg/s], l (xi_t t t^T + xi_n (I - t t^T)) (G3); the semi-implicit coefficient.
+  Mat3 resistance() const {
+    const Mat3 tt = axis * axis.transpose();
+    return length * (xi_t * tt + xi_n * (Mat3::Identity() - tt));
+  }
+  // [kg/s], a third of the resistance's trace: l (xi_t + 2 xi_n) / 3.
+  double mean_resistance() const { return length * (xi_t + 2 * xi_n) / 3; }
 };
 
 // Drag on one segment. `axis` is any non-zero vector along the segment (e.g. x_j - x_i); it is
@@ -51,9 +109,37 @@ struct SegmentDrag {
 // non-finite velocity.
 SegmentDrag segment_drag(const Vec3& axis, double length, double radius, double fibre_aspect_ratio,
                          const Vec3& w, double rho, double mu);
-// The same with the low-Re resistance precomputed (it depends only on μ and p): for force loops.
-SegmentDrag segment_drag(const Vec3& axis, double length, double radius, double fibre_aspect_ratio,
-                         const SlenderResistance& low_re, const Vec3& w, double rho, double mu);
+// The same with the fibre's law precomputed (segment_law(mu, p)): for force loops.
+SegmentDrag segment_drag(const Vec3& axis, double length, double radius, const SegmentLaw& law,
+                         const Vec3& w, double rho, double mu);
+
+// Up to kSize segments at once, for the force loops: the inputs and outputs of segment_drag as
+// one array per component, so that the loop over the segments vectorizes. Each segment is given
+// by the vector from one end to the other: its axis and its length.
+struct SegmentBatch {
+  static constexpr int kSize = 64;
+  int size = 0;
+  double axis[3][kSize], w[3][kSize], radius[kSize];
+  double p[kSize], xi_t0[kSize], xi_n0[kSize];  // the lane's SegmentLaw
+  double force[3][kSize];                       // [N]
+  double mean_resistance[kSize];                // [kg/s], SegmentDrag::mean_resistance()
+  // Appends the segment `a` (end to end) of radius r in the relative velocity v; size < kSize.
+  void push(const Vec3& a, double r, const SegmentLaw& law, const Vec3& v) {
+    for (int c = 0; c < 3; ++c) {
+      axis[c][size] = a[c];
+      w[c][size] = v[c];
+    }
+    radius[size] = r;
+    p[size] = law.p;
+    xi_t0[size] = law.low_re.xi_t;
+    xi_n0[size] = law.low_re.xi_n;
+    ++size;
+  }
+  SegmentLaw law(int m) const { return {p[m], {xi_t0[m], xi_n0[m]}}; }
+};
+// The drag of every segment of `batch`, as segment_drag gives it (to round-off); throws as
+// segment_drag does for the first segment with bad input.
+void segment_drag(SegmentBatch& batch, double rho, double mu);
 
 struct EndBeadForces {
   Vec3 on_i;  // [N]

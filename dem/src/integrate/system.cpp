@@ -161,12 +161,16 @@ void System::compute_forces() {
 }
 
 void System::compute_forces(const ForceOutput& out) {
+  // Gravity and the global damping −α m v, −α I ω (of moving beads: beads with prescribed motion
+  // are not damped) start the sums; the local damping, which needs the whole force, ends them.
   Beads& b = scene_.beads;
+  const double a = integration_.global_damping;
   parallel::for_chunks(b.size(), kernels_->threads,
                        [&](int, size_t begin, size_t end) FIBREDEM_LOOP_BODY {
     for (size_t i = begin; i < end; ++i) {
-      b.f[i] = b.mass[i] * scene_.gravity;
-      b.t[i].setZero();
+      const double damped = b.inv_mass[i] > 0 && a > 0 ? a : 0.0;
+      b.f[i] = b.mass[i] * (scene_.gravity - damped * b.v[i]);
+      b.t[i] = -damped * b.inertia[i] * b.w[i];
     }
   });
   kernels_->breaking.clear();
@@ -175,30 +179,23 @@ void System::compute_forces(const ForceOutput& out) {
   if (kernels_->contacts[0]) kernels_->contacts[0](in, out, *kernels_, nullptr);
   if (kernels_->walls[0]) kernels_->walls[0](in, out, *kernels_, nullptr);
   for (auto& hook : force_hooks_) hook(scene_, integration_.dt);
-  apply_damping();
+  apply_local_damping();
   if (!kernels_->breaking.empty()) break_bonds();
 }
 
-void System::apply_damping() {
+void System::apply_local_damping() {
   // Kinematic beads (prescribed motion) are not damped.
   Beads& b = scene_.beads;
-  const double a = integration_.global_damping, al = integration_.local_damping;
-  if (a <= 0 && al <= 0) return;
+  const double al = integration_.local_damping;
+  if (al <= 0) return;
   parallel::for_chunks(b.size(), kernels_->threads,
                        [&](int, size_t begin, size_t end) FIBREDEM_LOOP_BODY {
-    if (a > 0)
-      for (size_t i = begin; i < end; ++i)
-        if (b.inv_mass[i] > 0) {
-          b.f[i] -= a * b.mass[i] * b.v[i];
-          b.t[i] -= a * b.inertia[i] * b.w[i];
+    for (size_t i = begin; i < end; ++i)
+      if (b.inv_mass[i] > 0)
+        for (int k = 0; k < 3; ++k) {
+          b.f[i][k] -= al * std::fabs(b.f[i][k]) * (b.v[i][k] > 0 ? 1 : b.v[i][k] < 0 ? -1 : 0);
+          b.t[i][k] -= al * std::fabs(b.t[i][k]) * (b.w[i][k] > 0 ? 1 : b.w[i][k] < 0 ? -1 : 0);
         }
-    if (al > 0)
-      for (size_t i = begin; i < end; ++i)
-        if (b.inv_mass[i] > 0)
-          for (int k = 0; k < 3; ++k) {
-            b.f[i][k] -= al * std::fabs(b.f[i][k]) * (b.v[i][k] > 0 ? 1 : b.v[i][k] < 0 ? -1 : 0);
-            b.t[i][k] -= al * std::fabs(b.t[i][k]) * (b.w[i][k] > 0 ? 1 : b.w[i][k] < 0 ? -1 : 0);
-          }
   });
 }
 
@@ -223,13 +220,32 @@ void System::break_bonds() {
   rebuild_neighbors(false);  // the freed pairs may touch from now on
 }
 
+// Exact rotation by the angle θ = |ω| dt about ω (world frame): q ← (cos(θ/2), sin(θ/2) ω/|ω|) q.
+// For θ/2 < 0.1 cos and sin(x)/x come from their Taylor series to x⁸, whose remainder (below
+// x¹⁰/10! < 3e-17) is under half an ulp of 1: the same rotation to round-off, without a sincos.
+// The product is renormalised to first order, q (3 − |q|²)/2, exact to O((|q|² − 1)²).
 static inline void rotate(Quat& q, const Vec3& w, double dt) {
-  // Exact rotation by the angle |ω| dt about ω (world frame).
-  const double angle = w.norm() * dt;
-  if (angle > 0) {
-    q = Quat(Eigen::AngleAxisd(angle, w / w.norm())) * q;
-    q.normalize();
+  const double h2 = 0.25 * dt * dt * w.squaredNorm();  // (θ/2)²
+  if (h2 == 0) return;
+  double c, sinc;  // cos(θ/2) and sin(θ/2) / (θ/2)
+  if (h2 < 0.01) {
+    c = 1 - h2 * 0.5 * (1 - h2 * (1.0 / 12) * (1 - h2 * (1.0 / 30) * (1 - h2 * (1.0 / 56))));
+    sinc =
+        1 - h2 * (1.0 / 6) * (1 - h2 * (1.0 / 20) * (1 - h2 * (1.0 / 42) * (1 - h2 * (1.0 / 72))));
+  } else {
+    const double h = std::sqrt(h2);
+    c = std::cos(h);
+    sinc = std::sin(h) / h;
   }
+  const double s = 0.5 * dt * sinc, x = s * w.x(), y = s * w.y(), z = s * w.z();
+  // (c, x, y, z) q, in scalars: one store of the result.
+  const double qw = q.w(), qx = q.x(), qy = q.y(), qz = q.z();
+  const double rw = c * qw - x * qx - y * qy - z * qz;
+  const double rx = c * qx + x * qw + y * qz - z * qy;
+  const double ry = c * qy - x * qz + y * qw + z * qx;
+  const double rz = c * qz + x * qy - y * qx + z * qw;
+  const double norm = 0.5 * (3 - (rw * rw + rx * rx + ry * ry + rz * rz));
+  q = Quat(norm * rw, norm * rx, norm * ry, norm * rz);
 }
 
 // Kick by `kick` (dt, or dt/2 in velocity Verlet), then drift by dt; returns the largest squared

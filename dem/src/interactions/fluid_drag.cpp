@@ -26,12 +26,11 @@ FluidDrag::FluidDrag(const Scene& s, Law law, double density, double viscosity, 
       length[b.fibre[i]] += s.bonds.length0[k];
       radius[b.fibre[i]] = b.radius[i];
     }
-  aspect_.assign(fibres, 2.0);
-  low_re_.resize(fibres);
-  for (int f = 0; f < fibres; ++f) {
-    if (radius[f] > 0) aspect_[f] = std::max(2.0, length[f] / (2 * radius[f]));
-    low_re_[f] = fibrecfd::slender_body_resistance(viscosity, aspect_[f]);
-  }
+  laws_.reserve(fibres);
+  for (int f = 0; f < fibres; ++f)
+    laws_.push_back(
+        fibrecfd::segment_law(viscosity,
+                              radius[f] > 0 ? std::max(2.0, length[f] / (2 * radius[f])) : 2.0));
 }
 
 double FluidDrag::relaxation_time(const Scene& s) const {
@@ -43,7 +42,8 @@ double FluidDrag::relaxation_time(const Scene& s) const {
     if (law_ != Law::Segment || !s.bond_types[s.bonds.type[k]].fibre_bond) continue;
     const int i = s.bonds.i[k], j = s.bonds.j[k];
     const double l = s.domain.minimum_image(b.x[j] - b.x[i]).norm();
-    const double half = 0.5 * l * std::max(low_re_[b.fibre[i]].xi_n, low_re_[b.fibre[i]].xi_t);
+    const double half =
+        0.5 * l * std::max(laws_[b.fibre[i]].low_re.xi_n, laws_[b.fibre[i]].low_re.xi_t);
     beta[i] += half;
     beta[j] += half;
   }

@@ -10,6 +10,26 @@ using detail::bond_force;
 using detail::contact_force;
 using detail::V3;
 
+// Up to kBondBatch consecutive bonds, their inputs gathered into arrays (one per component) so
+// that the force evaluation is a loop without branches that the compiler vectorizes; the forces
+// are then added to the beads in bond order.
+constexpr int kBondBatch = 64;
+struct BondBatch {
+  double r[3][kBondBatch], d[3][kBondBatch], qi[4][kBondBatch], qj[4][kBondBatch];
+  double q0[4][kBondBatch], length0[kBondBatch], k[4][kBondBatch];
+  double zeta[kBondBatch], meff[kBondBatch], ieff[kBondBatch];
+  double vrel[3][kBondBatch], wrel[3][kBondBatch], strength[4][kBondBatch];
+  double force[3][kBondBatch], torque_i[3][kBondBatch], torque_j[3][kBondBatch];
+  double ratio[4][kBondBatch];
+};
+
+inline void set_quat(double (&a)[4][kBondBatch], int m, const Quat& q) {
+  a[0][m] = q.w();
+  a[1][m] = q.x();
+  a[2][m] = q.y();
+  a[3][m] = q.z();
+}
+
 template <bool Failure, bool Damping, bool WithEnergy>
 void bond_loop(const ForceInput& in, const ForceOutput& out, ForceKernels& k, Energies* E) {
   const Scene& s = in.scene;
@@ -19,31 +39,98 @@ void bond_loop(const ForceInput& in, const ForceOutput& out, ForceKernels& k, En
   k.scatter.run(bd.size(), k.threads, out.f, &out.t,
                 [&](int t, size_t begin, size_t end, Vec3* f, Vec3* tq) FIBREDEM_LOOP_BODY {
     ForceKernels::Part& part = k.parts[t];
-    for (size_t n = begin; n < end; ++n) {
-      const int i = bd.i[n], j = bd.j[n];
-      const Vec3 r = s.domain.minimum_image(b.x[j] - b.x[i]);
-      double meff = 0, ieff = 0;
-      if constexpr (Damping) {
-        const double im = b.inv_mass[i] + b.inv_mass[j], ii = b.inv_inertia[i] + b.inv_inertia[j];
-        meff = im > 0 ? 1 / im : 0;
-        ieff = ii > 0 ? 1 / ii : 0;
-      }
-      const BondType& T = s.bond_types[bd.type[n]];
-      const auto load =
-          bond_force<Failure, Damping, WithEnergy>(T, r, b.q[i], b.q[j], bd.d_i[n], bd.q0[n],
-                                                   bd.length0[n], b.v[j] - b.v[i], b.w[j] - b.w[i],
-                                                   meff, ieff, &part.energies);
-      if constexpr (Failure) {
-        if (load.ratio[0] + load.ratio[1] + load.ratio[2] + load.ratio[3] >= 1.0) {
-          part.breaking.push_back(
-              {n, {load.ratio[0], load.ratio[1], load.ratio[2], load.ratio[3]}});
-          continue;  // a bond that breaks this step carries no load
+    BondBatch B;
+    for (size_t first = begin; first < end; first += kBondBatch) {
+      const int size = static_cast<int>(std::min(end - first, size_t{kBondBatch}));
+      for (int m = 0; m < size; ++m) {
+        const size_t n = first + m;
+        const int i = bd.i[n], j = bd.j[n];
+        const BondType& T = s.bond_types[bd.type[n]];
+        const Vec3 r = s.domain.minimum_image(b.x[j] - b.x[i]);
+        for (int c = 0; c < 3; ++c) {
+          B.r[c][m] = r[c];
+          B.d[c][m] = bd.d_i[n][c];
+        }
+        set_quat(B.qi, m, b.q[i]);
+        set_quat(B.qj, m, b.q[j]);
+        set_quat(B.q0, m, bd.q0[n]);
+        B.length0[m] = bd.length0[n];
+        B.k[0][m] = T.kn;
+        B.k[1][m] = T.ks;
+        B.k[2][m] = T.kb;
+        B.k[3][m] = T.kt;
+        if constexpr (Damping) {
+          const double im = b.inv_mass[i] + b.inv_mass[j], ii = b.inv_inertia[i] + b.inv_inertia[j];
+          B.zeta[m] = T.damping;
+          B.meff[m] = im > 0 ? 1 / im : 0;
+          B.ieff[m] = ii > 0 ? 1 / ii : 0;
+          for (int c = 0; c < 3; ++c) {
+            B.vrel[c][m] = b.v[j][c] - b.v[i][c];
+            B.wrel[c][m] = b.w[j][c] - b.w[i][c];
+          }
+        }
+        if constexpr (Failure) {
+          B.strength[0][m] = T.Fr0;
+          B.strength[1][m] = T.Fs0;
+          B.strength[2][m] = T.Gb0;
+          B.strength[3][m] = T.Gt0;
         }
       }
-      f[i] += load.force_i;
-      f[j] -= load.force_i;
-      tq[i] += load.torque_i;
-      tq[j] += load.torque_j;
+      for (int m = 0; m < size; ++m) {
+        detail::BondInput x;
+        for (int c = 0; c < 3; ++c) {
+          x.r[c] = B.r[c][m];
+          x.d[c] = B.d[c][m];
+        }
+        for (int c = 0; c < 4; ++c) {
+          x.qi[c] = B.qi[c][m];
+          x.qj[c] = B.qj[c][m];
+          x.q0[c] = B.q0[c][m];
+        }
+        x.length0 = B.length0[m];
+        x.kn = B.k[0][m];
+        x.ks = B.k[1][m];
+        x.kb = B.k[2][m];
+        x.kt = B.k[3][m];
+        if constexpr (Damping) {
+          for (int c = 0; c < 3; ++c) {
+            x.vrel[c] = B.vrel[c][m];
+            x.wrel[c] = B.wrel[c][m];
+          }
+          x.zeta = B.zeta[m];
+          x.meff = B.meff[m];
+          x.ieff = B.ieff[m];
+        }
+        if constexpr (Failure)
+          for (int c = 0; c < 4; ++c) x.strength[c] = B.strength[c][m];
+        detail::BondResult load;
+        bond_force<Failure, Damping, WithEnergy>(x, load, &part.energies);
+        for (int c = 0; c < 3; ++c) {
+          B.force[c][m] = load.force_i[c];
+          B.torque_i[c][m] = load.torque_i[c];
+          B.torque_j[c][m] = load.torque_j[c];
+        }
+        if constexpr (Failure)
+          for (int c = 0; c < 4; ++c) B.ratio[c][m] = load.ratio[c];
+      }
+      for (int m = 0; m < size; ++m) {
+        const size_t n = first + m;
+        if constexpr (Failure) {
+          const double sum = B.ratio[0][m] + B.ratio[1][m] + B.ratio[2][m] + B.ratio[3][m];
+          if (sum >= 1.0) {
+            part.breaking.push_back(
+                {n, {B.ratio[0][m], B.ratio[1][m], B.ratio[2][m], B.ratio[3][m]}});
+            continue;  // a bond that breaks this step carries no load
+          }
+        }
+        const int i = bd.i[n], j = bd.j[n];
+        for (int c = 0; c < 3; ++c) {
+          f[i][c] += B.force[c][m];
+          f[j][c] -= B.force[c][m];
+          tq[i][c] += B.torque_i[c][m];
+          tq[j][c] += B.torque_j[c][m];
+        }
+      }
     }
   });
   k.combine_parts(E);

@@ -90,7 +90,7 @@ class System {
   void move_walls();
   void integrate_first_half();
   void integrate_second_half();
-  void apply_damping();
+  void apply_local_damping();  // the non-viscous damping of Cundall (1987), after all forces
   void maybe_rebuild(bool allow_sort);
   void rebuild_neighbors(bool allow_sort);
   void break_bonds();

@@ -64,8 +64,7 @@ class FluidDrag {
   fibrecfd::SphereDragLaw sphere_law_;
   bool dense_;  // a dense-suspension sphere law
   bool rotation_;
-  std::vector<double> aspect_;                       // per fibre id
-  std::vector<fibrecfd::SlenderResistance> low_re_;  // per fibre id
+  std::vector<fibrecfd::SegmentLaw> laws_;  // per fibre id
 };
 
 // The fibre drag laws as the deposit stage's key `drag` names them (the first is its default).
@@ -100,17 +99,30 @@ void FluidDrag::apply(Scene& s, Fluid&& fluid, Record&& record) const {
   if (buoyancy_ && density_ > 0)
     for (size_t i = 0; i < b.size(); ++i)
       b.f[i] -= density_ * (b.mass[i] / s.materials[b.material[i]].density) * s.gravity;
+  // The segments in batches (fibrecfd::SegmentBatch), half of each force to each end bead (G7).
+  fibrecfd::SegmentBatch batch;
+  Site sites[fibrecfd::SegmentBatch::kSize];
+  int bonds[fibrecfd::SegmentBatch::kSize];
+  const auto flush = [&] {
+    fibrecfd::segment_drag(batch, density_, viscosity_);
+    for (int m = 0; m < batch.size; ++m) {
+      const Vec3 F(batch.force[0][m], batch.force[1][m], batch.force[2][m]);
+      b.f[s.bonds.i[bonds[m]]] += 0.5 * F;
+      b.f[s.bonds.j[bonds[m]]] += 0.5 * F;
+      record(sites[m], F, batch.mean_resistance[m]);
+    }
+    batch.size = 0;
+  };
   for_each_site(s, [&](const Site& site, int k, int i) {
-    if (k >= 0) {  // segment k, half to each end bead (G7)
-      const int bi = s.bonds.i[k], bj = s.bonds.j[k], fibre = b.fibre[bi];
+    if (k >= 0) {
+      const int bi = s.bonds.i[k], bj = s.bonds.j[k];
       const Vec3 r = s.domain.minimum_image(b.x[bj] - b.x[bi]);
-      const auto d =
-          fibrecfd::segment_drag(r, r.norm(), b.radius[bi], aspect_[fibre], low_re_[fibre],
-                                 fluid(site).u - 0.5 * (b.v[bi] + b.v[bj]), density_, viscosity_);
-      b.f[bi] += 0.5 * d.force;
-      b.f[bj] += 0.5 * d.force;
-      record(site, d.force, d.resistance.trace() / 3);
+      sites[batch.size] = site;
+      bonds[batch.size] = k;
+      batch.push(r, b.radius[bi], laws_[b.fibre[bi]], fluid(site).u - 0.5 * (b.v[bi] + b.v[bj]));
+      if (batch.size == fibrecfd::SegmentBatch::kSize) flush();
     } else {
+      if (batch.size > 0) flush();  // the sites are recorded in their order
       const Local at = fluid(site);
       const auto d = fibrecfd::sphere_drag(sphere_law_, b.radius[i], at.u - b.v[i], density_,
                                            viscosity_, at.eps);
@@ -119,6 +131,7 @@ void FluidDrag::apply(Scene& s, Fluid&& fluid, Record&& record) const {
       record(site, whole * d.force, whole * d.beta);
     }
   });
+  flush();
 }
 
 template <class Spin>
