@@ -78,6 +78,7 @@ inline Split time_phases(const System& s, int threads) {
   }
   // Removing physics must not leave the copy without a time step.
   c.edit_integration().auto_dt = false;
+  c.set_up();
   // The cost of what `clear` removes from the scene (0 when it is not there).
   double cost = per_call([&] { c.compute_forces(); });
   auto removed = [&](bool present, auto&& clear) {

@@ -188,6 +188,19 @@ TEST(Stability, AutomaticStepKeepsEnergyBounded) {
   }
 }
 
+// A system whose structure was edited is stepped, its forces or energies asked for only after
+// set_up(): each says so instead of reading kernels that are gone.
+TEST(Stability, ForcesOfASystemNotSetUpAreAnError) {
+  System s = scene(Arrangement::Column, 30e9, Scheme::VelocityVerlet);
+  s.set_up();
+  s.edit();
+  EXPECT_THROW(s.compute_forces(), Error);
+  EXPECT_THROW(s.run(1), Error);
+  EXPECT_THROW(s.energies(), Error);
+  s.set_up();
+  EXPECT_NO_THROW(s.run(1));
+}
+
 // Forced past the critical step by 1.5, 10 and 100 times, with the default
 // check interval (100 steps) and output every 7 steps: the run stops with the
 // stability error, and the file written so far holds no NaN or inf (the writers

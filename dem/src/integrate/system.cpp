@@ -157,6 +157,7 @@ void System::rebuild_neighbors(bool allow_sort) {
 }
 
 void System::compute_forces() {
+  if (!kernels_) throw Error("System::set_up() must be called before computing forces");
   compute_forces({scene_.beads.f, scene_.beads.t, neighbors_.shear, scene_.walls});
 }
 
