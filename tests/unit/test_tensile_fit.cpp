@@ -54,10 +54,37 @@ TEST(TensileFit, ResidualStressIsTheInterceptAndNoStrain) {
 }
 
 TEST(TensileFit, AtLeastThreePoints) {
-  // the peak at the second point: a quarter of its strain holds one point, the fit takes three
-  const std::vector<double> strain = {0, 0.01, 0.02, 0.03}, stress = {1, 3, 2, 1};
+  // the peak at the third point: a quarter of its strain holds one point, the fit takes three
+  const std::vector<double> strain = {0, 0.01, 0.02, 0.03}, stress = {1, 3, 4, 1};
   const TensileFit r = fit_tensile(strain, stress);
+  EXPECT_TRUE(r.unmeasured.empty()) << r.unmeasured;
   EXPECT_DOUBLE_EQ(r.fit_strain, 0.02);
-  EXPECT_NEAR(r.modulus, 50, 1e-9);  // the line through (0, 1), (0.01, 3), (0.02, 2)
-  EXPECT_DOUBLE_EQ(r.strength, 3);
+  EXPECT_NEAR(r.modulus, 150, 1e-9);  // the line through (0, 1), (0.01, 3), (0.02, 4)
+  EXPECT_DOUBLE_EQ(r.strength, 4);
+}
+
+// A curve that does not measure the figures gets none, and the reason: the peak at the first
+// point, fewer than 3 points up to the peak (the window would reach into the failure), no
+// positive stress, a falling line, no point at all.
+TEST(TensileFit, NoFiguresFromACurveThatDoesNotMeasureThem) {
+  const std::vector<double> strain = {0, 1e-4, 2e-4, 3e-4};
+  struct Case {
+    std::vector<double> strain, stress;
+    const char* reason;
+  } cases[] = {{strain, {5, 2, 1, 0.5}, "the peak stress is at the first point"},
+               {strain, {0, 2.6e3, 1e2, 50}, "only 2 points up to the peak stress"},
+               {{0, 1e-4}, {0, 2.6e3}, "only 2 points up to the peak stress"},
+               {strain, {-4, -3, -1, -2}, "the stress never rose above zero"},
+               {{0, 1e-4, 2e-4, 3e-4, 4e-4, 5e-4, 6e-4, 7e-4, 8e-4},
+                {3, 2, 1, 2, 3, 4, 5, 6, 10},
+                "not a positive modulus"},
+               {{}, {}, "the curve has no point"}};
+  for (const Case& c : cases) {
+    const TensileFit r = fit_tensile(c.strain, c.stress);
+    EXPECT_NE(r.unmeasured.find(c.reason), std::string::npos) << r.unmeasured;
+    EXPECT_EQ(r.modulus, 0) << c.reason;
+    EXPECT_EQ(r.strength, 0) << c.reason;
+    EXPECT_EQ(r.strain_at_failure, 0) << c.reason;
+  }
+  EXPECT_TRUE(fit_tensile(strain, {0, 1, 2, 1}).unmeasured.empty());
 }

@@ -5,6 +5,7 @@
 #include "fibredem/interactions/embedded_flow.hpp"
 #include "fibredem/io/output.hpp"
 #include "fibrecfd/segment_drag.hpp"
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <gtest/gtest.h>
@@ -196,14 +197,10 @@ release = false
     EXPECT_LT(s.scene().beads.x[i].z(), 40e-6) << i;
 }
 
-// A bowed fibre (an arc 30 µm high over 200 µm, ends on the floor) pressed flat to a 25 µm gap
-// and released slowly: elastic, it springs back to its bow (thickness > 1.5 × the gap); with
-// set_shape the flattened shape is its stress-free shape and it stays flat (< 1.1 × the gap).
-TEST(Stages, PressWithSetShapeKeepsTheFlattenedFibre) {
-  double after[2];
-  for (int set = 0; set < 2; ++set) {
-    const fs::path dir = run_dir(set ? "press_set" : "press_elastic");
-    run(R"(
+namespace {
+
+// A bowed fibre (an arc 30 µm high over 200 µm, ends on the floor, on a 0.3 mm square).
+const char* kBowedFibre = R"(
 [domain]
 lo = [0, 0, 0]
 hi = ["0.3 mm", "0.3 mm", "0.2 mm"]
@@ -230,7 +227,18 @@ global_damping = "2e5 1/s"
 material = "pulp"
 radius = "10 um"
 beads = [["50.00 um", "150 um", "10.00 um"], ["66.67 um", "150 um", "17.76 um"], ["83.33 um", "150 um", "25.00 um"], ["100.00 um", "150 um", "31.21 um"], ["116.67 um", "150 um", "35.98 um"], ["133.33 um", "150 um", "38.98 um"], ["150.00 um", "150 um", "40.00 um"], ["166.67 um", "150 um", "38.98 um"], ["183.33 um", "150 um", "35.98 um"], ["200.00 um", "150 um", "31.21 um"], ["216.67 um", "150 um", "25.00 um"], ["233.33 um", "150 um", "17.76 um"], ["250.00 um", "150 um", "10.00 um"]]
+)";
 
+}  // namespace
+
+// The bowed fibre pressed flat to a 25 µm gap and released slowly: elastic, it springs back to its
+// bow (thickness > 1.5 × the gap); with set_shape the flattened shape is its stress-free shape and
+// it stays flat (< 1.1 × the gap).
+TEST(Stages, PressWithSetShapeKeepsTheFlattenedFibre) {
+  double after[2];
+  for (int set = 0; set < 2; ++set) {
+    const fs::path dir = run_dir(set ? "press_set" : "press_elastic");
+    run(std::string(kBowedFibre) + R"(
 [[stages]]
 type = "press"
 duration = "3 ms"
@@ -247,6 +255,33 @@ set_shape = )" +
   }
   EXPECT_GT(after[0], 1.5 * 25e-6) << "the elastic fibre should spring back";
   EXPECT_LT(after[1], 1.1 * 25e-6) << "the set fibre should stay flat";
+}
+
+// A press whose duration ends during the release is an error: the platen, still loaded, would be
+// removed at once and the fibre spring back freely. Pressing the bowed fibre takes 125 µs and the
+// hold 50 µs; it follows the platen up at 0.05 m/s for more than 12 µm (250 µs), so at the end of
+// the 250 µs duration the platen still carries it. The stage's curve is written all the same.
+TEST(Stages, PressRefusesToDropALoadedPlatenAtTheEndOfItsDuration) {
+  const fs::path dir = run_dir("press_short");
+  try {
+    run(std::string(kBowedFibre) + R"(
+[[stages]]
+type = "press"
+duration = "0.25 ms"
+target_thickness = "25 um"
+speed = "0.2 m/s"
+hold = "50 us"
+release_speed = "0.05 m/s"
+)",
+        dir);
+    ADD_FAILURE() << "the press removed a loaded platen without an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("press: the duration ended before the release was done"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_NEAR(curve_attribute(dir / "press.h5", "pressed_thickness") / 25e-6, 1.0, 1e-2);
+  EXPECT_GT(curve_column(dir / "press.h5", "stress").back(), 0.0);
 }
 
 // Bonding in the pressed state: a stack of three fibres (touching, 60 µm) pressed to 54 µm and
@@ -452,10 +487,11 @@ TEST(Stages, TensileRestsBeforeThePull) {
 }
 
 // The tensile stage's density is the network's (the height profile over the sheet's own box, not
-// the box lengthened for the stretch): within 3 % of the bonded network's before the test.
+// the box lengthened for the stretch): within 3 % of the bonded network's before the test. The six
+// fibres do not join the grips, so the stage reports no modulus, but it has written the density.
 TEST(Stages, TensileDensityIsTheNetworks) {
   const fs::path dir = run_dir("tensile_density");
-  run(std::string(kScene) + R"(
+  EXPECT_THROW(run(std::string(kScene) + R"(
 [[stages]]
 type = "bond"
 steps = 100
@@ -470,10 +506,89 @@ strain_rate = "10 1/s"
 max_strain = 1e-4
 record_strain = 5e-5
 )",
-      dir);
+                   dir),
+               Error);
   const double before = curve_attribute(dir / "bond.h5", "density", "/structure");
   ASSERT_GT(before, 0.0);
   EXPECT_NEAR(curve_attribute(dir / "tensile.h5", "density") / before, 1.0, 3e-2);
+}
+
+// Two fibres side by side between the grips, touching but never bonded (frictionless): nothing
+// carries the pull from one grip to the other, so the stage reports no modulus or strength. It
+// stops with an error naming the reason, and its file keeps the curve's starting point.
+TEST(Stages, TensileRefusesASpecimenNotConnectedBetweenTheGrips) {
+  const fs::path dir = run_dir("unbonded_lap");
+  std::string text = strip(true, 2e-4, 1, 100);
+  text.erase(text.find("[[stages]]\ntype = \"bond\""),
+             text.find("[[stages]]\ntype = \"tensile\"") -
+                 text.find("[[stages]]\ntype = \"bond\""));
+  ASSERT_EQ(text.find("bond\""), std::string::npos);
+  try {
+    run(text, dir);
+    ADD_FAILURE() << "the tensile stage reported figures of a specimen in two pieces: modulus "
+                  << curve_attribute(dir / "tensile.h5", "modulus") << " Pa";
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("tensile: no modulus or strength"), std::string::npos) << what;
+    EXPECT_NE(what.find("not connected between the grips"), std::string::npos) << what;
+  }
+  EXPECT_EQ(curve_column(dir / "tensile.h5", "strain").size(), 1u);
+  EXPECT_GT(curve_attribute(dir / "tensile.h5", "thickness"), 0.0);
+  EXPECT_TRUE(std::isnan(curve_attribute(dir / "tensile.h5", "modulus")));
+  EXPECT_TRUE(std::isnan(curve_attribute(dir / "tensile.h5", "strength")));
+}
+
+// A specimen that is not at rest when the pull begins: the bowed fibre pressed flat beside a
+// straight one on the floor, bonded to it with weak bonds under the held platen, then tested. The
+// tensile stage removes the platen, the bowed fibre springs back during the rest between the still
+// grips and breaks the bonds: the stage reports no modulus or strength, and says why.
+TEST(Stages, TensileRefusesASpecimenComingApartDuringItsRest) {
+  const fs::path dir = run_dir("tensile_springing");
+  try {
+    run(std::string(kBowedFibre) + R"(
+[[fibres]]
+material = "pulp"
+radius = "10 um"
+points = [["20 um", "169.8 um", "10 um"], ["280 um", "169.8 um", "10 um"]]
+
+[[stages]]
+type = "press"
+duration = "1 ms"
+target_thickness = "25 um"
+speed = "0.2 m/s"
+release = false
+
+[[stages]]
+type = "bond"
+steps = 100
+criterion = "gap"
+gap = "2 um"
+youngs_modulus = "10 GPa"
+normal_strength = "1 mN"
+shear_strength = "1 mN"
+bending_strength = "1e-9 N m"
+twist_strength = "1e-9 N m"
+
+[[stages]]
+type = "tensile"
+duration = "0.5 ms"
+strain_rate = "10 1/s"
+max_strain = 1e-3
+record_strain = 1e-4
+relax = "50 us"
+)",
+        dir);
+    ADD_FAILURE() << "the tensile stage reported figures of a sheet coming apart: modulus "
+                  << curve_attribute(dir / "tensile.h5", "modulus") << " Pa";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("tensile: no modulus or strength: the specimen was not "
+                                         "at rest"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_TRUE(std::isnan(curve_attribute(dir / "tensile.h5", "modulus")));
+  ASSERT_FALSE(curve_column(dir / "tensile.h5", "broken_bonds").empty());
+  EXPECT_GT(curve_column(dir / "tensile.h5", "broken_bonds")[0], 0.0);
 }
 
 // A lap joint of two fibres held by one fibre–fibre bond fails when the grip force reaches the
@@ -615,10 +730,13 @@ record_strain = 0.01
 }
 
 // The duration bounds a test stage even when one recorded interval is longer: a platen that
-// would need 0.5 ms per recorded strain step stops at the stage's 0.1 ms.
+// would need 0.5 ms per recorded strain step stops at the stage's 0.1 ms. Its two points (the
+// start and the end) make no stress–density curve: the stage says so with an error, and its
+// file keeps them.
 TEST(Stages, ZdCompressionStopsAtItsDuration) {
   const fs::path dir = run_dir("zd_duration");
-  run(stack_scene("1 GPa") + R"(
+  try {
+    run(stack_scene("1 GPa") + R"(
 [[stages]]
 type = "zd_compression"
 duration = "0.1 ms"
@@ -626,7 +744,13 @@ strain_rate = "20 1/s"
 max_strain = 0.5
 record_strain = 0.01
 )",
-      dir);
+        dir);
+    ADD_FAILURE() << "a curve of two points passed for a measured one";
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("zd_compression: no stress–density curve: only 2 points"), std::string::npos)
+        << what;
+  }
   const auto time = curve_column(dir / "zd_compression.h5", "time");
   ASSERT_GE(time.size(), 2u);
   EXPECT_LE(time.back() - time.front(), 0.1e-3 * (1 + 1e-3));  // to the step

@@ -73,4 +73,15 @@ ClusterStats contact_clusters(const System& s, int bottom, int top) {
   return st;
 }
 
+bool joined_by_bonds(const System& s, const std::vector<int>& from, const std::vector<int>& to) {
+  const Bonds& bonds = s.scene().bonds;
+  UnionFind uf(s.scene().beads.size());
+  for (size_t k = 0; k < bonds.size(); ++k) uf.join(bonds.i[k], bonds.j[k]);
+  std::vector<char> reached(s.scene().beads.size(), 0);
+  for (int i : from) reached[uf.find(i)] = 1;
+  for (int j : to)
+    if (reached[uf.find(j)]) return true;
+  return false;
+}
+
 }  // namespace fibredem

@@ -122,8 +122,8 @@ void results(std::vector<Item>& v) {
   column("stress", "Pa", "top platen force / area", kZd);
   column("floor_stress", "Pa", "floor force / area", kZd);
   column("stress", "Pa", "right grip force / (width × thickness)", kTensile);
-  column("broken_bonds", "—", "fibre–fibre bonds broken so far", kTensile);
-  column("broken_fibre_bonds", "—", "bonds within fibres broken so far", kTensile);
+  column("broken_bonds", "—", "fibre–fibre bonds broken in the test so far", kTensile);
+  column("broken_fibre_bonds", "—", "bonds within fibres broken in the test so far", kTensile);
   for (const char* mode : {"normal", "shear", "bending", "twist"})
     column(fmt::format("energy_{}", mode).c_str(), "J", "bond strain energy of the mode", kTests);
   column("energy_contact", "J", "contact energy (normal + tangential)", kTests);
@@ -148,17 +148,18 @@ void results(std::vector<Item>& v) {
   figure("bond_strength_scale", "—", "strength factor of the fibre–fibre bonds (thesis τ_b)",
          kTensile);
   // tensile_fit.hpp; also on a curve stopped by an error, for its points so far
+  const char* measured = "the curve measures it (a peak after the first point, 3 points up to it)";
   figure("modulus", "Pa", "E: slope of the least-squares line σ_0 + E ε over the fit window",
-         kTensile);
-  figure("intercept", "Pa", "σ_0: the line's stress at zero strain", kTensile);
+         kTensile, measured);
+  figure("intercept", "Pa", "σ_0: the line's stress at zero strain", kTensile, measured);
   figure("fit_strain", "—",
          "the fit window's end: the strain of its last point (the points up "
          "to a quarter of the strain at peak stress, at least 3)",
-         kTensile);
-  figure("strength", "Pa", "σ_c: the peak stress", kTensile);
-  figure("strain_at_failure", "—", "ε_c: the strain at the peak stress", kTensile);
-  figure("elastic_strain_at_failure", "—", "(σ_c − σ_0) / E", kTensile);
-  figure("inelastic_strain_at_failure", "—", "ε_c − (σ_c − σ_0) / E", kTensile);
+         kTensile, measured);
+  figure("strength", "Pa", "σ_c: the peak stress", kTensile, measured);
+  figure("strain_at_failure", "—", "ε_c: the strain at the peak stress", kTensile, measured);
+  figure("elastic_strain_at_failure", "—", "(σ_c − σ_0) / E", kTensile, measured);
+  figure("inelastic_strain_at_failure", "—", "ε_c − (σ_c − σ_0) / E", kTensile, measured);
   figure("stopped_by_error", "—",
          "1: the loading stopped on an error, the curve holds the points "
          "recorded up to it",

@@ -115,9 +115,14 @@ class Press final : public Stage {
     advance(std::llround(hold_ / s.dt()));
     const double peak = pressure();
     const double released = set_shape_ ? s.set_bond_shapes() : 0;
+    double dropped = 0, dropped_gap = 0;  // the platen's pressure and gap when the budget ran out
     if (release_) {
       s.drive().walls[top].velocity = Vec3(0, 0, release_speed_);
       while (s.scene().walls[top].force.z() > 0 && advance(chunk(release_speed_))) {}
+      if (s.scene().walls[top].force.z() > 0) {
+        dropped = pressure();
+        dropped_gap = gap();
+      }
       s.edit().walls.erase(s.edit().walls.begin() + top);
       s.set_up();
       advance(std::llround(relax_ / s.dt()));
@@ -132,6 +137,16 @@ class Press final : public Stage {
                         r.thickness));
     run.output().write_curve(curve_);
     run.output().write_structure(s);
+    // A platen lifted off a sheet that still pushes on it releases the sheet at once: it springs
+    // back freely (and rings) instead of following the platen up at release_speed, and a bond or
+    // test stage after it would take that moving sheet for a pressed one.
+    if (dropped > 0)
+      throw Error(fmt::format(
+          "press: the duration ended before the release was done: the platen still carried "
+          "{:.4g} Pa at a gap of {:.4g} m (pressed to {:.4g} m) and was removed at once, "
+          "releasing the sheet from there; give the stage a longer duration (it ends when the "
+          "platen carries no more load)",
+          dropped, dropped_gap, pressed));
   }
 
  private:

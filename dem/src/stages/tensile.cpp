@@ -8,6 +8,7 @@
 // from the grip. Records stress = grip force / (width × thickness) against strain, broken bonds
 // and energies by mode, and the curve's modulus, strength and strain at failure (tensile_fit.hpp).
 #include "fibredem/io/curve.hpp"
+#include "fibredem/analysis/contact_clusters.hpp"
 #include "fibredem/generate/network_report.hpp"
 #include "fibredem/analysis/sample_geometry.hpp"
 #include "fibredem/analysis/tensile_fit.hpp"
@@ -22,6 +23,11 @@ namespace {
 
 using T = Parameter::Type;
 using B = Parameter::Bound;
+
+// The share of its fibre–fibre bonds a specimen may break during its rest between the still
+// grips and still be tested: a sheet at rest breaks none; a few near their strength may go as the
+// cut and the removed walls and gravity unload it.
+constexpr double kRestBreaks = 0.01;
 
 class Tensile final : public Stage {
  public:
@@ -55,10 +61,10 @@ class Tensile final : public Stage {
         s.scene().domain;  // the sheet's periodic box, before the cut and the room to stretch
     const double L = s.scene().domain.length().x(), width = s.scene().domain.length().y();
     const double grip = grip_ > 0 ? grip_ : 0.1 * L;
-    cut_open_in_x(s);
+    const size_t cut = cut_open_in_x(s);
     // Grips: beads within grip_length of either end. The gauge is the distance between the
     // innermost gripped beads (the grip faces).
-    std::vector<int> right;
+    std::vector<int> left, right;
     double left_face = s.scene().domain.lo.x(), right_face = s.scene().domain.hi.x();
     for (size_t i = 0; i < s.scene().beads.size(); ++i) {
       const double x = s.scene().beads.x[i].x();
@@ -70,6 +76,7 @@ class Tensile final : public Stage {
       const double x = s.scene().beads.x[i].x();
       if (x < s.edit().domain.lo.x() + grip || x > s.edit().domain.hi.x() - grip)
         s.edit().beads.make_kinematic(static_cast<int>(i));
+      if (x < s.scene().domain.lo.x() + grip) left.push_back(static_cast<int>(i));
       if (x > s.scene().domain.hi.x() - grip) right.push_back(static_cast<int>(i));
     }
     // Room for the sample to stretch beyond the box end.
@@ -81,8 +88,13 @@ class Tensile final : public Stage {
     s.set_up();
     int64_t budget = run.planned_steps();
     const int64_t rest = std::min(budget, static_cast<int64_t>(std::llround(relax_ / s.dt())));
+    broken_before_ = s.scene().broken_bonds.size();  // the curve counts the test's own
+    size_t joints = 0;                               // fibre–fibre bonds at the rest's start
+    for (size_t k = 0; k < s.scene().bonds.size(); ++k)
+      joints += !s.scene().bond_types[s.scene().bonds.type[k]].fibre_bond;
     run.advance(rest);
     budget -= rest;
+    const size_t broken_in_rest = s.scene().broken_bonds.size() - broken_before_;
     for (size_t i = 0; i < s.scene().beads.size(); ++i)
       s.drive().beads.v[i] =
           Vec3(speed * std::clamp((s.scene().beads.x[i].x() - left_face) / gauge, 0.0, 1.0), 0, 0);
@@ -104,54 +116,89 @@ class Tensile final : public Stage {
         std::max<int64_t>(1, std::llround(load_.record_strain * gauge / speed / s.dt()));
     double peak = 0;
     const double t0 = s.scene().time;
-    load_keeping_the_curve(
-        run, curve_,
-        [&] {
-      for (;;) {
-        const double strain = speed * (s.scene().time - t0) / gauge;
-        double force = 0;  // the sample pulls the right grip back: −Σ f_x on its beads
-        for (int i : right) force -= s.scene().beads.f[i].x();
-        const double stress = force / area;
-        record(s, strain, stress);
-        if (strain > 0)
-          peak = std::max(peak, stress);  // not a residual stress of the sheet at rest
-        if (strain >= load_.max_strain || budget <= 0 || (peak > 0 && stress < drop_ * peak)) break;
-        const int64_t n = std::min(chunk, budget);  // not beyond the duration
-        run.advance(n);
-        budget -= n;
-      }
-        },
-        [this] { summarise(); });
-    summarise();
+    auto point = [&] {
+      const double strain = speed * (s.scene().time - t0) / gauge;
+      double force = 0;  // the sample pulls the right grip back: −Σ f_x on its beads
+      for (int i : right) force -= s.scene().beads.f[i].x();
+      const double stress = force / area;
+      record(s, strain, stress);
+      if (strain > 0) peak = std::max(peak, stress);  // not a residual stress of the sheet at rest
+      return strain >= load_.max_strain || budget <= 0 || (peak > 0 && stress < drop_ * peak);
+    };
+    // Refused before the pull, with its starting point written: a specimen that broke bonds
+    // while the grips were still (at rest it breaks none; up to kRestBreaks of its fibre–fibre
+    // bonds are let pass) is coming apart by itself, and one that no chain of bonds holds
+    // together between the grips carries no load to measure.
+    std::string unmeasured;
+    if (static_cast<double>(broken_in_rest) > kRestBreaks * static_cast<double>(joints)) {
+      point();
+      unmeasured = fmt::format(
+          "the specimen was not at rest: {} bonds broke during the rest between the still grips, "
+          "more than {:.0f} % of its {} fibre–fibre bonds (a sheet at rest breaks none), so the "
+          "pull would measure it coming apart by itself (was it left springing back, by a press "
+          "whose duration ended before its release?)",
+          broken_in_rest, 100 * kRestBreaks, joints);
+    } else if (!joined_by_bonds(s, left, right)) {
+      point();
+      unmeasured = fmt::format(
+          "the specimen is not connected between the grips: no chain of bonds joins the left "
+          "grip's {} beads to the right grip's {} (after the cut across the x boundary, which "
+          "removed {} bonds, and the rest, in which {} broke)",
+          left.size(), right.size(), cut, broken_in_rest);
+    } else {
+      load_keeping_the_curve(
+          run, curve_,
+          [&] {
+        while (!point()) {
+          const int64_t n = std::min(chunk, budget);  // not beyond the duration
+          run.advance(n);
+          budget -= n;
+        }
+          },
+          [this] { summarise(); });
+      unmeasured = summarise();
+    }
     run.output().write_curve(curve_);
     if (!specimen.put_back()) {
       s.edit().scale_mass(1 / load_.mass_scaling);
       s.set_up();
     }
+    if (!unmeasured.empty())
+      throw Error(
+          fmt::format("tensile: no modulus or strength: {}; the stage's file keeps the {} "
+                      "recorded point{} (/curve)",
+                      unmeasured, curve_.rows(), curve_.rows() == 1 ? "" : "s"));
   }
 
-  std::string figure(System& s) const override {
+  std::string figure(System&) const override {
     if (curve_.rows() == 0) return "";
     return fmt::format("strain {:.4f}, stress {:.4g} Pa, broken {}", curve_.column("strain").back(),
-                       curve_.column("stress").back(), s.scene().broken_bonds.size());
+                       curve_.column("stress").back(),
+                       curve_.column("broken_bonds").back() +
+                           curve_.column("broken_fibre_bonds").back());
   }
 
  private:
-  // Removes every bond that crosses the periodic x boundary and makes x non-periodic.
-  static void cut_open_in_x(System& s) {
+  // Removes every bond that crosses the periodic x boundary and makes x non-periodic; returns
+  // how many it removed.
+  static size_t cut_open_in_x(System& s) {
     const double L = s.scene().domain.length().x();
+    size_t removed = 0;
     for (size_t k = s.scene().bonds.size(); k-- > 0;)
       if (std::fabs(s.scene().beads.x[s.scene().bonds.j[k]].x() -
-                    s.scene().beads.x[s.scene().bonds.i[k]].x()) > 0.5 * L)
+                    s.scene().beads.x[s.scene().bonds.i[k]].x()) > 0.5 * L) {
         s.edit().remove_bond(k);
+        ++removed;
+      }
     s.edit().domain.periodic[0] = false;
+    return removed;
   }
 
   void record(System& s, double strain, double stress) {
     const Energies E = s.energies();
     double fibre = 0, joint = 0;
-    for (const BrokenBond& b : s.scene().broken_bonds)
-      (s.scene().bond_types[b.type].fibre_bond ? fibre : joint) += 1;
+    for (size_t k = broken_before_; k < s.scene().broken_bonds.size(); ++k)
+      (s.scene().bond_types[s.scene().broken_bonds[k].type].fibre_bond ? fibre : joint) += 1;
     curve_.add_row({{"time", s.scene().time},
                     {"strain", strain},
                     {"stress", stress},
@@ -165,9 +212,11 @@ class Tensile final : public Stage {
                     {"kinetic", E.kinetic + E.rotational}});
   }
 
-  // The modulus, strength and strain at failure (tensile_fit.hpp), for postprocess/ to read.
-  void summarise() {
+  // The modulus, strength and strain at failure (tensile_fit.hpp), for postprocess/ to read;
+  // none where the curve does not measure them, and then the reason is returned (else "").
+  std::string summarise() {
     const TensileFit r = fit_tensile(curve_.column("strain"), curve_.column("stress"));
+    if (!r.unmeasured.empty()) return r.unmeasured;
     curve_.attributes.insert(curve_.attributes.end(),
                              {{"modulus", r.modulus},
                               {"intercept", r.intercept},
@@ -176,10 +225,12 @@ class Tensile final : public Stage {
                               {"strain_at_failure", r.strain_at_failure},
                               {"elastic_strain_at_failure", r.elastic_strain},
                               {"inelastic_strain_at_failure", r.inelastic_strain}});
+    return "";
   }
 
   LoadingKeys load_;
   double grip_, drop_, relax_;
+  size_t broken_before_ = 0;  // bonds broken before the test (earlier stages)
   Curve curve_;
 };
 

@@ -7,6 +7,7 @@
 #include "fibredem/io/curve.hpp"
 #include "fibredem/analysis/sample_geometry.hpp"
 #include "mechanical_test.hpp"
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 
@@ -16,6 +17,10 @@ namespace {
 
 using T = Parameter::Type;
 using B = Parameter::Bound;
+
+// The fewest recorded points on the loading branch that make a stress–density curve, as the
+// tensile fit's fewest up to the peak (tensile_fit.cpp): the start and two loaded points.
+constexpr size_t kMeasuredPoints = 3;
 
 class ZdCompression final : public Stage {
  public:
@@ -73,6 +78,12 @@ class ZdCompression final : public Stage {
       s.edit().scale_mass(1 / load_.mass_scaling);
       s.set_up();
     }
+    const std::string unmeasured = unmeasured_loading();
+    if (!unmeasured.empty())
+      throw Error(
+          fmt::format("zd_compression: no stress–density curve: {}; the stage's file keeps "
+                      "the {} recorded point{} (/curve)",
+                      unmeasured, curve_.rows(), curve_.rows() == 1 ? "" : "s"));
   }
 
   std::string figure(System& s) const override {
@@ -106,6 +117,30 @@ class ZdCompression final : public Stage {
          {"clusters", static_cast<double>(c.clusters)},
          {"bridging_clusters", static_cast<double>(c.bridging)},
          {"bridging_energy_share", c.bridging_energy_share()}});
+  }
+
+  // Why the loading branch (the start to the largest strain) measures no stress–density curve:
+  // fewer than kMeasuredPoints points, or a platen stress that never rose above its value at the
+  // start or above zero; "" when it measures one.
+  std::string unmeasured_loading() const {
+    const std::vector<double>& e = curve_.column("strain");
+    const std::vector<double>& p = curve_.column("stress");
+    if (e.empty()) return "the curve has no point";
+    const size_t end = std::max_element(e.begin(), e.end()) - e.begin() + 1;
+    if (end < kMeasuredPoints)
+      return fmt::format(
+          "only {} points on the loading branch (to strain {:.4g}, of max_strain {:.4g}, "
+          "a point every {:.4g} in strain); a curve needs {}",
+          end, e[end - 1], load_.max_strain, load_.record_strain, kMeasuredPoints);
+    const size_t peak = std::max_element(p.begin(), p.begin() + end) - p.begin();
+    if (peak == 0)
+      return fmt::format(
+          "the platen stress is largest at the first point ({:.4g} Pa): it never rose above "
+          "its value at the start",
+          p[0]);
+    if (p[peak] <= 0)
+      return fmt::format("the platen stress never rose above zero (at most {:.4g} Pa)", p[peak]);
+    return "";
   }
 
   LoadingKeys load_;

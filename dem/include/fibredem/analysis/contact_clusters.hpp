@@ -28,4 +28,8 @@ ClusterStats contact_clusters(size_t n, const std::vector<std::pair<int, int>>& 
                               const std::vector<double>& energy, const std::vector<char>& bottom,
                               const std::vector<char>& top);
 
+// Whether a chain of bonds (fibre bonds along a fibre, fibre–fibre bonds between fibres) joins a
+// bead of `from` to a bead of `to`: the load path of a bonded specimen pulled between two grips.
+bool joined_by_bonds(const System& s, const std::vector<int>& from, const std::vector<int>& to);
+
 }  // namespace fibredem

@@ -2,6 +2,7 @@
 // modulus from the initial slope, the strength and the strain at failure with its elastic and
 // inelastic parts. The tensile stage writes them to its /curve; postprocess/ reads them there.
 #pragma once
+#include <string>
 #include <vector>
 
 namespace fibredem {
@@ -14,10 +15,13 @@ struct TensileFit {
   double strain_at_failure = 0;  // ε_c: the strain at the peak stress
   double elastic_strain = 0;     // (σ_c − σ_0) / E: a residual stress σ_0 is no strain
   double inelastic_strain = 0;   // ε_c − (σ_c − σ_0) / E (bond breakage)
+  // Empty when the curve measures the figures above; else why it does not (the peak at the first
+  // point, fewer than 3 points up to the peak, no positive stress or slope), and they are 0.
+  std::string unmeasured;
 };
 
-// The fit window is the points from the start up to a quarter of ε_c, at least 3. `strain` and
-// `stress` are the curve's columns (equal lengths, strain increasing, at least one point).
+// The fit window is the points from the start up to a quarter of ε_c, at least 3, none past the
+// peak. `strain` and `stress` are the curve's columns (equal lengths, strain increasing).
 TensileFit fit_tensile(const std::vector<double>& strain, const std::vector<double>& stress);
 
 }  // namespace fibredem
