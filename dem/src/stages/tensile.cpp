@@ -7,6 +7,10 @@
 // velocity of the stretch, so that the test begins in steady loading instead of with a shock
 // from the grip. Records stress = grip force / (width × thickness) against strain, broken bonds
 // and energies by mode, and the curve's modulus, strength and strain at failure (tensile_fit.hpp).
+// Figures it did not measure it does not report: for a specimen that breaks bonds during the rest
+// (not at rest: left springing back), that no chain of bonds joins between the grips, or whose
+// curve has no measured peak (fit_tensile), it writes the curve and stops with an error that
+// says why.
 #include "fibredem/io/curve.hpp"
 #include "fibredem/analysis/contact_clusters.hpp"
 #include "fibredem/generate/network_report.hpp"

@@ -2,7 +2,9 @@
 // top platen driven down at a constant engineering strain rate, optionally back up (hysteresis).
 // Records stress = platen force / area against density = basis weight / platen gap, the strain
 // energy by mode, contacts per fibre, contact clusters and the clusters bridging both platens,
-// and the kinetic/strain energy ratio that shows how quasi-static the run was.
+// and the kinetic/strain energy ratio that shows how quasi-static the run was. A loading branch of
+// fewer than 3 points, or whose platen stress never rises above its start or zero, is no curve:
+// the stage writes it and stops with an error that says why.
 #include "fibredem/analysis/contact_clusters.hpp"
 #include "fibredem/io/curve.hpp"
 #include "fibredem/analysis/sample_geometry.hpp"
