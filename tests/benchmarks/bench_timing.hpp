@@ -56,7 +56,7 @@ struct Split {
 // Times the phases on a copy of the scene: one neighbour-list build; each force loop as the
 // force evaluation less the same with that interaction removed (hooks, then walls, contacts and
 // bonds in turn, the copy set up again after each; what remains is the force reset and
-// damping). Absent ones cost 0.
+// damping). Absent ones cost 0. The bond loop runs bond_substeps times a step.
 inline Split time_phases(const System& s, int threads) {
   System c = s;
   const int reps = 5;
@@ -96,7 +96,8 @@ inline Split time_phases(const System& s, int threads) {
   out.walls = removed(!c.scene().walls.empty(), [&] { c.edit().walls.clear(); });
   out.contacts = removed(c.contact().normal != fibredem::NormalLaw::None,
                          [&] { c.edit_contact().normal = fibredem::NormalLaw::None; });
-  out.bonds = removed(c.scene().bonds.size() > 0, [&] { c.edit().bonds = fibredem::Bonds{}; });
+  out.bonds = s.integration().bond_substeps *
+              removed(c.scene().bonds.size() > 0, [&] { c.edit().bonds = fibredem::Bonds{}; });
   return out;
 }
 

@@ -37,8 +37,10 @@ def read(path):
 def label(r):
     if r["scheme"] == "fire":
         return f"FIRE, Δε = {r['rate']:g}, tol {r['level']:g}"
-    damp = f"viscous α = {r['level']:g}/s" if r["scheme"] == "viscous" else f"local α_l = {r['level']:g}"
-    return f"{damp}, ε̇ = {r['rate']:g}/s, mass × {r['mass_scale']:g}"
+    scheme, _, substeps = r["scheme"].partition("/")
+    damp = f"viscous α = {r['level']:g}/s" if scheme == "viscous" else f"local α_l = {r['level']:g}"
+    split = f", bonds on {substeps} sub-steps" if substeps else ""
+    return f"{damp}, ε̇ = {r['rate']:g}/s, mass × {r['mass_scale']:g}{split}"
 
 
 def main():
@@ -68,7 +70,8 @@ def main():
         else:
             print(f"\nNo run within {tol:.1%}.")
 
-    styles = {"viscous": ("o", "C0"), "local": ("s", "C1"), "fire": ("^", "C2")}
+    styles = {"viscous": ("o", "C0"), "local": ("s", "C1"), "fire": ("^", "C2"),
+              "viscous/2": ("v", "C3"), "viscous/4": ("D", "C4")}
     fig, ax = plt.subplots(figsize=(8, 5.5))
     for scheme, (marker, colour) in styles.items():
         pts = sorted((r["cpu"], r["error"], r) for r in others if r["scheme"] == scheme)
@@ -79,6 +82,11 @@ def main():
                           ls="-" if level == min(r["level"] for _, _, r in pts) else "--",
                           label=f"viscous α = {level:g}/s, ε̇ = {max(p[2] for p in sel):g}…"
                                 f"{min(p[2] for p in sel):g}/s, mass × 100")
+        elif scheme.startswith("viscous/"):
+            if pts:
+                ax.loglog([c for c, _, _ in pts], [e for _, e, _ in pts], marker=marker,
+                          color=colour, ls=":",
+                          label=f"viscous α = 2000/s, bonds on {scheme[8:]} sub-steps, mass × 100")
         elif scheme == "local":
             ax.loglog([c for c, _, _ in pts], [e for _, e, _ in pts], marker=marker,
                       color=colour, label="local α_l = 0.5, rates 3000…100/s, mass × 100")

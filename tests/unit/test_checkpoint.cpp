@@ -203,7 +203,7 @@ TEST(Checkpoint, RestoresEveryField) {
 // this catches the addition (sizes on LP64 with libstdc++, as the fields are saved today).
 TEST(Checkpoint, SavesEveryFieldOfTheStructs) {
   const std::pair<const char*, std::pair<size_t, size_t>> sizes[] = {
-      {"System", {sizeof(System), 1048}},
+      {"System", {sizeof(System), 1152}},
       {"Domain", {sizeof(Domain), 56}},
       {"Beads", {sizeof(Beads), 384}},
       {"Bonds", {sizeof(Bonds), 168}},
@@ -211,7 +211,7 @@ TEST(Checkpoint, SavesEveryFieldOfTheStructs) {
       {"Material", {sizeof(Material), 136}},
       {"PlaneWall", {sizeof(PlaneWall), 192}},
       {"ContactSettings", {sizeof(ContactSettings), 24}},
-      {"IntegrationSettings", {sizeof(IntegrationSettings), 72}},
+      {"IntegrationSettings", {sizeof(IntegrationSettings), 80}},
       {"NeighborList", {sizeof(NeighborList), 112}},
       {"Scene::Bookkeeping", {sizeof(Scene::Bookkeeping), 64}},
       {"BrokenBond", {sizeof(BrokenBond), 96}}};

@@ -378,9 +378,11 @@ relax = "0.1 ms"
   EXPECT_NEAR(after[1] / held, 1.0, 1e-2) << "the bonds hold the pressed stack";
 }
 
-// Restart from a stage equals the uninterrupted chain, bit for bit; the chain is deterministic.
+// Restart from a stage equals the uninterrupted chain, bit for bit, with and without bond
+// sub-steps; the chain is deterministic.
 TEST(Stages, RestartFromAStageEqualsTheUninterruptedChain) {
-  const std::string chain = std::string(kScene) + R"(
+  for (const char* substeps : {"", "bond_substeps = 4\n"}) {
+    std::string chain = std::string(kScene) + R"(
 [[stages]]
 type = "deposit"
 duration = "20 us"
@@ -397,25 +399,29 @@ youngs_modulus = "10 GPa"
 type = "dynamics"
 steps = 3000
 )";
-  const fs::path a = run_dir("chain_a"), b = run_dir("chain_b");
-  run(chain, a);
-  run(chain, b);
-  const System sa = checkpoint::load((a / "dynamics.checkpoint.h5").string());
-  const System sb = checkpoint::load((b / "dynamics.checkpoint.h5").string());
-  ASSERT_EQ(sa.scene().beads.size(), sb.scene().beads.size());
-  EXPECT_EQ(std::memcmp(sa.scene().beads.x.data(), sb.scene().beads.x.data(),
-                        sa.scene().beads.size() * sizeof(Vec3)),
-            0)
-      << "two runs of one case differ";
-  run(chain, b, "bond");
-  const System sr = checkpoint::load((b / "dynamics.checkpoint.h5").string());
-  EXPECT_EQ(std::memcmp(sa.scene().beads.x.data(), sr.scene().beads.x.data(),
-                        sa.scene().beads.size() * sizeof(Vec3)),
-            0)
-      << "--from bond differs from the uninterrupted chain";
-  EXPECT_EQ(std::memcmp(sa.scene().beads.v.data(), sr.scene().beads.v.data(),
-                        sa.scene().beads.size() * sizeof(Vec3)),
-            0);
+    const std::string table = "[integration]\n";
+    chain.insert(chain.find(table) + table.size(), substeps);
+    SCOPED_TRACE(substeps);
+    const fs::path a = run_dir("chain_a"), b = run_dir("chain_b");
+    run(chain, a);
+    run(chain, b);
+    const System sa = checkpoint::load((a / "dynamics.checkpoint.h5").string());
+    const System sb = checkpoint::load((b / "dynamics.checkpoint.h5").string());
+    ASSERT_EQ(sa.scene().beads.size(), sb.scene().beads.size());
+    EXPECT_EQ(std::memcmp(sa.scene().beads.x.data(), sb.scene().beads.x.data(),
+                          sa.scene().beads.size() * sizeof(Vec3)),
+              0)
+        << "two runs of one case differ";
+    run(chain, b, "bond");
+    const System sr = checkpoint::load((b / "dynamics.checkpoint.h5").string());
+    EXPECT_EQ(std::memcmp(sa.scene().beads.x.data(), sr.scene().beads.x.data(),
+                          sa.scene().beads.size() * sizeof(Vec3)),
+              0)
+        << "--from bond differs from the uninterrupted chain";
+    EXPECT_EQ(std::memcmp(sa.scene().beads.v.data(), sr.scene().beads.v.data(),
+                          sa.scene().beads.size() * sizeof(Vec3)),
+              0);
+  }
 }
 
 namespace {

@@ -304,6 +304,7 @@ void read_integration(Section& top, System& s, toml::table& out) {
   in.max_step_fraction = i.quantity("max_step_fraction");
   in.sort_every = i.small_integer("sort_every");
   in.threads = i.small_integer("threads");
+  in.bond_substeps = i.small_integer("bond_substeps");
   out.insert("integration", std::move(i.resolved));
 }
 

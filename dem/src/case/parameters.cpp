@@ -151,7 +151,13 @@ std::vector<TableSchema> declare() {
         {"threads", T::Integer, dim::none, literal(in.threads),
          "OpenMP threads of the force, neighbour and integration loops (0: OMP_NUM_THREADS if "
          "set, else 1); a run repeats bit for bit at a given count, counts differ by round-off",
-         B::NonNegative}}},
+         B::NonNegative},
+        {"bond_substeps", T::Integer, dim::none, literal(in.bond_substeps),
+         "multiple time stepping (r-RESPA): bonds on dt / bond_substeps, all else on dt; auto dt "
+         "is then safety × the other forces' critical step, at most bond_substeps × safety × "
+         "the bonds' and π/3 of the bonds' (resonance); > 1 needs symplectic_euler and no "
+         "local_damping",
+         B::Positive}}},
       {"output",
        "[output]",
        "What each stage writes to DIR/<stage>.h5 (DIR: fibrenet run --output), and when.",

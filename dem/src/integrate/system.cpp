@@ -89,16 +89,34 @@ void System::set_up() {
   for (PlaneWall& w : scene_.walls)
     if (kernels_->friction) w.shear.resize(scene_.beads.size(), Vec3::Zero());
 
-  const TimeStepEstimate est = estimate_time_step();
+  const int substeps = integration_.bond_substeps;
+  if (substeps < 1)
+    throw Error(fmt::format("integration.bond_substeps = {} must be ≥ 1", substeps));
+  if (substeps > 1 && integration_.scheme != Scheme::SymplecticEuler)
+    throw Error(
+        "integration.bond_substeps > 1 steps the impulse method in its kick–drift form: use "
+        "scheme = \"symplectic_euler\" (velocity Verlet with sub-steps is the same trajectory, "
+        "its velocities offset by half a kick)");
+  if (substeps > 1 && integration_.local_damping > 0)
+    throw Error(
+        "integration.local_damping needs the whole force of a step, which bond sub-steps "
+        "split: use global_damping, or bond_substeps = 1");
+  const TimeStepEstimate est = estimate_step();
   if (integration_.dt <= 0 || integration_.auto_dt) {
-    integration_.dt = integration_.safety * est.dt_critical;
+    integration_.dt = est.safe_step(integration_.safety);
     integration_.auto_dt = true;
   } else if (integration_.dt > est.dt_critical) {
     throw Error(
         fmt::format("time step {:.4g} s exceeds the critical step {:.4g} s set by {}; "
                     "use dt ≤ {:.4g} s or dt = \"auto\"",
                     integration_.dt, est.dt_critical, est.limited_by,
-                    integration_.safety * est.dt_critical));
+                    est.safe_step(integration_.safety)));
+  } else if (integration_.dt > est.dt_resonance) {
+    throw Error(fmt::format(
+        "time step {:.4g} s with {} bond sub-steps exceeds {:.4g} s, a third of the shortest "
+        "bond period, where the sub-steps resonate with the outer step; use dt ≤ {:.4g} s or "
+        "dt = \"auto\"",
+        integration_.dt, substeps, est.dt_resonance, est.dt_resonance));
   }
   if (!std::isfinite(integration_.dt) || integration_.dt <= 0)
     throw Error("no time step: the scene has no interaction and no dt was given");
@@ -121,6 +139,14 @@ std::string System::kernel_description() const {
   return kernels_ ? kernels_->description : std::string("not set up");
 }
 
+// new[k] = old[order[k]] for a per-bead array; an empty (unused) one stays empty.
+static void reorder(std::vector<Vec3>& a, const std::vector<int>& order) {
+  if (a.empty()) return;
+  std::vector<Vec3> p(order.size());
+  for (size_t k = 0; k < order.size(); ++k) p[k] = a[order[k]];
+  a.swap(p);
+}
+
 void System::rebuild_neighbors(bool allow_sort) {
   for (Vec3& x : scene_.beads.x) scene_.domain.wrap(x);
   if (contact_.normal == NormalLaw::None) {  // no pairs to list
@@ -140,16 +166,12 @@ void System::rebuild_neighbors(bool allow_sort) {
     std::vector<int> new_of_old(order.size());
     for (size_t k = 0; k < order.size(); ++k) new_of_old[order[k]] = static_cast<int>(k);
     scene_.beads.permute(order);
+    for (std::vector<Vec3>* a : {&bond_f_, &bond_t_, &mean_v_, &mean_w_}) reorder(*a, order);
     scene_.bonds.remap(new_of_old);
     // The list just built (and its history) still names beads by their old index.
     for (int32_t& a : neighbors_.i) a = new_of_old[a];
     for (int32_t& a : neighbors_.j) a = new_of_old[a];
-    for (PlaneWall& w : scene_.walls)
-      if (!w.shear.empty()) {
-        std::vector<Vec3> s(w.shear.size());
-        for (size_t k = 0; k < order.size(); ++k) s[k] = w.shear[order[k]];
-        w.shear.swap(s);
-      }
+    for (PlaneWall& w : scene_.walls) reorder(w.shear, order);
     scene_.book.last_sort_step = scene_.step;
   }
   neighbors_.build(scene_.beads, scene_.domain, excluded, history, nullptr, kernels_->threads);
@@ -161,7 +183,7 @@ void System::compute_forces() {
   compute_forces({scene_.beads.f, scene_.beads.t, neighbors_.shear, scene_.walls});
 }
 
-void System::compute_forces(const ForceOutput& out) {
+void System::compute_forces(const ForceOutput& out, bool bonds) {
   // Gravity and the global damping −α m v, −α I ω (of moving beads: beads with prescribed motion
   // are not damped) start the sums; the local damping, which needs the whole force, ends them.
   Beads& b = scene_.beads;
@@ -176,11 +198,22 @@ void System::compute_forces(const ForceOutput& out) {
   });
   kernels_->breaking.clear();
   const ForceInput in{scene_, neighbors_, integration_.dt};
-  if (kernels_->bonds[0]) kernels_->bonds[0](in, out, *kernels_, nullptr);
+  if (bonds && kernels_->bonds[0]) kernels_->bonds[0](in, out, *kernels_, nullptr);
   if (kernels_->contacts[0]) kernels_->contacts[0](in, out, *kernels_, nullptr);
   if (kernels_->walls[0]) kernels_->walls[0](in, out, *kernels_, nullptr);
   for (auto& hook : force_hooks_) hook(scene_, integration_.dt);
   apply_local_damping();
+  if (!kernels_->breaking.empty()) break_bonds();
+}
+
+void System::compute_bond_forces() {
+  const size_t N = scene_.beads.size();
+  bond_f_.assign(N, Vec3::Zero());
+  bond_t_.assign(N, Vec3::Zero());
+  if (!kernels_->bonds[0]) return;
+  kernels_->breaking.clear();
+  const ForceInput in{scene_, neighbors_, integration_.dt / integration_.bond_substeps};
+  kernels_->bonds[0](in, {bond_f_, bond_t_, neighbors_.shear, scene_.walls}, *kernels_, nullptr);
   if (!kernels_->breaking.empty()) break_bonds();
 }
 
@@ -249,45 +282,63 @@ static inline void rotate(Quat& q, const Vec3& w, double dt) {
   q = Quat(norm * rw, norm * rx, norm * ry, norm * rz);
 }
 
-// Kick by `kick` (dt, or dt/2 in velocity Verlet), then drift by dt; returns the largest squared
-// displacement from x_ref.
-static double kick_drift(Beads& b, const std::vector<Vec3>& x_ref, double kick, double dt,
-                         int threads) {
+// Kick by `kick` (dt, or dt/2 in velocity Verlet) with the forces f and torques t, then drift by
+// dt; returns the largest squared displacement from x_ref. With `mean`, adds share × the new
+// velocities to mean->first, mean->second (a step's mean velocity over its bond sub-steps).
+static double kick_drift(Beads& b, const std::vector<Vec3>& f, const std::vector<Vec3>& t,
+                         const std::vector<Vec3>& x_ref, double kick, double dt, int threads,
+                         std::pair<std::vector<Vec3>*, std::vector<Vec3>*> mean = {},
+                         double share = 0) {
   const bool rot = b.has_orientation();
+  Vec3* mv = mean.first ? mean.first->data() : nullptr;
+  Vec3* mw = mean.second ? mean.second->data() : nullptr;
   return parallel::max_over_chunks(b.size(), threads,
                                    [&](size_t begin, size_t end) FIBREDEM_LOOP_BODY {
-    const double k = kick, d = dt;  // locals: a store to b.v cannot change them
+    const double k = kick, d = dt, c = share;  // locals: a store to b.v cannot change them
     double drift = 0;
     for (size_t i = begin; i < end; ++i) {
-      b.v[i] += k * b.inv_mass[i] * b.f[i];
+      b.v[i] += k * b.inv_mass[i] * f[i];
       b.x[i] += d * b.v[i];
-      b.w[i] += k * b.inv_inertia[i] * b.t[i];
+      b.w[i] += k * b.inv_inertia[i] * t[i];
       if (rot) rotate(b.q[i], b.w[i], d);
+      if (mv) {
+        mv[i] += c * b.v[i];
+        mw[i] += c * b.w[i];
+      }
       drift = std::max(drift, (b.x[i] - x_ref[i]).squaredNorm());
     }
     return drift;
   });
 }
 
+// Kicks by `kick` with the scene's forces and torques (velocity Verlet's second half, the outer
+// kick of the impulse method), and adds `extra` to them after.
+static void kick(Beads& b, double kick, int threads, const std::vector<Vec3>* extra_f = nullptr,
+                 const std::vector<Vec3>* extra_t = nullptr) {
+  parallel::for_chunks(b.size(), threads, [&](int, size_t begin, size_t end) FIBREDEM_LOOP_BODY {
+    const double k = kick;  // a local: a store to b.v cannot change it
+    for (size_t i = begin; i < end; ++i) {
+      b.v[i] += k * b.inv_mass[i] * b.f[i];
+      b.w[i] += k * b.inv_inertia[i] * b.t[i];
+      if (extra_f) {
+        b.f[i] += (*extra_f)[i];
+        b.t[i] += (*extra_t)[i];
+      }
+    }
+  });
+}
+
 void System::integrate_first_half() {
   // Velocity Verlet: half kick, then drift.
   const double dt = integration_.dt;
+  Beads& b = scene_.beads;
   scene_.book.max_drift2 =
       std::max(scene_.book.max_drift2,
-               kick_drift(scene_.beads, neighbors_.x_ref, 0.5 * dt, dt, kernels_->threads));
+               kick_drift(b, b.f, b.t, neighbors_.x_ref, 0.5 * dt, dt, kernels_->threads));
 }
 
 void System::integrate_second_half() {
-  Beads& b = scene_.beads;
-  const double h = 0.5 * integration_.dt;
-  parallel::for_chunks(b.size(), kernels_->threads,
-                       [&](int, size_t begin, size_t end) FIBREDEM_LOOP_BODY {
-    const double hk = h;  // a local: a store to b.v cannot change it
-    for (size_t i = begin; i < end; ++i) {
-      b.v[i] += hk * b.inv_mass[i] * b.f[i];
-      b.w[i] += hk * b.inv_inertia[i] * b.t[i];
-    }
-  });
+  kick(scene_.beads, 0.5 * integration_.dt, kernels_->threads);
 }
 
 void System::maybe_rebuild(bool allow_sort) {
@@ -297,9 +348,10 @@ void System::maybe_rebuild(bool allow_sort) {
 
 void System::advance_beads(double dt) {
   if (!kernels_) throw Error("System::set_up() must be called before relaxing");
+  Beads& b = scene_.beads;
   scene_.book.max_drift2 =
       std::max(scene_.book.max_drift2,
-               kick_drift(scene_.beads, neighbors_.x_ref, dt, dt, kernels_->threads));
+               kick_drift(b, b.f, b.t, neighbors_.x_ref, dt, dt, kernels_->threads));
   maybe_rebuild(false);
 }
 
@@ -307,15 +359,51 @@ void System::move_walls() {
   for (PlaneWall& w : scene_.walls) w.point += integration_.dt * w.velocity;
 }
 
+void System::step_bonds_substepped() {
+  // The impulse method (r-RESPA: Tuckerman, Berne & Martyna, J. Chem. Phys. 97 (1992) 1990) in
+  // the kick–drift form of symplectic Euler: the bond forces kick and drift n times by h = dt/n,
+  // then the other forces at x_{n+1} kick once by dt. Those forces read the step's mean velocity
+  // (x_{n+1} − x_n)/dt, not the velocity of its last sub-step: the outer step cannot sample the
+  // bond vibrations, and a contact dashpot, a tangential spring (advanced by v_t dt) or a drag law
+  // fed with them would alias them (the velocity analogue of the mollified impulse method of
+  // Izaguirre, Reich & Skeel, J. Chem. Phys. 110 (1999) 9853). Contacts, walls, hooks and the
+  // neighbour list see the outer step only; beads.f, beads.t end as the other forces at x_{n+1}
+  // plus the bond forces of the last sub-step.
+  Beads& b = scene_.beads;
+  const int n = integration_.bond_substeps;
+  const double dt = integration_.dt, h = dt / n;
+  mean_v_.assign(b.size(), Vec3::Zero());
+  mean_w_.assign(b.size(), Vec3::Zero());
+  for (int k = 0; k < n; ++k) {
+    compute_bond_forces();
+    scene_.book.max_drift2 = std::max(scene_.book.max_drift2,
+                                      kick_drift(b, bond_f_, bond_t_, neighbors_.x_ref, h, h,
+                                                 kernels_->threads, {&mean_v_, &mean_w_}, 1.0 / n));
+  }
+  move_walls();
+  scene_.time += dt;
+  ++scene_.step;
+  maybe_rebuild(true);
+  b.v.swap(mean_v_);
+  b.w.swap(mean_w_);
+  compute_forces({b.f, b.t, neighbors_.shear, scene_.walls}, false);
+  b.v.swap(mean_v_);
+  b.w.swap(mean_w_);
+  kick(b, dt, kernels_->threads, &bond_f_, &bond_t_);
+}
+
 void System::step_once() {
   if (!kernels_) throw Error("System::set_up() must be called before stepping");
   const double dt = integration_.dt;
-  if (integration_.scheme == Scheme::SymplecticEuler) {
+  Beads& b = scene_.beads;
+  if (integration_.bond_substeps > 1) {
+    step_bonds_substepped();
+  } else if (integration_.scheme == Scheme::SymplecticEuler) {
     // ESyS-Particle: forces at x_n, v_{n+1} = v_n + dt a_n, x_{n+1} = x_n + dt v_{n+1}.
     compute_forces();
     scene_.book.max_drift2 =
         std::max(scene_.book.max_drift2,
-                 kick_drift(scene_.beads, neighbors_.x_ref, dt, dt, kernels_->threads));
+                 kick_drift(b, b.f, b.t, neighbors_.x_ref, dt, dt, kernels_->threads));
     move_walls();
     scene_.time += dt;
     ++scene_.step;

@@ -10,12 +10,13 @@
 
 namespace fibredem {
 
-TimeStepEstimate System::estimate_time_step() const {
+TimeStepEstimate System::estimate_time_step(StepForces forces) const {
+  const bool bonds = forces != StepForces::AllButBonds, contacts = forces != StepForces::Bonds;
   const size_t N = scene_.beads.size();
   std::vector<double> wt(N, 0.0), wr(N, 0.0);  // ω² bounds, translation and rotation
   std::vector<int> mode_t(N, -1), mode_r(N, -1);
   const auto geo = [](double a, double b) { return std::sqrt(a * b); };  // of inverse masses
-  for (size_t n = 0; n < scene_.bonds.size(); ++n) {
+  for (size_t n = 0; bonds && n < scene_.bonds.size(); ++n) {
     const int i = scene_.bonds.i[n], j = scene_.bonds.j[n];
     const BondType& T = scene_.bond_types[scene_.bonds.type[n]];
     const double l = scene_.bonds.length0[n];
@@ -46,7 +47,7 @@ TimeStepEstimate System::estimate_time_step() const {
     using Law = decltype(law);
     for (size_t i = 0; i < N; ++i) {
       const Material& m = scene_.materials[scene_.beads.material[i]];
-      const bool moving = scene_.beads.inv_mass[i] > 0;
+      const bool moving = contacts && scene_.beads.inv_mass[i] > 0;
       const double wc =
           moving ? Law::bead_omega2(m, scene_.beads.radius[i], scene_.beads.inv_mass[i]) : 0;
       const std::string bead =
@@ -74,6 +75,22 @@ TimeStepEstimate System::estimate_time_step() const {
   return est;
 }
 
+TimeStepEstimate System::estimate_step() const {
+  const int n = integration_.bond_substeps;
+  if (n <= 1) return estimate_time_step(StepForces::All);
+  // The outer step: the other forces' own limit, n inner steps of the bonds' limit, and the
+  // bonds' resonance (integration.hpp).
+  TimeStepEstimate est = estimate_time_step(StepForces::AllButBonds);
+  const TimeStepEstimate bond = estimate_time_step(StepForces::Bonds);
+  if (n * bond.dt_critical < est.dt_critical) {
+    est = bond;
+    est.dt_critical *= n;
+    est.limited_by = fmt::format("{} bond sub-steps of {}", n, bond.limited_by);
+  }
+  est.dt_resonance = kResonanceStep * bond.dt_critical;
+  return est;
+}
+
 void System::check_stability() const {
   const double dt = integration_.dt;
   for (size_t i = 0; i < scene_.beads.size(); ++i) {
@@ -82,7 +99,7 @@ void System::check_stability() const {
         scene_.beads.x[i].allFinite() && std::isfinite(speed) && scene_.beads.w[i].allFinite();
     const double per_step = speed * dt / scene_.beads.radius[i];
     if (finite && per_step <= integration_.max_step_fraction) continue;
-    const TimeStepEstimate est = estimate_time_step();
+    const TimeStepEstimate est = estimate_step();
     throw Error(fmt::format(
         "unstable at step {} (t = {:.6g} s): bead {} of fibre {} at ({:.4g}, {:.4g}, {:.4g}) m {}; "
         "the stiffest interaction is {}, critical step {:.4g} s; dt = {:.4g} s is in use, a safe "
@@ -92,7 +109,7 @@ void System::check_stability() const {
         finite ? fmt::format("moves {:.3g} radii per step (limit {:.3g})", per_step,
                              integration_.max_step_fraction)
                : std::string("has a non-finite position or velocity"),
-        est.limited_by, est.dt_critical, dt, integration_.safety * est.dt_critical));
+        est.limited_by, est.dt_critical, dt, est.safe_step(integration_.safety)));
   }
   for (size_t n = 0; n < neighbors_.size(); ++n) {
     const int i = neighbors_.i[n], j = neighbors_.j[n];

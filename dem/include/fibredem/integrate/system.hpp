@@ -62,7 +62,11 @@ class System {
   void resume(NeighborList saved);
   void run(int64_t steps);  // advances; throws Error on instability
   void step_once();
-  TimeStepEstimate estimate_time_step() const;
+  // The critical step of one explicit step for the given forces.
+  TimeStepEstimate estimate_time_step(StepForces forces = StepForces::All) const;
+  // The critical step of dt as the run steps it: with integration.bond_substeps > 1 the outer
+  // step (the other forces' limit, or bond_substeps × the bonds'; and their resonance bound).
+  TimeStepEstimate estimate_step() const;
   // Throws Error naming the bead, the stiffest interaction and a safe dt if the state is
   // non-finite, a bead moves too far in one step, or contacts overlap beyond their bound.
   void check_stability() const;
@@ -86,8 +90,11 @@ class System {
   std::string kernel_description() const;  // the physics the chosen force kernels contain
 
  private:
-  void compute_forces(const ForceOutput& out);  // writing forces and histories to `out`
+  // Writing forces and histories to `out`: every force, or all but the bonds'.
+  void compute_forces(const ForceOutput& out, bool bonds = true);
   void move_walls();
+  void step_bonds_substepped();  // symplectic Euler with the bonds on dt / bond_substeps
+  void compute_bond_forces();    // into bond_f_, bond_t_ (bonds that fail are removed)
   void integrate_first_half();
   void integrate_second_half();
   void apply_local_damping();  // the non-viscous damping of Cundall (1987), after all forces
@@ -101,6 +108,8 @@ class System {
   NeighborList neighbors_;
   std::vector<ForceHook> force_hooks_;
   std::unique_ptr<ForceKernels> kernels_;
+  // bond_substeps > 1: the bond forces of a sub-step and the step's mean velocities.
+  std::vector<Vec3> bond_f_, bond_t_, mean_v_, mean_w_;
 };
 
 }  // namespace fibredem
