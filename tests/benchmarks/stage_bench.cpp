@@ -1,7 +1,9 @@
 // Benchmarks B3 (zd_compression), B4 (tensile) and the embedded-flow side of B5 (deposit),
 // docs/benchmarks.md: one stage of a case's chain, started from the checkpoint of the stage
 // before it (written by `fibrenet run CASE --output DIR`), its stepping timed and split as
-// bench_timing.hpp does. The stage's own file goes to DIR/bench_<stage>.h5.
+// bench_timing.hpp does. The stage's own file goes to DIR/bench_<stage>.h5. A CASE whose
+// integration.bond_substeps differs from the checkpoint's runs the stage with its own (so one
+// chain's checkpoints serve both settings).
 //   usage: stage_bench CASE DIR STAGE [threads=1]
 #include "bench_timing.hpp"
 #include "fibredem/case/case_file.hpp"
@@ -71,8 +73,18 @@ int main(int argc, char** argv) try {
     s = std::move(c.system);
   } else {
     s = checkpoint::load(dir + "/" + c.stages[k - 1].name + ".checkpoint.h5");
-    s.edit_integration().threads = threads;
-    s.resume(s.neighbors());
+    const int substeps = c.system.integration().bond_substeps;
+    if (s.integration().bond_substeps != substeps) {
+      // The case's bond sub-steps on the state another case's chain left: set up again, the
+      // step chosen anew (not bit for bit the chain's own run).
+      s.edit_integration().bond_substeps = substeps;
+      s.edit_integration().auto_dt = c.system.integration().auto_dt;
+      s.edit_integration().threads = threads;
+      s.set_up();
+    } else {
+      s.edit_integration().threads = threads;
+      s.resume(s.neighbors());
+    }
   }
   const PlannedStage& stage = c.stages[k];
   OutputFile out(dir + "/bench_" + name + ".h5", c.resolved_toml());
