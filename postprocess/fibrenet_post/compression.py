@@ -15,15 +15,29 @@ def loading(curve: dict[str, np.ndarray]) -> np.ndarray:
     return np.arange(int(np.argmax(curve["strain"])) + 1)
 
 
-def fit_compression(curve: dict[str, np.ndarray], min_fraction: float = 1e-2,
-                    rho_th: float | None = None) -> PowerLaw:
-    """Fit the loading branch where the stress is at least min_fraction of its maximum: below
-    that the platen force of a DEM run is dynamic noise around zero, and the fit spans the two
-    decades of stress above it, the range of the thesis' Figure 7."""
+def fit_window(curve: dict[str, np.ndarray], min_fraction: float = 1e-2) -> tuple[np.ndarray, np.ndarray]:
+    """Density and stress of the loading branch where the stress is at least min_fraction of its
+    maximum: below that the platen force of a DEM run is dynamic noise around zero, and the fit
+    spans the two decades of stress above it, the range of the thesis' Figure 7."""
     idx = loading(curve)
     rho, P = curve["density"][idx], curve["stress"][idx]
     keep = P >= min_fraction * np.nanmax(P)
-    return fit_power_law(rho[keep], P[keep], rho_th)
+    return rho[keep], P[keep]
+
+
+def fit_compression(curve: dict[str, np.ndarray], min_fraction: float = 1e-2,
+                    rho_th: float | None = None) -> PowerLaw:
+    """The power law fitted to one curve's window (fit_window)."""
+    return fit_power_law(*fit_window(curve, min_fraction), rho_th)
+
+
+def fit_compression_ensemble(curves: list[dict[str, np.ndarray]], min_fraction: float = 1e-2,
+                             rho_th: float | None = None) -> PowerLaw:
+    """One power law fitted to the windows of several samples' curves together (each point of
+    each curve weighing alike), ρ_th shared."""
+    windows = [fit_window(c, min_fraction) for c in curves]
+    return fit_power_law(np.concatenate([w[0] for w in windows]),
+                         np.concatenate([w[1] for w in windows]), rho_th)
 
 
 def plot_stress_density(series: list[tuple[str, np.ndarray, np.ndarray, PowerLaw | None]],

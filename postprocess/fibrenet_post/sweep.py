@@ -1,7 +1,10 @@
 """Parameter sweeps: one `fibrenet run` per value of a case parameter (the
 product of the lists when several are set), up to `jobs` at a time, then DIR/sweep.csv (one row
 per run and curve-bearing stage) and DIR/sweep.md (+ .html) with the fitted exponents and the
-sweep figures (thesis Figures 7, 9–12 and 15).
+sweep figures (thesis Figures 7, 9–12 and 15). With `--samples N` each point is run with N random
+seeds, and DIR/ensemble.csv and the page's ensemble sections give each figure as mean ± 95 %
+confidence interval and the power laws fitted to all samples with bootstrap intervals
+(ensemble.py).
 """
 from __future__ import annotations
 
@@ -17,10 +20,12 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Sequence
 
+import matplotlib.pyplot as plt
 import numpy as np
 
-from . import casefile, clusters, compression, energy, tensile
+from . import casefile, clusters, compression, energy, ensemble, tensile
 from .page import Page, Section, number
+from .plotting import save
 from .powerlaw import PowerLaw, fit_modulus_law, fit_power_law, fit_strength_law
 from .stagefile import Stage, run_stages
 from .tensile import TensileResult
@@ -198,15 +203,33 @@ def collect(runs: list[Run], stage: str | None = None) -> tuple[list[Result], li
     return results, status
 
 
-def write_csv(results: list[Result], path: Path) -> Path:
+def write_rows(rows: list[dict[str, Any]], path: Path) -> Path:
     columns: list[str] = []
-    for r in results:
-        columns += [k for k in r.row if k not in columns]
+    for row in rows:
+        columns += [k for k in row if k not in columns]
     with open(path, "w", newline="") as f:
         writer = csv.DictWriter(f, columns, restval="")
         writer.writeheader()
-        writer.writerows(r.row for r in results)
+        writer.writerows(rows)
     return path
+
+
+def write_csv(results: list[Result], path: Path) -> Path:
+    return write_rows([r.row for r in results], path)
+
+
+def case_seed(case_path: Path, key: str, fibrenet: Sequence[str]) -> int:
+    """The value of the seed `key` (stages.NAME.KEY) in the resolved case; ValueError if the
+    case has no such stage or key, or it is not an integer."""
+    parts = key.split(".")
+    resolved = casefile.resolve(case_path, fibrenet)
+    if len(parts) != 3 or parts[0] != "stages":
+        raise ValueError(f"--seed-key {key}: expected stages.NAME.KEY")
+    stage = next((s for s in resolved["stages"] if s["name"] == parts[1]), None)
+    if stage is None or not isinstance(stage.get(parts[2]), int):
+        raise ValueError(f"--seed-key {key}: the case has no integer {parts[2]} in a stage named "
+                         f"{parts[1]}; its stages: {', '.join(casefile.stage_names(resolved))}")
+    return stage[parts[2]]
 
 
 def _compression_section(name: str, results: list[Result], out: Path) -> Section:
@@ -296,9 +319,140 @@ def _tensile_section(name: str, results: list[Result], out: Path, rho_th: float 
     return s
 
 
+def point_of(result: Result, sample_key: str) -> tuple[tuple[str, str], ...]:
+    """The sweep point of a result: its run's values less the sample (seed) key."""
+    return tuple((k, v) for k, v in result.run.values.items() if k != sample_key)
+
+
+def by_point(results: list[Result], sample_key: str) -> dict[tuple, list[Result]]:
+    groups: dict[tuple, list[Result]] = {}
+    for r in results:
+        groups.setdefault(point_of(r, sample_key), []).append(r)
+    return groups
+
+
+ENSEMBLE_FIGURES = {
+    "zd_compression": (("n", "n"), ("rho_th", "ρ_th [kg/m³]"), ("max_stress", "max P [Pa]"),
+                       ("bridging_fraction", "bridging / clusters")),
+    "tensile": (("density", "ρ [kg/m³]"), ("modulus", "E [Pa]"), ("strength", "σ_c [Pa]"),
+                ("strain_at_failure", "ε_c")),
+}
+
+
+def ensemble_rows(results: list[Result], sample_key: str) -> list[dict[str, Any]]:
+    """A row per stage and sweep point: the point's values, its sample count and, for each
+    figure, the mean and the half-width of its 95 % confidence interval."""
+    rows = []
+    for name in dict.fromkeys(r.stage.name for r in results):
+        stage = [r for r in results if r.stage.name == name]
+        for point, group in by_point(stage, sample_key).items():
+            row: dict[str, Any] = {"stage": name, **dict(point), "samples": len(group)}
+            for key, _ in ENSEMBLE_FIGURES[group[0].stage.kind]:
+                ci = ensemble.confidence([g.row[key] for g in group])
+                row[key], row[f"{key}_ci95"] = ci.mean, ci.half_width
+            rows.append(row)
+    return rows
+
+
+def _label(point: tuple) -> str:
+    return ", ".join(f"{k.split('.')[-1]} = {v}" for k, v in point) or "the case"
+
+
+def _ensemble_section(name: str, results: list[Result], sample_key: str, out: Path,
+                      rho_th: float | None) -> Section:
+    """Per point: each figure as mean ± 95 % CI over its samples; the power laws fitted to all
+    samples, with bootstrap 95 % intervals."""
+    kind = results[0].stage.kind
+    groups = by_point(results, sample_key)
+    figures = ENSEMBLE_FIGURES[kind]
+    s = Section(f"{name}: ensemble, mean ± 95 % confidence interval over the samples",
+                [f"Samples are the runs of each point with {sample_key} = the listed seeds; the "
+                 "interval is Student's t over them. Fits use every sample; their intervals are "
+                 "bootstrap percentiles (samples redrawn with replacement within each point, 200 "
+                 "draws)."])
+    rows = []
+    for point, group in groups.items():
+        cells = [_label(point), str(len(group))]
+        for key, _ in figures:
+            ci = ensemble.confidence([g.row[key] for g in group])
+            cells.append(number(ci.mean, None if np.isnan(ci.half_width) else ci.half_width))
+        rows.append(cells)
+    s.tables.append((["point", "samples", *[label for _, label in figures]], rows))
+    members = list(groups.values())
+    fits = []
+    if kind == "zd_compression":
+        for point, group in groups.items():
+            curves = [g.stage.curve for g in group]
+            try:
+                law = compression.fit_compression_ensemble(curves, rho_th=rho_th)
+            except ValueError as error:
+                s.paragraphs.append(f"{_label(point)}: no ensemble fit: {error}.")
+                continue
+            lo, hi = ensemble.bootstrap([curves], lambda pick: compression.fit_compression_ensemble(
+                pick, rho_th=rho_th).n, draws=200)
+            fits.append([f"n at {_label(point)} (all samples' curves)", number(law.n),
+                         f"[{number(lo)}, {number(hi)}]", number(law.rho_th)])
+        s.tables.append((["fitted", "value", "95 % interval", "ρ_th [kg/m³]"], fits))
+        _plot_ensemble_exponents(groups, out / f"{name}_ensemble.png")
+    else:
+        def column(pick: list[Result], key: str) -> np.ndarray:
+            return np.array([r.row[key] for r in pick], float)
+
+        def modulus_n(pick: list[Result]) -> float:
+            return fit_modulus_law(column(pick, "density"), column(pick, "modulus"), rho_th).full.n
+
+        laws = [("E: n", modulus_n)]
+        if len({r.row["bond_strength_scale"] for r in results}) > 1:
+            def strength(pick: list[Result]):
+                return fit_strength_law(column(pick, "density"), column(pick, "strength"),
+                                        column(pick, "bond_strength_scale"), rho_th)
+            laws += [("σ_c: m", lambda pick: strength(pick).m), ("σ_c: l", lambda pick: strength(pick).l)]
+        else:
+            laws.append(("σ_c: m (one bond strength)", lambda pick: fit_power_law(
+                column(pick, "density"), column(pick, "strength"), rho_th).n))
+        for label, fit in laws:
+            try:
+                value = fit(results)
+            except (ValueError, RuntimeError) as error:
+                s.paragraphs.append(f"{label} not fitted: {error}.")
+                continue
+            lo, hi = ensemble.bootstrap(members, fit, draws=200)
+            fits.append([label, number(value), f"[{number(lo)}, {number(hi)}]"])
+        s.tables.append((["fitted to all samples", "value", "95 % interval"], fits))
+        _plot_ensemble_modulus(groups, out / f"{name}_ensemble.png")
+    s.images.append(f"{name}_ensemble.png")
+    return s
+
+
+def _plot_ensemble_exponents(groups: dict[tuple, list[Result]], path: Path) -> Path:
+    fig, ax = plt.subplots(figsize=(6, 4))
+    labels = [_label(p) for p in groups]
+    cis = [ensemble.confidence([r.row["n"] for r in g]) for g in groups.values()]
+    ax.errorbar(range(len(cis)), [c.mean for c in cis],
+                yerr=[0 if np.isnan(c.half_width) else c.half_width for c in cis], fmt="o", capsize=4)
+    ax.set_xticks(range(len(cis)), labels, rotation=20, fontsize=8)
+    ax.set(ylabel="ZD exponent n (mean ± 95 % CI)", title="ZD compression ensemble")
+    ax.grid(True, alpha=0.3)
+    return save(fig, path)
+
+
+def _plot_ensemble_modulus(groups: dict[tuple, list[Result]], path: Path) -> Path:
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for g in groups.values():
+        rho = ensemble.confidence([r.row["density"] for r in g])
+        E = ensemble.confidence([r.row["modulus"] for r in g])
+        ax.errorbar(rho.mean, E.mean, xerr=np.nan_to_num(rho.half_width),
+                    yerr=np.nan_to_num(E.half_width), fmt="o", capsize=4, color="C0")
+    ax.set(xscale="log", yscale="log", xlabel="density ρ [kg/m³] (mean ± 95 % CI)",
+           ylabel="modulus E [Pa] (mean ± 95 % CI)", title="Tension ensemble")
+    ax.grid(True, which="both", alpha=0.3)
+    return save(fig, path)
+
+
 def write_summary(results: list[Result], status: list[dict[str, Any]], out: Path,
-                  rho_th: float | None = None) -> Path:
-    """DIR/sweep.md and sweep.html: the runs, per stage the table and the fitted exponents."""
+                  rho_th: float | None = None, sample_key: str | None = None) -> Path:
+    """DIR/sweep.md and sweep.html: the runs, per stage the table and the fitted exponents; with
+    a sample key, per stage also the ensemble over the samples of each point."""
     page = Page(f"FibreNet sweep {out.resolve().name}")
     keys = list(status[0]) if status else ["run", "status"]
     page.sections.append(Section("Runs", tables=[(keys, [[str(r[k]) for k in keys] for r in status])]))
@@ -307,6 +461,8 @@ def write_summary(results: list[Result], status: list[dict[str, Any]], out: Path
         zd = group[0].stage.kind == "zd_compression"
         page.sections.append(_compression_section(name, group, out) if zd
                              else _tensile_section(name, group, out, rho_th))
+        if sample_key:
+            page.sections.append(_ensemble_section(name, group, sample_key, out, rho_th))
     page.write(out, "sweep")
     return out / "sweep.md"
 
@@ -321,7 +477,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--jobs", type=int, default=2, help="runs at a time")
     parser.add_argument("--fibrenet", default=str(DEFAULT_FIBRENET),
                         help="the fibrenet command (split like a shell would)")
-    parser.add_argument("--rho-th", type=float, help="fix ρ_th [kg/m³] in the tensile fits")
+    parser.add_argument("--rho-th", type=float,
+                        help="fix ρ_th [kg/m³] in the tensile fits and the ensemble fits")
+    parser.add_argument("--samples", type=int, default=1,
+                        help="samples per point: runs with the seeds s, s+1, …, s+N−1 of "
+                             "--seed-key (s: the case's own), reported as mean ± 95 %% CI")
+    parser.add_argument("--seed-key", default="stages.generate.seed",
+                        help="the seed the samples vary (default stages.generate.seed)")
     parser.add_argument("--from", dest="start", metavar="STAGE",
                         help="begin every run at STAGE from the checkpoints of --base, or else "
                              "from those in its own directory (an earlier sweep into --out)")
@@ -340,6 +502,17 @@ def main(argv: Sequence[str] | None = None) -> int:
         settings.append((key.strip(), split_values(values)))
     restart = Restart(args.start, args.base) if args.start else None
     fibrenet = shlex.split(args.fibrenet)
+    if args.samples < 1:
+        parser.error(f"--samples {args.samples}: must be ≥ 1")
+    sample_key = args.seed_key if args.samples > 1 else None
+    if sample_key:
+        if any(key == sample_key for key, _ in settings):
+            parser.error(f"--set {sample_key}: the samples vary it (--samples); set one or the other")
+        try:
+            first = case_seed(args.case, sample_key, fibrenet)
+        except ValueError as error:
+            parser.error(str(error))
+        settings.append((sample_key, [str(first + k) for k in range(args.samples)]))
     try:
         if restart and not args.no_run:
             restart.check(args.case, [key for key, _ in settings], fibrenet)
@@ -353,5 +526,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         execute(runs, fibrenet, args.jobs, restart)
     results, status = collect(runs, args.stage)
     write_csv(results, args.out / "sweep.csv")
-    print(write_summary(results, status, args.out, args.rho_th))
+    if sample_key:
+        write_rows(ensemble_rows(results, sample_key), args.out / "ensemble.csv")
+    print(write_summary(results, status, args.out, args.rho_th, sample_key))
     return 0 if all(r.returncode == 0 for r in runs) else 1

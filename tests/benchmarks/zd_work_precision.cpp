@@ -172,6 +172,8 @@ int main(int argc, char** argv) {
   if (unbreakable) {
     for (double rate : {1000.0, 300.0, 100.0})
       for (int n : {1, 2, 4}) print(dynamic(start, "viscous", 2000, rate, 100, n));
+    for (double tol : {1e-4, 1e-5})
+      for (double inc : {0.02, 0.005}) print(quasi_static(start, inc, tol));
     print(dynamic(start, "viscous", 2000, 30, 100));  // the reference
     return 0;
   }

@@ -7,7 +7,8 @@ laws are known:
 - tensile: ρ = generate.basis_weight / press.target_thickness, E = 1e3 (ρ − ρ_th)^N_E,
   σ_c = 50 (ρ − ρ_th)^M τ_b^L (τ_b = the bond stage's strength_scale), ε_c = 1.5 σ_c / E,
   times a deterministic ±1 % scatter;
-- zd_compression: n rising from 2.67 to 4.1 as log E_t goes 1.1 → 100 GPa ([materials.pulp]).
+- zd_compression: n rising from 2.67 to 4.1 as log E_t goes 1.1 → 100 GPa ([materials.pulp]),
+  with a 1 % log-normal noise drawn from the generate stage's seed.
 A test stage with `restore = false` stops as fibrenet does on an instability: its curve (the
 first half) is written marked stopped_by_error = 1, then the run exits with 1.
 """
@@ -62,7 +63,8 @@ def main(argv: list[str]) -> int:
             curve = synthetic.tensile_curve(E, strength, 1.5 * strength / E, density=rho, tau=tau)
         elif stage["type"] == "zd_compression":
             E_t = case["materials"]["pulp"]["transverse_modulus"]
-            curve = synthetic.zd_curve(n=zd_exponent(E_t), noise=0.01, transverse_modulus=E_t)
+            curve = synthetic.zd_curve(n=zd_exponent(E_t), noise=0.01, seed=stages["generate"]["seed"],
+                                       transverse_modulus=E_t)
         else:
             curve = None
         if not stage.get("restore", True) and curve is not None:

@@ -252,6 +252,71 @@ class SweepTest(unittest.TestCase):
             self.assertAlmostEqual(float(r["n"]), fake_fibrenet.zd_exponent(1.1e9), delta=0.1)
         self.assertIn("failed (exit 1); zd: the curve up to the error", (out / "sweep.md").read_text())
 
+    def test_samples_give_each_figure_with_its_confidence_interval(self):
+        # 4 densities × 4 seeds of the generate stage (the case's own, 1, to 4): the fake's ±1 %
+        # scatter differs by seed; each point's mean modulus lies within its 95 % interval of the
+        # law, and the bootstrap interval of n holds the fake's exponent
+        out = self.root / "ensemble"
+        code = quiet_main([str(self.case("tensile", "tensile")), "--set",
+                           "stages.press.target_thickness=8e-5,1.3e-4,1.8e-4,2.5e-4", "--samples", "4",
+                           "--out", str(out), "--jobs", "2", "--fibrenet", FAKE])
+        self.assertEqual(code, 0)
+        runs = read_csv(out / "sweep.csv")
+        self.assertEqual(len(runs), 16)
+        self.assertEqual(sorted({r["stages.generate.seed"] for r in runs}), ["1", "2", "3", "4"])
+        rows = read_csv(out / "ensemble.csv")
+        self.assertEqual(len(rows), 4)
+        for row in rows:
+            self.assertEqual(row["samples"], "4")
+            rho = 0.02 / float(row["stages.press.target_thickness"])
+            self.assertAlmostEqual(float(row["density"]), rho)
+            truth = 1e3 * (rho - fake_fibrenet.RHO_TH) ** fake_fibrenet.N_E
+            half = float(row["modulus_ci95"])
+            self.assertGreater(half, 0)
+            self.assertLess(half, 0.02 * truth)
+            self.assertLess(abs(float(row["modulus"]) - truth), half)
+        md = (out / "sweep.md").read_text()
+        value, lo, hi = (float(x) for x in re.search(
+            r"\| E: n \| ([-\d.e+]+) \| \[([-\d.e+]+), ([-\d.e+]+)\] \|", md).groups())
+        self.assertLess(lo, fake_fibrenet.N_E)
+        self.assertGreater(hi, fake_fibrenet.N_E)
+        self.assertLess(hi - lo, 0.2)
+        self.assertTrue(lo <= value <= hi)
+        self.assertTrue((out / "tensile_ensemble.png").exists())
+
+    def test_zd_samples_fit_one_law_to_all_curves(self):
+        out = self.root / "zd_ensemble"
+        code = quiet_main([str(self.case("zd_compression", "zd")), "--set",
+                           "materials.pulp.transverse_modulus=1.1e9,1e11", "--samples", "3",
+                           "--out", str(out), "--fibrenet", FAKE])
+        self.assertEqual(code, 0)
+        rows = read_csv(out / "ensemble.csv")
+        self.assertEqual(len(rows), 2)
+        md = (out / "sweep.md").read_text()
+        for row in rows:
+            truth = fake_fibrenet.zd_exponent(float(row["materials.pulp.transverse_modulus"]))
+            self.assertAlmostEqual(float(row["n"]), truth, delta=0.05)
+            self.assertGreater(float(row["n_ci95"]), 0)
+        pooled = re.findall(r"\| n at transverse_modulus = [\de.+]+ \(all samples' curves\) \| "
+                            r"([-\d.e+]+) \| \[([-\d.e+]+), ([-\d.e+]+)\] \|", md)
+        self.assertEqual(len(pooled), 2)
+        for (value, lo, hi), row in zip(pooled, rows):
+            truth = fake_fibrenet.zd_exponent(float(row["materials.pulp.transverse_modulus"]))
+            self.assertLess(abs(float(value) - truth), 0.05)
+            self.assertLessEqual(float(lo), float(value))
+            self.assertGreaterEqual(float(hi), float(value))
+
+    def test_samples_refuse_a_set_seed_and_a_missing_seed_key(self):
+        case = str(self.case("tensile", "tensile"))
+        with self.assertRaises(SystemExit):
+            quiet_main([case, "--set", "stages.generate.seed=1,2", "--samples", "2",
+                        "--out", str(self.root / "a"), "--fibrenet", FAKE])
+        with self.assertRaises(SystemExit):
+            quiet_main([case, "--set", "stages.press.target_thickness=1e-4", "--samples", "2",
+                        "--seed-key", "stages.press.seed", "--out", str(self.root / "b"),
+                        "--fibrenet", FAKE])
+        self.assertFalse((self.root / "b").exists())
+
     def test_a_missing_fibrenet_is_refused_before_any_run(self):
         out = self.root / "failed"
         with self.assertRaises(SystemExit):
