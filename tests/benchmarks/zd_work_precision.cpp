@@ -16,8 +16,9 @@
 // Usage: zd_work_precision [CHECKPOINT=results/demo/bond.checkpoint.h5]
 //        [all|dynamic|fire|substeps|substeps-unbreakable] > zd.csv
 // (dynamic or fire: only those runs; substeps: viscous with and without bond sub-steps;
-// substeps-unbreakable: the same on the sheet with its bonds made unbreakable, to 24 % strain,
-// against viscous loading at 30 /s; fire and the substeps modes end with their reference).
+// substeps-unbreakable: the same and four FIRE runs on the sheet with its bonds made unbreakable,
+// to 24 % strain, against viscous loading at 30 /s; fire and the substeps modes end with their
+// reference).
 //        tests/benchmarks/zd_work_precision_plot.py zd.csv docs/figures
 #include "fibredem/io/output.hpp"
 #include "fibredem/integrate/relaxation.hpp"
