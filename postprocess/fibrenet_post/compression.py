@@ -31,6 +31,15 @@ def fit_compression(curve: dict[str, np.ndarray], min_fraction: float = 1e-2,
     return fit_power_law(*fit_window(curve, min_fraction), rho_th)
 
 
+def fit_compression_at(curve: dict[str, np.ndarray], rho_th: float,
+                       min_fraction: float = 1e-2) -> PowerLaw:
+    """The power law of one curve's window at a given threshold (an ensemble's), over the window's
+    densities above it."""
+    rho, P = fit_window(curve, min_fraction)
+    above = rho > rho_th
+    return fit_power_law(rho[above], P[above], rho_th)
+
+
 def fit_compression_ensemble(curves: list[dict[str, np.ndarray]], min_fraction: float = 1e-2,
                              rho_th: float | None = None) -> PowerLaw:
     """One power law fitted to the windows of several samples' curves together (each point of

@@ -392,6 +392,17 @@ def _ensemble_section(name: str, results: list[Result], sample_key: str, out: Pa
                 pick, rho_th=rho_th).n, draws=200)
             fits.append([f"n at {_label(point)} (all samples' curves)", number(law.n),
                          f"[{number(lo)}, {number(hi)}]", number(law.rho_th)])
+            # n and ρ_th trade off in a fit of one curve; at the ensemble's ρ_th the samples'
+            # exponents scatter by what differs between the sheets alone.
+            at = []
+            for c in curves:
+                try:
+                    at.append(compression.fit_compression_at(c, law.rho_th).n)
+                except ValueError:
+                    continue
+            ci = ensemble.confidence(at)
+            fits.append([f"n at {_label(point)}, each sample at that ρ_th ({ci.samples} samples)",
+                         number(ci.mean), f"± {number(ci.half_width)}", number(law.rho_th)])
         s.tables.append((["fitted", "value", "95 % interval", "ρ_th [kg/m³]"], fits))
         _plot_ensemble_exponents(groups, out / f"{name}_ensemble.png")
     else:

@@ -305,6 +305,12 @@ class SweepTest(unittest.TestCase):
             self.assertLess(abs(float(value) - truth), 0.05)
             self.assertLessEqual(float(lo), float(value))
             self.assertGreaterEqual(float(hi), float(value))
+        at_pooled = re.findall(r"each sample at that ρ_th \(3 samples\) \| ([-\d.e+]+) \| ± ([-\d.e+]+) \|", md)
+        self.assertEqual(len(at_pooled), 2)
+        for (value, half), row in zip(at_pooled, rows):
+            truth = fake_fibrenet.zd_exponent(float(row["materials.pulp.transverse_modulus"]))
+            self.assertLess(abs(float(value) - truth), 0.05)
+            self.assertLess(float(half), 0.1)
 
     def test_samples_refuse_a_set_seed_and_a_missing_seed_key(self):
         case = str(self.case("tensile", "tensile"))
