@@ -381,6 +381,7 @@ def _ensemble_section(name: str, results: list[Result], sample_key: str, out: Pa
     members = list(groups.values())
     fits = []
     if kind == "zd_compression":
+        plotted = []
         for point, group in groups.items():
             curves = [g.stage.curve for g in group]
             try:
@@ -403,8 +404,9 @@ def _ensemble_section(name: str, results: list[Result], sample_key: str, out: Pa
             ci = ensemble.confidence(at)
             fits.append([f"n at {_label(point)}, each sample at that ρ_th ({ci.samples} samples)",
                          number(ci.mean), f"± {number(ci.half_width)}", number(law.rho_th)])
+            plotted.append((_label(point), ensemble.confidence([g.row["n"] for g in group]), ci))
         s.tables.append((["fitted", "value", "95 % interval", "ρ_th [kg/m³]"], fits))
-        _plot_ensemble_exponents(groups, out / f"{name}_ensemble.png")
+        _plot_ensemble_exponents(plotted, out / f"{name}_ensemble.png")
     else:
         def column(pick: list[Result], key: str) -> np.ndarray:
             return np.array([r.row[key] for r in pick], float)
@@ -435,15 +437,21 @@ def _ensemble_section(name: str, results: list[Result], sample_key: str, out: Pa
     return s
 
 
-def _plot_ensemble_exponents(groups: dict[tuple, list[Result]], path: Path) -> Path:
+def _plot_ensemble_exponents(points: list[tuple[str, ensemble.Interval, ensemble.Interval]],
+                             path: Path) -> Path:
+    """n ± 95 % CI per point: of each sample's own fit, and of each sample at the point's shared
+    threshold."""
     fig, ax = plt.subplots(figsize=(6, 4))
-    labels = [_label(p) for p in groups]
-    cis = [ensemble.confidence([r.row["n"] for r in g]) for g in groups.values()]
-    ax.errorbar(range(len(cis)), [c.mean for c in cis],
-                yerr=[0 if np.isnan(c.half_width) else c.half_width for c in cis], fmt="o", capsize=4)
-    ax.set_xticks(range(len(cis)), labels, rotation=20, fontsize=8)
+    x = np.arange(len(points))
+    for k, (label, offset) in enumerate((("each sample's own fit (n and ρ_th free)", -0.08),
+                                         ("each sample at the ensemble's ρ_th", 0.08))):
+        cis = [p[1 + k] for p in points]
+        ax.errorbar(x + offset, [c.mean for c in cis], yerr=[np.nan_to_num(c.half_width) for c in cis],
+                    fmt="os"[k], capsize=4, label=label)
+    ax.set_xticks(x, [p[0] for p in points], rotation=20, fontsize=8)
     ax.set(ylabel="ZD exponent n (mean ± 95 % CI)", title="ZD compression ensemble")
     ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
     return save(fig, path)
 
 
