@@ -218,6 +218,15 @@ def write_csv(results: list[Result], path: Path) -> Path:
     return write_rows([r.row for r in results], path)
 
 
+def logged_returncode(log: Path) -> int | None:
+    """A run's exit status as --no-run takes it from its log: None without one (not run), 1 when
+    the log holds fibrenet's error line ("fibrenet: error: …"), else 0."""
+    if not log.exists():
+        return None
+    with open(log, errors="replace") as f:
+        return 1 if any(line.startswith("fibrenet: error:") for line in f) else 0
+
+
 def case_seed(case_path: Path, key: str, fibrenet: Sequence[str]) -> int:
     """The value of the seed `key` (stages.NAME.KEY) in the resolved case; ValueError if the
     case has no such stage or key, or it is not an integer."""
@@ -539,8 +548,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (ValueError, OSError) as error:
         parser.error(str(error))
     if args.no_run:
-        for run in runs:  # a finished run has its log; its stages say whether it got through
-            run.returncode = 0 if (run.directory / "fibrenet.log").exists() else None
+        for run in runs:
+            run.returncode = logged_returncode(run.directory / "fibrenet.log")
     else:
         execute(runs, fibrenet, args.jobs, restart)
     results, status = collect(runs, args.stage)

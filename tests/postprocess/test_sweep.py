@@ -251,6 +251,14 @@ class SweepTest(unittest.TestCase):
         for r in rows:  # the half curve still gives the exponent
             self.assertAlmostEqual(float(r["n"]), fake_fibrenet.zd_exponent(1.1e9), delta=0.1)
         self.assertIn("failed (exit 1); zd: the curve up to the error", (out / "sweep.md").read_text())
+        # analysed again without running: the failed run is still failed (its log's error line)
+        code = quiet_main([str(self.case("zd_compression", "zd")), "--set",
+                           "materials.pulp.transverse_modulus=1.1e9", "--set", "stages.zd.restore=false,true",
+                           "--stage", "zd", "--out", str(out), "--no-run", "--fibrenet", FAKE])
+        self.assertEqual(code, 1)
+        md = (out / "sweep.md").read_text()
+        self.assertIn("| 1.1e9_false | 1.1e9 | false | failed (exit 1); zd: the curve up to the error |", md)
+        self.assertIn("| 1.1e9_true | 1.1e9 | true | zd: ok |", md)
 
     def test_samples_give_each_figure_with_its_confidence_interval(self):
         # 4 densities × 4 seeds of the generate stage (the case's own, 1, to 4): the fake's ±1 %
