@@ -13,6 +13,7 @@ import numpy as np
 from scipy import stats
 
 T = TypeVar("T")
+DRAWS = 200  # bootstrap resamplings of an interval
 
 
 @dataclass(frozen=True)
@@ -35,7 +36,7 @@ def confidence(values: Sequence[float], level: float = 0.95) -> Interval:
     return Interval(float(np.mean(v)), float(t * np.std(v, ddof=1) / np.sqrt(len(v))), len(v))
 
 
-def bootstrap(groups: Sequence[Sequence[T]], fit: Callable[[list[T]], float], draws: int = 400,
+def bootstrap(groups: Sequence[Sequence[T]], fit: Callable[[list[T]], float], draws: int = DRAWS,
               seed: int = 1, level: float = 0.95) -> tuple[float, float]:
     """Percentile interval of fit(samples) over `draws` resamplings, each group (the samples of
     one sweep point) drawn with replacement to its own size. Draws whose fit raises ValueError

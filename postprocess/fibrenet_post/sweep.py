@@ -348,6 +348,12 @@ ENSEMBLE_FIGURES = {
 }
 
 
+def point_intervals(group: list[Result]) -> dict[str, ensemble.Interval]:
+    """Each figure of the stage's kind over the samples of one point."""
+    return {key: ensemble.confidence([g.row[key] for g in group])
+            for key, _ in ENSEMBLE_FIGURES[group[0].stage.kind]}
+
+
 def ensemble_rows(results: list[Result], sample_key: str) -> list[dict[str, Any]]:
     """A row per stage and sweep point: the point's values, its sample count and, for each
     figure, the mean and the half-width of its 95 % confidence interval."""
@@ -356,8 +362,7 @@ def ensemble_rows(results: list[Result], sample_key: str) -> list[dict[str, Any]
         stage = [r for r in results if r.stage.name == name]
         for point, group in by_point(stage, sample_key).items():
             row: dict[str, Any] = {"stage": name, **dict(point), "samples": len(group)}
-            for key, _ in ENSEMBLE_FIGURES[group[0].stage.kind]:
-                ci = ensemble.confidence([g.row[key] for g in group])
+            for key, ci in point_intervals(group).items():
                 row[key], row[f"{key}_ci95"] = ci.mean, ci.half_width
             rows.append(row)
     return rows
@@ -373,21 +378,16 @@ def _ensemble_section(name: str, results: list[Result], sample_key: str, out: Pa
     samples, with bootstrap 95 % intervals."""
     kind = results[0].stage.kind
     groups = by_point(results, sample_key)
-    figures = ENSEMBLE_FIGURES[kind]
+    intervals = {point: point_intervals(group) for point, group in groups.items()}
     s = Section(f"{name}: ensemble, mean ± 95 % confidence interval over the samples",
                 [f"Samples are the runs of each point with {sample_key} = the listed seeds; the "
                  "interval is Student's t over them. Fits use every sample; their intervals are "
-                 "bootstrap percentiles (samples redrawn with replacement within each point, 200 "
-                 "draws)."])
-    rows = []
-    for point, group in groups.items():
-        cells = [_label(point), str(len(group))]
-        for key, _ in figures:
-            ci = ensemble.confidence([g.row[key] for g in group])
-            cells.append(number(ci.mean, None if np.isnan(ci.half_width) else ci.half_width))
-        rows.append(cells)
-    s.tables.append((["point", "samples", *[label for _, label in figures]], rows))
-    members = list(groups.values())
+                 f"bootstrap percentiles (samples redrawn with replacement within each point, "
+                 f"{ensemble.DRAWS} draws)."])
+    rows = [[_label(point), str(len(groups[point])),
+             *[number(ci.mean, None if np.isnan(ci.half_width) else ci.half_width)
+               for ci in cis.values()]] for point, cis in intervals.items()]
+    s.tables.append((["point", "samples", *[label for _, label in ENSEMBLE_FIGURES[kind]]], rows))
     fits = []
     if kind == "zd_compression":
         plotted = []
@@ -399,7 +399,7 @@ def _ensemble_section(name: str, results: list[Result], sample_key: str, out: Pa
                 s.paragraphs.append(f"{_label(point)}: no ensemble fit: {error}.")
                 continue
             lo, hi = ensemble.bootstrap([curves], lambda pick: compression.fit_compression_ensemble(
-                pick, rho_th=rho_th).n, draws=200)
+                pick, rho_th=rho_th).n)
             fits.append([f"n at {_label(point)} (all samples' curves)", number(law.n),
                          f"[{number(lo)}, {number(hi)}]", number(law.rho_th)])
             # n and ρ_th trade off in a fit of one curve; at the ensemble's ρ_th the samples'
@@ -413,7 +413,7 @@ def _ensemble_section(name: str, results: list[Result], sample_key: str, out: Pa
             ci = ensemble.confidence(at)
             fits.append([f"n at {_label(point)}, each sample at that ρ_th ({ci.samples} samples)",
                          number(ci.mean), f"± {number(ci.half_width)}", number(law.rho_th)])
-            plotted.append((_label(point), ensemble.confidence([g.row["n"] for g in group]), ci))
+            plotted.append((_label(point), intervals[point]["n"], ci))
         s.tables.append((["fitted", "value", "95 % interval", "ρ_th [kg/m³]"], fits))
         _plot_ensemble_exponents(plotted, out / f"{name}_ensemble.png")
     else:
@@ -438,10 +438,10 @@ def _ensemble_section(name: str, results: list[Result], sample_key: str, out: Pa
             except (ValueError, RuntimeError) as error:
                 s.paragraphs.append(f"{label} not fitted: {error}.")
                 continue
-            lo, hi = ensemble.bootstrap(members, fit, draws=200)
+            lo, hi = ensemble.bootstrap(list(groups.values()), fit)
             fits.append([label, number(value), f"[{number(lo)}, {number(hi)}]"])
         s.tables.append((["fitted to all samples", "value", "95 % interval"], fits))
-        _plot_ensemble_modulus(groups, out / f"{name}_ensemble.png")
+        _plot_ensemble_modulus(list(intervals.values()), out / f"{name}_ensemble.png")
     s.images.append(f"{name}_ensemble.png")
     return s
 
@@ -464,11 +464,11 @@ def _plot_ensemble_exponents(points: list[tuple[str, ensemble.Interval, ensemble
     return save(fig, path)
 
 
-def _plot_ensemble_modulus(groups: dict[tuple, list[Result]], path: Path) -> Path:
+def _plot_ensemble_modulus(points: list[dict[str, ensemble.Interval]], path: Path) -> Path:
+    """E against ρ, each point's mean with both 95 % intervals."""
     fig, ax = plt.subplots(figsize=(6, 4))
-    for g in groups.values():
-        rho = ensemble.confidence([r.row["density"] for r in g])
-        E = ensemble.confidence([r.row["modulus"] for r in g])
+    for cis in points:
+        rho, E = cis["density"], cis["modulus"]
         ax.errorbar(rho.mean, E.mean, xerr=np.nan_to_num(rho.half_width),
                     yerr=np.nan_to_num(E.half_width), fmt="o", capsize=4, color="C0")
     ax.set(xscale="log", yscale="log", xlabel="density ρ [kg/m³] (mean ± 95 % CI)",
