@@ -74,15 +74,15 @@ int main(int argc, char** argv) try {
   } else {
     s = checkpoint::load(dir + "/" + c.stages[k - 1].name + ".checkpoint.h5");
     const int substeps = c.system.integration().bond_substeps;
-    if (s.integration().bond_substeps != substeps) {
+    const bool other_substeps = s.integration().bond_substeps != substeps;
+    s.edit_integration().threads = threads;
+    if (other_substeps) {
       // The case's bond sub-steps on the state another case's chain left: set up again, the
       // step chosen anew (not bit for bit the chain's own run).
       s.edit_integration().bond_substeps = substeps;
       s.edit_integration().auto_dt = c.system.integration().auto_dt;
-      s.edit_integration().threads = threads;
       s.set_up();
     } else {
-      s.edit_integration().threads = threads;
       s.resume(s.neighbors());
     }
   }

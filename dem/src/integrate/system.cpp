@@ -89,18 +89,8 @@ void System::set_up() {
   for (PlaneWall& w : scene_.walls)
     if (kernels_->friction) w.shear.resize(scene_.beads.size(), Vec3::Zero());
 
-  const int substeps = integration_.bond_substeps;
-  if (substeps < 1)
-    throw Error(fmt::format("integration.bond_substeps = {} must be ≥ 1", substeps));
-  if (substeps > 1 && integration_.scheme != Scheme::SymplecticEuler)
-    throw Error(
-        "integration.bond_substeps > 1 steps the impulse method in its kick–drift form: use "
-        "scheme = \"symplectic_euler\" (velocity Verlet with sub-steps is the same trajectory, "
-        "its velocities offset by half a kick)");
-  if (substeps > 1 && integration_.local_damping > 0)
-    throw Error(
-        "integration.local_damping needs the whole force of a step, which bond sub-steps "
-        "split: use global_damping, or bond_substeps = 1");
+  const std::string conflict = integration_.substep_conflict();
+  if (!conflict.empty()) throw Error(conflict);
   const TimeStepEstimate est = estimate_step();
   if (integration_.dt <= 0 || integration_.auto_dt) {
     integration_.dt = est.safe_step(integration_.safety);
@@ -116,7 +106,7 @@ void System::set_up() {
         "time step {:.4g} s with {} bond sub-steps exceeds {:.4g} s, a third of the shortest "
         "bond period, where the sub-steps resonate with the outer step; use dt ≤ {:.4g} s or "
         "dt = \"auto\"",
-        integration_.dt, substeps, est.dt_resonance, est.dt_resonance));
+        integration_.dt, integration_.bond_substeps, est.dt_resonance, est.dt_resonance));
   }
   if (!std::isfinite(integration_.dt) || integration_.dt <= 0)
     throw Error("no time step: the scene has no interaction and no dt was given");

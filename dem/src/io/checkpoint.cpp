@@ -340,11 +340,8 @@ void validate_values(const h5::File& f, const Scene& scene, const ContactSetting
     expect(ok, fmt::format("{} holds a value that is not finite", name));
   expect(std::isfinite(scene.time) && scene.step >= 0, "/ time or step is not a time or a step");
   expect(std::isfinite(integration.dt) && integration.dt > 0, "/integration/dt is not a time step");
-  expect(integration.bond_substeps == 1 ||
-             (integration.bond_substeps > 1 && integration.scheme == Scheme::SymplecticEuler &&
-              integration.local_damping == 0),
-         "/integration/bond_substeps is not a number of sub-steps of symplectic Euler without "
-         "local damping");
+  const std::string conflict = integration.substep_conflict();
+  expect(conflict.empty(), "/integration/bond_substeps: " + conflict);
   expect(scene.gravity.allFinite(), "/ gravity is not finite");
   for (int a = 0; a < 3; ++a)
     expect(std::isfinite(scene.domain.lo[a]) && std::isfinite(scene.domain.hi[a]) &&

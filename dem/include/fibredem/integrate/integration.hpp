@@ -31,6 +31,21 @@ struct IntegrationSettings {
   // bond forces are integrated on dt / bond_substeps, everything else (contacts, walls, gravity,
   // damping, drag and the other force hooks, the neighbour list) on dt. 1: one step for all.
   int bond_substeps = 1;
+
+  // Why these settings cannot step with bond sub-steps, or "" when they can: a count below 1,
+  // or sub-steps with velocity Verlet or local damping.
+  std::string substep_conflict() const {
+    if (bond_substeps < 1) return "integration.bond_substeps must be ≥ 1";
+    if (bond_substeps == 1) return "";
+    if (scheme != Scheme::SymplecticEuler)
+      return "integration.bond_substeps > 1 steps the impulse method in its kick–drift form: use "
+             "scheme = \"symplectic_euler\" (velocity Verlet with sub-steps is the same "
+             "trajectory, its velocities offset by half a kick)";
+    if (local_damping > 0)
+      return "integration.local_damping needs the whole force of a step, which bond sub-steps "
+             "split: use global_damping, or bond_substeps = 1";
+    return "";
+  }
 };
 
 // Multiple time stepping is stable and free of the impulse method's resonances while the outer
