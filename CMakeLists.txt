@@ -36,6 +36,7 @@ pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(OpenMP)
+find_package(MPI REQUIRED COMPONENTS C)
 
 add_subdirectory(cfd_coupling)
 add_subdirectory(dem)

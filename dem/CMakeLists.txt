@@ -4,7 +4,7 @@ add_library(fibredem STATIC ${FIBREDEM_SOURCES})
 target_include_directories(fibredem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(fibredem PUBLIC Eigen3::Eigen fmt::fmt PkgConfig::TOMLPP fibrecfd
-                      PRIVATE ${HDF5_C_LIBRARIES})
+                      PRIVATE ${HDF5_C_LIBRARIES} MPI::MPI_C)
 target_include_directories(fibredem PRIVATE ${HDF5_C_INCLUDE_DIRS})
 set_target_properties(fibredem PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if(OpenMP_CXX_FOUND)

@@ -60,3 +60,13 @@ endif()
 # docs/output.md and against a tiny chain's files; that chain's XDMF files in ParaView's readers.
 add_python_test_classes(output tests.output.test_layout Reference RealFiles)
 add_python_test_classes(paraview tests.output.test_paraview ParaView)
+# The DEM on 1, 2 and 3 MPI ranks (tests/mpi; oversubscribed on a 2-core machine).
+add_executable(mpi_tests mpi/test_decomposition.cpp)
+target_link_libraries(mpi_tests PRIVATE fibredem GTest::gtest)
+foreach(ranks 1 2 3)
+  add_test(NAME mpi.ranks_${ranks}
+           COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} --oversubscribe
+                   $<TARGET_FILE:mpi_tests>)
+  set_tests_properties(mpi.ranks_${ranks} PROPERTIES LABELS mpi PROCESSORS ${ranks}
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
+endforeach()

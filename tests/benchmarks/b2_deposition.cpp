@@ -1,7 +1,8 @@
 // B2: 500 fibres × 20 beads settling under gravity onto a floor, fibre–fibre contacts
 // with friction (linear k_n = πE_t a/2), periodic in x and y. Prints bead-steps per second by
 // the wall clock and by the process CPU time (all threads), memory per bead and the time split
-// (bench_timing.hpp).
+// (bench_timing.hpp). Under mpirun the scene is decomposed over the ranks (docs/parallel.md) and
+// rank 0 prints; the time split is then that of the whole scene on one process.
 //   usage: b2_deposition [steps=2000] [fibres=500] [threads=1]
 #include "bench_timing.hpp"
 #include "fibredem/integrate/system.hpp"
@@ -12,6 +13,8 @@
 using namespace fibredem;
 
 int main(int argc, char** argv) {
+  parallel::init_mpi(argc, argv);
+  const parallel::Communicator world = parallel::Communicator::world();
   const int steps = argc > 1 ? std::atoi(argv[1]) : 2000;
   const int fibres = argc > 2 ? std::atoi(argv[2]) : 500;
   const int threads = argc > 3 ? std::atoi(argv[3]) : 1;
@@ -52,6 +55,8 @@ int main(int argc, char** argv) {
   s.edit().walls.push_back(floor);
   s.edit_integration().threads = threads;
   s.set_up();
+  s.distribute(world);
+  if (world.rank() > 0) std::freopen("/dev/null", "w", stdout);
   const TimeStepEstimate est = s.estimate_time_step();
   std::printf("critical step %.3g s (%s)\n", est.dt_critical, est.limited_by.c_str());
   s.run(100);  // warm-up
@@ -62,11 +67,11 @@ int main(int argc, char** argv) {
               s.scene().beads.size(), s.scene().bonds.size(), s.neighbors().size(), s.dt(),
               s.kernel_description().c_str());
   std::printf(
-      "B2 %d steps on %d thread%s in %.3f s (%.3f s CPU): %.3g bead-steps/s (wall "
+      "B2 %d steps on %d rank%s × %d thread%s in %.3f s (%.3f s CPU): %.3g bead-steps/s (wall "
       "clock), %.3g (CPU time), %lld list builds\n",
-      steps, threads, threads == 1 ? "" : "s", timed.wall(), timed.cpu(),
-      timed.bead_steps() / timed.wall(), timed.bead_steps() / timed.cpu(),
-      static_cast<long long>(timed.builds()));
+      steps, world.size(), world.size() == 1 ? "" : "s", threads, threads == 1 ? "" : "s",
+      timed.wall(), timed.cpu(), timed.bead_steps() / timed.wall(),
+      timed.bead_steps() / timed.cpu(), static_cast<long long>(timed.builds()));
   std::printf("memory per bead: %.0f bytes\n", bench::memory_per_bead(s));
   timed.print(stdout);
   return 0;

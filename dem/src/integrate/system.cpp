@@ -1,5 +1,6 @@
 #include "fibredem/integrate/system.hpp"
 #include "../interactions/force_kernels.hpp"
+#include "distributed_run.hpp"
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
@@ -17,7 +18,10 @@ System::System(const System& o)
       integration_(o.integration_),
       neighbors_(o.neighbors_),
       force_hooks_(o.force_hooks_),
-      kernels_(o.kernels_ ? std::make_unique<ForceKernels>(*o.kernels_) : nullptr) {}
+      kernels_(o.kernels_ ? std::make_unique<ForceKernels>(*o.kernels_) : nullptr),
+      comm_(o.comm_),
+      ghost_beads_(o.ghost_beads_),
+      defer_bond_failures_(o.defer_bond_failures_) {}
 
 System& System::operator=(const System& o) {
   if (this != &o) *this = System(o);
@@ -194,7 +198,7 @@ void System::compute_forces(const ForceOutput& out, bool bonds) {
     }
   });
   kernels_->breaking.clear();
-  const ForceInput in{scene_, neighbors_, integration_.dt};
+  const ForceInput in{scene_, neighbors_, integration_.dt, scene_.beads.size() - ghost_beads_};
   if (bonds && kernels_->bonds[0]) kernels_->bonds[0](in, out, *kernels_, nullptr);
   if (kernels_->contacts[0]) kernels_->contacts[0](in, out, *kernels_, nullptr);
   if (kernels_->walls[0]) kernels_->walls[0](in, out, *kernels_, nullptr);
@@ -203,7 +207,7 @@ void System::compute_forces(const ForceOutput& out, bool bonds) {
   if (kernels_->adhesion[0]) kernels_->adhesion[0](in, out, *kernels_, nullptr);
   for (auto& hook : force_hooks_) hook(scene_, integration_.dt);
   apply_local_damping();
-  if (!kernels_->breaking.empty()) break_bonds();
+  if (!kernels_->breaking.empty() && !defer_bond_failures_) break_bonds();
   if (!kernels_->adhesive_breaking.empty()) break_adhesives();
 }
 
@@ -213,7 +217,8 @@ void System::compute_bond_forces() {
   bond_t_.assign(N, Vec3::Zero());
   if (!kernels_->bonds[0]) return;
   kernels_->breaking.clear();
-  const ForceInput in{scene_, neighbors_, integration_.dt / integration_.bond_substeps};
+  const ForceInput in{scene_, neighbors_, integration_.dt / integration_.bond_substeps,
+                      scene_.beads.size() - ghost_beads_};
   kernels_->bonds[0](in,
                      {bond_f_, bond_t_, neighbors_.shear, scene_.walls, scene_.meshes,
                       scene_.adhesives.opening},
@@ -350,13 +355,16 @@ static void kick(Beads& b, double kick, int threads, const std::vector<Vec3>* ex
   });
 }
 
-void System::integrate_first_half() {
-  // Velocity Verlet: half kick, then drift.
-  const double dt = integration_.dt;
+void System::kick_and_drift(double kick, double dt) {
   Beads& b = scene_.beads;
   scene_.book.max_drift2 =
       std::max(scene_.book.max_drift2,
-               kick_drift(b, b.f, b.t, neighbors_.x_ref, 0.5 * dt, dt, kernels_->threads));
+               kick_drift(b, b.f, b.t, neighbors_.x_ref, kick, dt, kernels_->threads));
+}
+
+void System::integrate_first_half() {
+  // Velocity Verlet: half kick, then drift.
+  kick_and_drift(0.5 * integration_.dt, integration_.dt);
 }
 
 void System::integrate_second_half() {
@@ -370,10 +378,7 @@ void System::maybe_rebuild(bool allow_sort) {
 
 void System::advance_beads(double dt) {
   if (!kernels_) throw Error("System::set_up() must be called before relaxing");
-  Beads& b = scene_.beads;
-  scene_.book.max_drift2 =
-      std::max(scene_.book.max_drift2,
-               kick_drift(b, b.f, b.t, neighbors_.x_ref, dt, dt, kernels_->threads));
+  kick_and_drift(dt, dt);
   maybe_rebuild(false);
 }
 
@@ -419,16 +424,14 @@ void System::step_bonds_substepped() {
 
 void System::step_once() {
   if (!kernels_) throw Error("System::set_up() must be called before stepping");
+  if (comm_.distributed()) return DistributedRun(*this).run(1);
   const double dt = integration_.dt;
-  Beads& b = scene_.beads;
   if (integration_.bond_substeps > 1) {
     step_bonds_substepped();
   } else if (integration_.scheme == Scheme::SymplecticEuler) {
     // ESyS-Particle: forces at x_n, v_{n+1} = v_n + dt a_n, x_{n+1} = x_n + dt v_{n+1}.
     compute_forces();
-    scene_.book.max_drift2 =
-        std::max(scene_.book.max_drift2,
-                 kick_drift(b, b.f, b.t, neighbors_.x_ref, dt, dt, kernels_->threads));
+    kick_and_drift(dt, dt);
     move_walls();
     scene_.time += dt;
     ++scene_.step;
@@ -447,6 +450,8 @@ void System::step_once() {
 }
 
 void System::run(int64_t steps) {
+  if (!kernels_) throw Error("System::set_up() must be called before stepping");
+  if (comm_.distributed()) return DistributedRun(*this).run(steps);
   for (int64_t n = 0; n < steps; ++n) step_once();
 }
 
@@ -459,7 +464,7 @@ Energies System::energies() const {
   std::vector<PlaneWall> walls = scene_.walls;
   std::vector<MeshWall> meshes = scene_.meshes;
   std::vector<double> opening = scene_.adhesives.opening;
-  const ForceInput in{scene_, neighbors_, integration_.dt};
+  const ForceInput in{scene_, neighbors_, integration_.dt, scene_.beads.size() - ghost_beads_};
   const ForceOutput out{f, t, pair_shear, walls, meshes, opening};
   if (kernels_->bonds[1]) kernels_->bonds[1](in, out, *kernels_, &E);
   if (kernels_->contacts[1]) kernels_->contacts[1](in, out, *kernels_, &E);

@@ -258,7 +258,7 @@ void wall_loop(const ForceInput& in, const ForceOutput& out, ForceKernels& k, En
   for (size_t w = 0; w < in.scene.walls.size(); ++w) {
     const PlaneWall& wall = in.scene.walls[w];
     std::vector<Vec3>& history = out.walls[w].shear;
-    parallel::for_chunks(b.size(), k.threads,
+    parallel::for_chunks(in.owned, k.threads,
                          [&, dt](int t, size_t begin, size_t end) FIBREDEM_LOOP_BODY {
       ForceKernels::Part& part = k.parts[t];
       Vec3 total = Vec3::Zero();

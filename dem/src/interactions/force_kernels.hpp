@@ -18,6 +18,7 @@ struct ForceInput {
   const Scene& scene;
   const NeighborList& pairs;
   double dt;
+  size_t owned;  // the beads before the ghosts (all of them in one process): walls touch these
 };
 
 // What a force pass writes: forces and torques (added to), the contact histories it advances and

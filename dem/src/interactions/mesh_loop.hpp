@@ -41,7 +41,7 @@ void mesh_loop(const ForceInput& in, const ForceOutput& out, ForceKernels& k, En
     const MeshBins& bins = k.mesh_bins[m];
     const Mat3 R = mesh.orientation.toRotationMatrix(), Rt = R.transpose();  // body → world
     const MeshWall::Contacts& old = mesh.contacts;
-    parallel::for_chunks(b.size(), k.threads,
+    parallel::for_chunks(in.owned, k.threads,
                          [&, dt](int t, size_t begin, size_t end) FIBREDEM_LOOP_BODY {
       ForceKernels::Part& part = k.parts[t];
       Vec3 force = Vec3::Zero(), torque = Vec3::Zero();

@@ -35,7 +35,7 @@ void Beads::make_kinematic(int i) {
 template <class T>
 static void reorder(std::vector<T>& a, const std::vector<int>& order) {
   if (a.empty()) return;
-  std::vector<T> b(a.size());
+  std::vector<T> b(order.size());
   for (size_t k = 0; k < order.size(); ++k) b[k] = a[order[k]];
   a.swap(b);
 }

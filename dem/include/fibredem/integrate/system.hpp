@@ -13,6 +13,7 @@
 #include "fibredem/interactions/energies.hpp"
 #include "fibredem/integrate/integration.hpp"
 #include "fibredem/neighbor/neighbor_list.hpp"
+#include "fibredem/parallel/communicator.hpp"
 #include "fibredem/state/scene.hpp"
 #include <functional>
 #include <memory>
@@ -21,6 +22,7 @@ namespace fibredem {
 
 class ForceKernels;
 struct ForceOutput;
+class DistributedRun;
 
 class System {
  public:
@@ -87,6 +89,10 @@ class System {
   void set_damping(double global, double local);
   void set_check_every(int steps) { integration_.check_every = steps; }  // 0: no checks
   bool set_up_done() const { return kernels_ != nullptr; }
+  // Steps run on the ranks of `comm`, each owning a subdomain of the box (docs/parallel.md); every
+  // rank holds the whole scene between runs. All ranks call the same functions in the same order.
+  void distribute(parallel::Communicator comm) { comm_ = comm; }
+  const parallel::Communicator& communicator() const { return comm_; }
   std::string kernel_description() const;  // the physics the chosen force kernels contain
 
  private:
@@ -95,6 +101,8 @@ class System {
   void move_walls();
   void step_bonds_substepped();  // symplectic Euler with the bonds on dt / bond_substeps
   void compute_bond_forces();    // into bond_f_, bond_t_ (bonds that fail are removed)
+  // Kick by `kick` with the current forces, drift by dt; the largest drift goes to the book.
+  void kick_and_drift(double kick, double dt);
   void integrate_first_half();
   void integrate_second_half();
   void apply_local_damping();  // the non-viscous damping of Cundall (1987), after all forces
@@ -109,6 +117,14 @@ class System {
   NeighborList neighbors_;
   std::vector<ForceHook> force_hooks_;
   std::unique_ptr<ForceKernels> kernels_;
+  parallel::Communicator comm_;
+  // A rank's part of a distributed scene: its last ghost_beads_ beads are copies of beads other
+  // ranks own, which per-bead interactions (walls, meshes) skip (DistributedRun).
+  size_t ghost_beads_ = 0;
+  // A rank's part: the bonds that fail stay in the kernels' list for DistributedRun to apply on
+  // every rank in one order.
+  bool defer_bond_failures_ = false;
+  friend class DistributedRun;
   // bond_substeps > 1: the bond forces of a sub-step and the step's mean velocities.
   std::vector<Vec3> bond_f_, bond_t_, mean_v_, mean_w_;
 };

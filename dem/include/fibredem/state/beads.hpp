@@ -27,7 +27,7 @@ struct Beads {
   void enable_orientation();
   // Makes bead i kinematic: it moves with its current velocity whatever the forces.
   void make_kinematic(int i);
-  // Reorders all arrays: new[k] = old[order[k]].
+  // Reorders all arrays, new[k] = old[order[k]]; an order shorter than the beads selects them.
   void permute(const std::vector<int>& order);
 };
 

@@ -1,0 +1,907 @@
+#include "distributed_run.hpp"
+#include "../interactions/force_kernels.hpp"
+#include <algorithm>
+#include <fmt/format.h>
+
+namespace fibredem {
+
+using parallel::pack;
+using parallel::unpack;
+
+namespace {
+
+void pack_vec(std::vector<char>& b, const Vec3& v) {
+  for (int c = 0; c < 3; ++c) pack(b, v[c]);
+}
+Vec3 unpack_vec(const char*& at) {
+  Vec3 v;
+  for (int c = 0; c < 3; ++c) v[c] = unpack<double>(at);
+  return v;
+}
+void pack_quat(std::vector<char>& b, const Quat& q) {
+  for (double c : {q.w(), q.x(), q.y(), q.z()}) pack(b, c);
+}
+Quat unpack_quat(const char*& at) {
+  const double w = unpack<double>(at), x = unpack<double>(at), y = unpack<double>(at),
+               z = unpack<double>(at);
+  return Quat(w, x, y, z);
+}
+void pack_log(std::vector<char>& b, const BrokenBond& e) {
+  pack(b, e.bond_gid);
+  pack(b, e.gid_i);
+  pack(b, e.gid_j);
+  pack(b, e.type);
+  pack(b, e.time);
+  pack_vec(b, e.midpoint);
+  for (double r : e.ratio) pack(b, r);
+}
+BrokenBond unpack_log(const char*& at) {
+  BrokenBond e;
+  e.bond_gid = unpack<int64_t>(at);
+  e.gid_i = unpack<int64_t>(at);
+  e.gid_j = unpack<int64_t>(at);
+  e.type = unpack<int32_t>(at);
+  e.time = unpack<double>(at);
+  e.midpoint = unpack_vec(at);
+  for (double& r : e.ratio) r = unpack<double>(at);
+  return e;
+}
+
+// Every field of bead l, and its appending to another set of beads.
+void pack_bead(std::vector<char>& b, const Beads& s, size_t l) {
+  for (const auto* a : {&s.x, &s.v, &s.f, &s.w, &s.t}) pack_vec(b, (*a)[l]);
+  if (s.has_orientation()) pack_quat(b, s.q[l]);
+  for (const auto* a : {&s.radius, &s.mass, &s.inertia, &s.inv_mass, &s.inv_inertia})
+    pack(b, (*a)[l]);
+  pack(b, s.gid[l]);
+  for (const auto* a : {&s.fibre, &s.position_in_fibre, &s.chain, &s.material}) pack(b, (*a)[l]);
+}
+void unpack_bead(const char*& at, Beads& s, bool orientation) {
+  for (auto* a : {&s.x, &s.v, &s.f, &s.w, &s.t}) a->push_back(unpack_vec(at));
+  if (orientation) s.q.push_back(unpack_quat(at));
+  for (auto* a : {&s.radius, &s.mass, &s.inertia, &s.inv_mass, &s.inv_inertia})
+    a->push_back(unpack<double>(at));
+  s.gid.push_back(unpack<int64_t>(at));
+  for (auto* a : {&s.fibre, &s.position_in_fibre, &s.chain, &s.material})
+    a->push_back(unpack<int32_t>(at));
+}
+
+// A bond with its beads named by gid (while beads move between ranks).
+struct BondRecord {
+  int64_t gid, bead_i, bead_j;
+  int32_t type;
+  double length0;
+  Vec3 d_i;
+  Quat q0;
+};
+void pack_bond(std::vector<char>& b, const BondRecord& r) {
+  pack(b, r.gid);
+  pack(b, r.bead_i);
+  pack(b, r.bead_j);
+  pack(b, r.type);
+  pack(b, r.length0);
+  pack_vec(b, r.d_i);
+  pack_quat(b, r.q0);
+}
+BondRecord unpack_bond(const char*& at) {
+  BondRecord r;
+  r.gid = unpack<int64_t>(at);
+  r.bead_i = unpack<int64_t>(at);
+  r.bead_j = unpack<int64_t>(at);
+  r.type = unpack<int32_t>(at);
+  r.length0 = unpack<double>(at);
+  r.d_i = unpack_vec(at);
+  r.q0 = unpack_quat(at);
+  return r;
+}
+
+// A pair's tangential history, oriented from the bead of lower gid to the higher.
+struct History {
+  int64_t a, b;
+  Vec3 shear;
+  bool operator<(const History& o) const { return a != o.a ? a < o.a : b < o.b; }
+};
+
+struct MeshContact {
+  int32_t mesh;
+  int64_t bead;
+  Vec3 normal, shear;
+};
+
+struct Adhesive {
+  int64_t gid, bead;
+  int32_t wall, type;
+  Vec3 anchor;
+  double area, opening;
+};
+void pack_adhesive(std::vector<char>& b, const Adhesive& a) {
+  pack(b, a.gid);
+  pack(b, a.bead);
+  pack(b, a.wall);
+  pack(b, a.type);
+  pack_vec(b, a.anchor);
+  pack(b, a.area);
+  pack(b, a.opening);
+}
+Adhesive unpack_adhesive(const char*& at) {
+  Adhesive a;
+  a.gid = unpack<int64_t>(at);
+  a.bead = unpack<int64_t>(at);
+  a.wall = unpack<int32_t>(at);
+  a.type = unpack<int32_t>(at);
+  a.anchor = unpack_vec(at);
+  a.area = unpack<double>(at);
+  a.opening = unpack<double>(at);
+  return a;
+}
+
+// The in-plane distance of x from brick s, through the periodic sides where there are some.
+double distance_to_brick(const parallel::BrickGrid& g, const Domain& d, int s, const Vec3& x) {
+  double d2 = 0;
+  const int cell[2] = {s % g.nx, s / g.nx}, n[2] = {g.nx, g.ny};
+  for (int k = 0; k < 2; ++k) {
+    const double L = d.hi[k] - d.lo[k], lo = d.lo[k] + L * cell[k] / n[k],
+                 hi = d.lo[k] + L * (cell[k] + 1) / n[k];
+    double gap = std::max({0.0, lo - x[k], x[k] - hi});
+    if (d.periodic[k])
+      for (double shift : {-L, L})
+        gap = std::min(gap, std::max({0.0, lo - (x[k] + shift), x[k] + shift - hi}));
+    d2 += gap * gap;
+  }
+  return std::sqrt(d2);
+}
+
+}  // namespace
+
+DistributedRun::DistributedRun(System& global) : global_(global), comm_(global.comm_) {
+  if (!global_.force_hooks_.empty())
+    throw Error(
+        "this stage adds forces of its own (drag, test loads, servo controls), which do not run "
+        "on more than one rank yet: run it on one");
+  if (global_.integration_.bond_substeps > 1)
+    throw Error("integration.bond_substeps > 1 does not run on more than one rank yet");
+  const Scene& G = global_.scene_;
+  grid_ = parallel::BrickGrid::of(G.domain.lo, G.domain.hi, comm_.size());
+  for (size_t b = 0; b < G.beads.size(); ++b) global_index_[G.beads.gid[b]] = static_cast<int>(b);
+}
+
+void DistributedRun::choose_kernels() {
+  part_.kernels_ = ForceKernels::choose(part_.scene_, part_.contact_, global_.kernels_->threads);
+}
+
+void DistributedRun::start() {
+  const Scene& G = global_.scene_;
+  const NeighborList& L = global_.neighbors_;
+  const size_t N = G.beads.size();
+  const int rank = comm_.rank(), ranks = comm_.size();
+  std::vector<int> owner(N);
+  for (size_t b = 0; b < N; ++b) {
+    Vec3 x = G.beads.x[b];
+    G.domain.wrap(x);
+    owner[b] = grid_.owner(x);
+  }
+  // Ghosts: the beads of other ranks that an owned bead's bonds and listed pairs reach.
+  std::vector<char> ghost(N, 0);
+  auto reach = [&](int a, int b) {
+    if (owner[a] == rank && owner[b] != rank) ghost[b] = 1;
+    if (owner[b] == rank && owner[a] != rank) ghost[a] = 1;
+  };
+  for (size_t k = 0; k < L.size(); ++k) reach(L.i[k], L.j[k]);
+  for (size_t k = 0; k < G.bonds.size(); ++k) reach(G.bonds.i[k], G.bonds.j[k]);
+  std::vector<int> global_of;
+  for (size_t b = 0; b < N; ++b)
+    if (owner[b] == rank) global_of.push_back(static_cast<int>(b));
+  owned_ = global_of.size();
+  std::vector<int> ghosts;
+  for (size_t b = 0; b < N; ++b)
+    if (ghost[b]) ghosts.push_back(static_cast<int>(b));
+  std::stable_sort(ghosts.begin(), ghosts.end(), [&](int a, int b) { return owner[a] < owner[b]; });
+  global_of.insert(global_of.end(), ghosts.begin(), ghosts.end());
+  std::vector<int> local(N, -1);
+  for (size_t l = 0; l < global_of.size(); ++l) local[global_of[l]] = static_cast<int>(l);
+  auto owned = [&](int g) { return owner[g] == rank; };
+
+  Scene S;
+  S.domain = G.domain;
+  S.beads = G.beads;
+  S.beads.permute(global_of);
+  S.bond_types = G.bond_types;
+  S.materials = G.materials;
+  S.adhesive_types = G.adhesive_types;
+  S.gravity = G.gravity;
+  S.time = G.time;
+  S.step = G.step;
+  S.book = G.book;
+  for (size_t k = 0; k < G.bonds.size(); ++k) {
+    const int i = G.bonds.i[k], j = G.bonds.j[k];
+    if (!owned(i) && !owned(j)) continue;
+    S.bonds.i.push_back(local[i]);
+    S.bonds.j.push_back(local[j]);
+    S.bonds.gid.push_back(G.bonds.gid[k]);
+    S.bonds.type.push_back(G.bonds.type[k]);
+    S.bonds.length0.push_back(G.bonds.length0[k]);
+    S.bonds.d_i.push_back(G.bonds.d_i[k]);
+    S.bonds.q0.push_back(G.bonds.q0[k]);
+  }
+  // The parts' wall loads sum to the global ones (gather): the global ones on rank 0.
+  S.walls = G.walls;
+  S.meshes = G.meshes;
+  if (rank > 0) {
+    for (PlaneWall& w : S.walls) w.force.setZero();
+    for (MeshWall& m : S.meshes) m.force.setZero(), m.torque.setZero();
+  }
+  for (PlaneWall& w : S.walls)
+    if (!w.shear.empty()) {
+      std::vector<Vec3> mine(global_of.size());
+      for (size_t l = 0; l < mine.size(); ++l) mine[l] = w.shear[global_of[l]];
+      w.shear.swap(mine);
+    }
+  for (MeshWall& m : S.meshes) {
+    MeshWall::Contacts mine;
+    for (size_t c = 0; c < m.contacts.size(); ++c)
+      if (owned(m.contacts.bead[c]))
+        mine.push_back(local[m.contacts.bead[c]], m.contacts.normal[c], m.contacts.shear[c]);
+    m.contacts = std::move(mine);
+  }
+  const AdhesiveBonds& ad = G.adhesives;
+  S.adhesives.next_gid = ad.next_gid;
+  for (size_t k = 0; k < ad.size(); ++k) {
+    if (!owned(ad.bead[k])) continue;
+    S.adhesives.bead.push_back(local[ad.bead[k]]);
+    S.adhesives.wall.push_back(ad.wall[k]);
+    S.adhesives.type.push_back(ad.type[k]);
+    S.adhesives.gid.push_back(ad.gid[k]);
+    S.adhesives.anchor.push_back(ad.anchor[k]);
+    S.adhesives.area.push_back(ad.area[k]);
+    S.adhesives.opening.push_back(ad.opening[k]);
+  }
+
+  // The pairs with an owned bead, named by local index (lower first; the history turns with
+  // the pair).
+  NeighborList list;
+  list.skin = L.skin;
+  list.builds = L.builds;
+  const bool history = !L.shear.empty();
+  for (size_t k = 0; k < L.size(); ++k) {
+    if (!owned(L.i[k]) && !owned(L.j[k])) continue;
+    const int a = local[L.i[k]], b = local[L.j[k]];
+    list.i.push_back(std::min(a, b));
+    list.j.push_back(std::max(a, b));
+    if (history) list.shear.push_back(a < b ? L.shear[k] : Vec3(-L.shear[k]));
+  }
+  list.x_ref.resize(global_of.size());
+  for (size_t l = 0; l < global_of.size(); ++l) list.x_ref[l] = L.x_ref[global_of[l]];
+
+  part_ = System();
+  part_.scene_ = std::move(S);
+  part_.contact_ = global_.contact_;
+  part_.integration_ = global_.integration_;
+  part_.neighbors_ = std::move(list);
+  part_.ghost_beads_ = ghosts.size();
+  part_.defer_bond_failures_ = true;
+  choose_kernels();
+
+  // The exchange: each rank asks the owners of its ghosts for them, in its ghost order.
+  std::vector<std::vector<char>> ask(ranks);
+  recv_from_.clear();
+  recv_first_.clear();
+  for (size_t l = owned_; l < global_of.size(); ++l) {
+    const int o = owner[global_of[l]];
+    if (recv_from_.empty() || recv_from_.back() != o) {
+      recv_from_.push_back(o);
+      recv_first_.push_back(l);
+    }
+    pack(ask[o], static_cast<int32_t>(global_of[l]));
+  }
+  recv_first_.push_back(global_of.size());
+  const std::vector<std::vector<char>> asked = comm_.all_to_all(ask);
+  send_to_.clear();
+  send_beads_.clear();
+  for (int r = 0; r < ranks; ++r) {
+    if (asked[r].empty()) continue;
+    send_to_.push_back(r);
+    std::vector<int> beads;
+    for (const char* at = asked[r].data(); at < asked[r].data() + asked[r].size();)
+      beads.push_back(local[unpack<int32_t>(at)]);
+    send_beads_.push_back(std::move(beads));
+  }
+}
+
+void DistributedRun::rebuild() {
+  Scene& P = part_.scene_;
+  Beads& B = P.beads;
+  const NeighborList& L = part_.neighbors_;
+  const int rank = comm_.rank(), ranks = comm_.size();
+  const bool rot = B.has_orientation(), friction = part_.kernels_->friction;
+
+  // The ghost cut-off: the contact cut-off, or the longest bond with the skin if longer (a bond's
+  // partner must be at hand until the next build, in which no bead moves more than half the skin).
+  double reach[2] = {0, 0};
+  for (size_t l = 0; l < owned_; ++l) reach[0] = std::max(reach[0], B.radius[l]);
+  for (size_t k = 0; k < P.bonds.size(); ++k)
+    reach[1] =
+        std::max(reach[1], P.domain.minimum_image(B.x[P.bonds.j[k]] - B.x[P.bonds.i[k]]).norm());
+  comm_.max(reach, 2);
+  const double skin = L.skin, cutoff = std::max(2 * reach[0] + skin, reach[1] + skin);
+
+  // What this rank holds, named by gid: bonds, pair histories of its owned beads, mesh contacts,
+  // adhesive bonds.
+  std::vector<BondRecord> bonds;
+  for (size_t k = 0; k < P.bonds.size(); ++k)
+    bonds.push_back({P.bonds.gid[k], B.gid[P.bonds.i[k]], B.gid[P.bonds.j[k]], P.bonds.type[k],
+                     P.bonds.length0[k], P.bonds.d_i[k], P.bonds.q0[k]});
+  std::vector<History> held;
+  if (friction)
+    for (size_t k = 0; k < L.size(); ++k) {
+      const size_t i = L.i[k], j = L.j[k];
+      if ((i >= owned_ && j >= owned_) || L.shear[k].squaredNorm() == 0) continue;
+      const int64_t a = B.gid[i], b = B.gid[j];
+      held.push_back(a < b ? History{a, b, L.shear[k]} : History{b, a, Vec3(-L.shear[k])});
+    }
+
+  // Migration: an owned bead whose centre left the brick goes to its new owner with its bonds,
+  // wall and mesh histories, pair histories and adhesive bonds.
+  std::vector<int> dest(owned_);
+  for (size_t l = 0; l < owned_; ++l) {
+    P.domain.wrap(B.x[l]);
+    dest[l] = grid_.owner(B.x[l]);
+  }
+  std::vector<std::vector<char>> beads_to(ranks), bonds_to(ranks), history_to(ranks),
+      mesh_to(ranks), glue_to(ranks);
+  std::vector<uint64_t> n_beads(ranks, 0), n_bonds(ranks, 0), n_history(ranks, 0), n_mesh(ranks, 0),
+      n_glue(ranks, 0);
+  for (size_t l = 0; l < owned_; ++l) {
+    if (dest[l] == rank) continue;
+    pack_bead(beads_to[dest[l]], B, l);
+    for (const PlaneWall& w : P.walls)
+      if (!w.shear.empty()) pack_vec(beads_to[dest[l]], w.shear[l]);
+    ++n_beads[dest[l]];
+  }
+  auto leaving = [&](size_t l) { return l < owned_ && dest[l] != rank; };
+  for (size_t k = 0; k < P.bonds.size(); ++k)
+    for (size_t end : {static_cast<size_t>(P.bonds.i[k]), static_cast<size_t>(P.bonds.j[k])})
+      if (leaving(end)) {
+        pack_bond(bonds_to[dest[end]], bonds[k]);
+        ++n_bonds[dest[end]];
+      }
+  if (friction)
+    for (size_t k = 0; k < L.size(); ++k)
+      for (size_t end : {static_cast<size_t>(L.i[k]), static_cast<size_t>(L.j[k])})
+        if (leaving(end) && L.shear[k].squaredNorm() > 0) {
+          const int64_t a = B.gid[L.i[k]], b = B.gid[L.j[k]];
+          const History h = a < b ? History{a, b, L.shear[k]} : History{b, a, Vec3(-L.shear[k])};
+          pack(history_to[dest[end]], h.a);
+          pack(history_to[dest[end]], h.b);
+          pack_vec(history_to[dest[end]], h.shear);
+          ++n_history[dest[end]];
+        }
+  std::vector<MeshContact> contacts;
+  for (size_t m = 0; m < P.meshes.size(); ++m) {
+    const MeshWall::Contacts& c = P.meshes[m].contacts;
+    for (size_t k = 0; k < c.size(); ++k) {
+      const MeshContact mc{static_cast<int32_t>(m), B.gid[c.bead[k]], c.normal[k], c.shear[k]};
+      if (!leaving(c.bead[k])) {
+        contacts.push_back(mc);
+        continue;
+      }
+      std::vector<char>& to = mesh_to[dest[c.bead[k]]];
+      pack(to, mc.mesh);
+      pack(to, mc.bead);
+      pack_vec(to, mc.normal);
+      pack_vec(to, mc.shear);
+      ++n_mesh[dest[c.bead[k]]];
+    }
+  }
+  std::vector<Adhesive> glue;
+  const AdhesiveBonds& ad = P.adhesives;
+  for (size_t k = 0; k < ad.size(); ++k) {
+    const Adhesive a{ad.gid[k],    B.gid[ad.bead[k]], ad.wall[k],   ad.type[k],
+                     ad.anchor[k], ad.area[k],        ad.opening[k]};
+    if (!leaving(ad.bead[k])) {
+      glue.push_back(a);
+      continue;
+    }
+    pack_adhesive(glue_to[dest[ad.bead[k]]], a);
+    ++n_glue[dest[ad.bead[k]]];
+  }
+  std::vector<std::vector<char>> out(ranks);
+  for (int s = 0; s < ranks; ++s) {
+    if (s == rank) continue;
+    const std::vector<char>* part[5] = {&beads_to[s], &bonds_to[s], &history_to[s], &mesh_to[s],
+                                        &glue_to[s]};
+    const uint64_t count[5] = {n_beads[s], n_bonds[s], n_history[s], n_mesh[s], n_glue[s]};
+    if (count[0] == 0) continue;
+    for (int k = 0; k < 5; ++k) {
+      pack(out[s], count[k]);
+      out[s].insert(out[s].end(), part[k]->begin(), part[k]->end());
+    }
+  }
+  const std::vector<std::vector<char>> got = comm_.all_to_all(out);
+
+  // The owned beads: those that stayed, then the arrivals in rank order.
+  std::vector<int> stay;
+  for (size_t l = 0; l < owned_; ++l)
+    if (dest[l] == rank) stay.push_back(static_cast<int>(l));
+  Beads next = B;
+  next.permute(stay);
+  std::vector<std::vector<Vec3>> wall_shear(P.walls.size());
+  for (size_t w = 0; w < P.walls.size(); ++w)
+    if (!P.walls[w].shear.empty())
+      for (int l : stay) wall_shear[w].push_back(P.walls[w].shear[l]);
+  for (int s = 0; s < ranks; ++s) {
+    const char* at = got[s].data();
+    if (got[s].empty()) continue;
+    const auto nb = unpack<uint64_t>(at);
+    for (uint64_t k = 0; k < nb; ++k) {
+      unpack_bead(at, next, rot);
+      for (size_t w = 0; w < P.walls.size(); ++w)
+        if (!P.walls[w].shear.empty()) wall_shear[w].push_back(unpack_vec(at));
+    }
+    const auto nbonds = unpack<uint64_t>(at);
+    for (uint64_t k = 0; k < nbonds; ++k) bonds.push_back(unpack_bond(at));
+    const auto nh = unpack<uint64_t>(at);
+    for (uint64_t k = 0; k < nh; ++k) {
+      History h;
+      h.a = unpack<int64_t>(at);
+      h.b = unpack<int64_t>(at);
+      h.shear = unpack_vec(at);
+      held.push_back(h);
+    }
+    const auto nm = unpack<uint64_t>(at);
+    for (uint64_t k = 0; k < nm; ++k) {
+      MeshContact mc;
+      mc.mesh = unpack<int32_t>(at);
+      mc.bead = unpack<int64_t>(at);
+      mc.normal = unpack_vec(at);
+      mc.shear = unpack_vec(at);
+      contacts.push_back(mc);
+    }
+    const auto ng = unpack<uint64_t>(at);
+    for (uint64_t k = 0; k < ng; ++k) glue.push_back(unpack_adhesive(at));
+  }
+  B = std::move(next);
+  owned_ = B.size();
+  for (size_t w = 0; w < P.walls.size(); ++w)
+    if (!P.walls[w].shear.empty()) P.walls[w].shear = std::move(wall_shear[w]);
+
+  exchange_ghosts(cutoff);
+  for (PlaneWall& w : P.walls)
+    if (!w.shear.empty()) w.shear.resize(B.size(), Vec3::Zero());
+  std::unordered_map<int64_t, int> local;
+  local.reserve(2 * B.size());
+  for (size_t l = 0; l < B.size(); ++l) local[B.gid[l]] = static_cast<int>(l);
+
+  // The bonds of the owned beads, in gid order.
+  std::sort(bonds.begin(), bonds.end(),
+            [](const BondRecord& a, const BondRecord& b) { return a.gid < b.gid; });
+  bonds.erase(std::unique(bonds.begin(), bonds.end(),
+                          [](const BondRecord& a, const BondRecord& b) { return a.gid == b.gid; }),
+              bonds.end());
+  Bonds kept;
+  for (const BondRecord& r : bonds) {
+    const auto i = local.find(r.bead_i), j = local.find(r.bead_j);
+    const bool has_i = i != local.end() && static_cast<size_t>(i->second) < owned_,
+               has_j = j != local.end() && static_cast<size_t>(j->second) < owned_;
+    if (!has_i && !has_j) continue;
+    if (i == local.end() || j == local.end())
+      throw Error(fmt::format("bond {} reaches beyond the ghost cut-off {:.4g} m", r.gid, cutoff));
+    kept.i.push_back(i->second);
+    kept.j.push_back(j->second);
+    kept.gid.push_back(r.gid);
+    kept.type.push_back(r.type);
+    kept.length0.push_back(r.length0);
+    kept.d_i.push_back(r.d_i);
+    kept.q0.push_back(r.q0);
+  }
+  P.bonds = std::move(kept);
+  std::stable_sort(contacts.begin(), contacts.end(),
+                   [&](const MeshContact& a, const MeshContact& b) {
+    return local[a.bead] < local[b.bead];
+  });
+  for (MeshWall& m : P.meshes) m.contacts.clear();
+  for (const MeshContact& c : contacts)
+    P.meshes[c.mesh].contacts.push_back(local[c.bead], c.normal, c.shear);
+  std::sort(glue.begin(), glue.end(),
+            [](const Adhesive& a, const Adhesive& b) { return a.gid < b.gid; });
+  AdhesiveBonds glued;
+  glued.next_gid = P.adhesives.next_gid;
+  for (const Adhesive& a : glue) {
+    glued.bead.push_back(local[a.bead]);
+    glued.wall.push_back(a.wall);
+    glued.type.push_back(a.type);
+    glued.gid.push_back(a.gid);
+    glued.anchor.push_back(a.anchor);
+    glued.area.push_back(a.area);
+    glued.opening.push_back(a.opening);
+  }
+  P.adhesives = std::move(glued);
+
+  // The list: the pairs with an owned bead, each with the history it had.
+  NeighborList& list = part_.neighbors_;
+  const ContactExclusion excluded{part_.contact_.exclusion_bonds, &P.book.bonded_pairs};
+  list.build(B, P.domain, excluded, false, nullptr, global_.kernels_->threads);
+  std::sort(held.begin(), held.end());
+  size_t n = 0;
+  for (size_t k = 0; k < list.size(); ++k)
+    if (static_cast<size_t>(list.i[k]) < owned_ || static_cast<size_t>(list.j[k]) < owned_) {
+      list.i[n] = list.i[k];
+      list.j[n] = list.j[k];
+      ++n;
+    }
+  list.i.resize(n);
+  list.j.resize(n);
+  list.shear.assign(friction ? n : 0, Vec3::Zero());
+  if (friction)
+    for (size_t k = 0; k < n; ++k) {
+      const int64_t a = B.gid[list.i[k]], b = B.gid[list.j[k]];
+      const History key{std::min(a, b), std::max(a, b), Vec3::Zero()};
+      const auto it = std::lower_bound(held.begin(), held.end(), key);
+      if (it != held.end() && it->a == key.a && it->b == key.b)
+        list.shear[k] = a < b ? it->shear : Vec3(-it->shear);
+    }
+  P.book.max_drift2 = 0;
+  choose_kernels();
+}
+
+void DistributedRun::exchange_ghosts(double cutoff) {
+  Beads& B = part_.scene_.beads;
+  const int rank = comm_.rank(), ranks = comm_.size();
+  const bool rot = B.has_orientation();
+  std::vector<std::vector<char>> out(ranks);
+  std::vector<std::vector<int>> beads(ranks);
+  for (size_t l = 0; l < owned_; ++l)
+    for (int s = 0; s < ranks; ++s)
+      if (s != rank && distance_to_brick(grid_, part_.scene_.domain, s, B.x[l]) < cutoff) {
+        pack_bead(out[s], B, l);
+        beads[s].push_back(static_cast<int>(l));
+      }
+  const std::vector<std::vector<char>> got = comm_.all_to_all(out);
+  send_to_.clear();
+  send_beads_.clear();
+  for (int s = 0; s < ranks; ++s)
+    if (!beads[s].empty()) {
+      send_to_.push_back(s);
+      send_beads_.push_back(std::move(beads[s]));
+    }
+  recv_from_.clear();
+  recv_first_.clear();
+  for (int s = 0; s < ranks; ++s) {
+    if (got[s].empty()) continue;
+    recv_from_.push_back(s);
+    recv_first_.push_back(B.size());
+    for (const char* at = got[s].data(); at < got[s].data() + got[s].size();)
+      unpack_bead(at, B, rot);
+  }
+  recv_first_.push_back(B.size());
+  part_.ghost_beads_ = B.size() - owned_;
+}
+
+void DistributedRun::forward() {
+  Beads& b = part_.scene_.beads;
+  const bool rot = b.has_orientation();
+  const size_t per = rot ? 13 : 9;
+  send_buf_.resize(send_to_.size());
+  recv_buf_.resize(recv_from_.size());
+  for (size_t k = 0; k < send_to_.size(); ++k) {
+    send_buf_[k].resize(per * send_beads_[k].size());
+    double* p = send_buf_[k].data();
+    for (int l : send_beads_[k]) {
+      for (const Vec3* v : {&b.x[l], &b.v[l], &b.w[l]})
+        for (int c = 0; c < 3; ++c) *p++ = (*v)[c];
+      if (rot)
+        for (double c : {b.q[l].w(), b.q[l].x(), b.q[l].y(), b.q[l].z()}) *p++ = c;
+    }
+  }
+  for (size_t k = 0; k < recv_from_.size(); ++k)
+    recv_buf_[k].resize(per * (recv_first_[k + 1] - recv_first_[k]));
+  comm_.exchange(send_to_, send_buf_, recv_from_, recv_buf_);
+  for (size_t k = 0; k < recv_from_.size(); ++k) {
+    const double* p = recv_buf_[k].data();
+    for (size_t l = recv_first_[k]; l < recv_first_[k + 1]; ++l) {
+      for (Vec3* v : {&b.x[l], &b.v[l], &b.w[l]})
+        for (int c = 0; c < 3; ++c) (*v)[c] = *p++;
+      if (rot) {
+        b.q[l] = Quat(p[0], p[1], p[2], p[3]);
+        p += 4;
+      }
+    }
+  }
+}
+
+double DistributedRun::owned_drift2() const {
+  const Beads& b = part_.scene_.beads;
+  const std::vector<Vec3>& ref = part_.neighbors_.x_ref;
+  double d = 0;
+  for (size_t l = 0; l < owned_; ++l) d = std::max(d, (b.x[l] - ref[l]).squaredNorm());
+  return d;
+}
+
+void DistributedRun::gather() {
+  const Scene& P = part_.scene_;
+  const NeighborList& PL = part_.neighbors_;
+  const Beads& B = P.beads;
+  const bool rot = B.has_orientation(), history = !PL.shear.empty();
+  auto global = [&](size_t l) { return global_index_.at(B.gid[l]); };
+  std::vector<char> mine;
+  pack(mine, static_cast<uint64_t>(owned_));
+  for (size_t l = 0; l < owned_; ++l) {
+    pack(mine, static_cast<int32_t>(global(l)));
+    for (const auto* a : {&B.x, &B.v, &B.w, &B.f, &B.t, &PL.x_ref}) pack_vec(mine, (*a)[l]);
+    if (rot) pack_quat(mine, B.q[l]);
+    for (const PlaneWall& w : P.walls)
+      if (!w.shear.empty()) pack_vec(mine, w.shear[l]);
+  }
+  // Each pair once: from the owner of its bead of lower global index.
+  std::vector<char> pairs;
+  uint64_t npairs = 0;
+  for (size_t k = 0; k < PL.size(); ++k) {
+    const int gi = global(PL.i[k]), gj = global(PL.j[k]);
+    const bool lower_is_i = gi < gj;
+    if (static_cast<size_t>(lower_is_i ? PL.i[k] : PL.j[k]) >= owned_) continue;
+    ++npairs;
+    pack(pairs, static_cast<int32_t>(std::min(gi, gj)));
+    pack(pairs, static_cast<int32_t>(std::max(gi, gj)));
+    if (history) pack_vec(pairs, lower_is_i ? PL.shear[k] : Vec3(-PL.shear[k]));
+  }
+  pack(mine, npairs);
+  mine.insert(mine.end(), pairs.begin(), pairs.end());
+  for (const MeshWall& m : P.meshes) {
+    pack(mine, static_cast<uint64_t>(m.contacts.size()));
+    for (size_t c = 0; c < m.contacts.size(); ++c) {
+      pack(mine, static_cast<int32_t>(global(m.contacts.bead[c])));
+      pack_vec(mine, m.contacts.normal[c]);
+      pack_vec(mine, m.contacts.shear[c]);
+    }
+  }
+  pack(mine, static_cast<uint64_t>(P.adhesives.size()));
+  for (size_t k = 0; k < P.adhesives.size(); ++k) {
+    pack(mine, P.adhesives.gid[k]);
+    pack(mine, P.adhesives.opening[k]);
+  }
+  pack(mine, static_cast<uint64_t>(P.broken_adhesives.size()));
+  for (const BrokenBond& e : P.broken_adhesives) pack_log(mine, e);
+
+  // The walls' forces: sums of the owned beads' parts.
+  std::vector<double> loads;
+  for (const PlaneWall& w : P.walls) loads.insert(loads.end(), w.force.data(), w.force.data() + 3);
+  for (const MeshWall& m : P.meshes) {
+    loads.insert(loads.end(), m.force.data(), m.force.data() + 3);
+    loads.insert(loads.end(), m.torque.data(), m.torque.data() + 3);
+  }
+  comm_.sum(loads.data(), static_cast<int>(loads.size()));
+  double drift = owned_drift2();
+  comm_.max(&drift, 1);
+
+  const std::vector<char> all = comm_.all_gather(mine);
+  Scene& G = global_.scene_;
+  NeighborList& GL = global_.neighbors_;
+  struct Pair {
+    int32_t i, j;
+    Vec3 shear;
+  };
+  std::vector<Pair> list;
+  std::vector<std::vector<std::pair<int32_t, std::pair<Vec3, Vec3>>>> contacts(G.meshes.size());
+  std::vector<BrokenBond> unglued;
+  for (const char* at = all.data(); at < all.data() + all.size();) {
+    const auto n = unpack<uint64_t>(at);
+    for (uint64_t k = 0; k < n; ++k) {
+      const auto g = unpack<int32_t>(at);
+      for (auto* a : {&G.beads.x, &G.beads.v, &G.beads.w, &G.beads.f, &G.beads.t, &GL.x_ref})
+        (*a)[g] = unpack_vec(at);
+      if (rot) G.beads.q[g] = unpack_quat(at);
+      for (PlaneWall& w : G.walls)
+        if (!w.shear.empty()) w.shear[g] = unpack_vec(at);
+    }
+    const auto np = unpack<uint64_t>(at);
+    for (uint64_t k = 0; k < np; ++k) {
+      Pair p;
+      p.i = unpack<int32_t>(at);
+      p.j = unpack<int32_t>(at);
+      p.shear = history ? unpack_vec(at) : Vec3::Zero();
+      list.push_back(p);
+    }
+    for (size_t m = 0; m < G.meshes.size(); ++m) {
+      const auto nc = unpack<uint64_t>(at);
+      for (uint64_t c = 0; c < nc; ++c) {
+        const auto bead = unpack<int32_t>(at);
+        const Vec3 normal = unpack_vec(at), shear = unpack_vec(at);
+        contacts[m].push_back({bead, {normal, shear}});
+      }
+    }
+    const auto na = unpack<uint64_t>(at);
+    for (uint64_t k = 0; k < na; ++k) {
+      const auto gid = unpack<int64_t>(at);
+      const double opening = unpack<double>(at);
+      const auto it = std::lower_bound(G.adhesives.gid.begin(), G.adhesives.gid.end(), gid);
+      G.adhesives.opening[it - G.adhesives.gid.begin()] = opening;
+    }
+    const auto nu = unpack<uint64_t>(at);
+    for (uint64_t k = 0; k < nu; ++k) unglued.push_back(unpack_log(at));
+  }
+  std::sort(list.begin(), list.end(),
+            [](const Pair& a, const Pair& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
+  GL.i.resize(list.size());
+  GL.j.resize(list.size());
+  GL.shear.resize(history ? list.size() : 0);
+  for (size_t k = 0; k < list.size(); ++k) {
+    GL.i[k] = list[k].i;
+    GL.j[k] = list[k].j;
+    if (history) GL.shear[k] = list[k].shear;
+  }
+  GL.builds = PL.builds;
+  for (size_t m = 0; m < G.meshes.size(); ++m) {
+    std::stable_sort(contacts[m].begin(), contacts[m].end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    MeshWall& gm = G.meshes[m];
+    const MeshWall& pm = P.meshes[m];
+    gm.centre = pm.centre;
+    gm.orientation = pm.orientation;
+    gm.velocity = pm.velocity;
+    gm.angular_velocity = pm.angular_velocity;
+    gm.contacts.clear();
+    for (const auto& [bead, ns] : contacts[m]) gm.contacts.push_back(bead, ns.first, ns.second);
+  }
+  size_t at = 0;
+  for (size_t w = 0; w < G.walls.size(); ++w, at += 3) {
+    G.walls[w].point = P.walls[w].point;
+    G.walls[w].velocity = P.walls[w].velocity;
+    G.walls[w].force = Vec3(loads[at], loads[at + 1], loads[at + 2]);
+  }
+  for (MeshWall& m : G.meshes) {
+    m.force = Vec3(loads[at], loads[at + 1], loads[at + 2]);
+    m.torque = Vec3(loads[at + 3], loads[at + 4], loads[at + 5]);
+    at += 6;
+  }
+  G.time = P.time;
+  G.step = P.step;
+  G.book.max_drift2 = drift;
+
+  // The failures in the order they happened (every rank holds the whole bond log; the
+  // adhesive bonds' are their owners').
+  for (const BrokenBond& e : P.broken_bonds) {
+    const auto it = std::lower_bound(G.bonds.gid.begin(), G.bonds.gid.end(), e.bond_gid);
+    G.broken_bonds.push_back(e);
+    G.remove_bond(static_cast<size_t>(it - G.bonds.gid.begin()));
+  }
+  std::sort(unglued.begin(), unglued.end(), [](const BrokenBond& a, const BrokenBond& b) {
+    return a.time != b.time ? a.time < b.time : a.bond_gid < b.bond_gid;
+  });
+  for (const BrokenBond& e : unglued) {
+    const auto it = std::lower_bound(G.adhesives.gid.begin(), G.adhesives.gid.end(), e.bond_gid);
+    G.adhesives.remove(static_cast<size_t>(it - G.adhesives.gid.begin()));
+  }
+  G.broken_adhesives.insert(G.broken_adhesives.end(), unglued.begin(), unglued.end());
+}
+
+void DistributedRun::raise_if_failed(double failed) {
+  if (failed == 0) return;
+  const std::string message = comm_.first_message(error_);
+  throw Error(message);
+}
+
+void DistributedRun::after_drift() {
+  forward();
+  // A list build when any bead has moved half the skin, as one process decides.
+  double flags[2] = {owned_drift2(), error_.empty() ? 0.0 : 1.0};
+  comm_.max(flags, 2);
+  raise_if_failed(flags[1]);
+  const double half = 0.5 * part_.neighbors_.skin;
+  if (flags[0] > half * half) rebuild();
+}
+
+void DistributedRun::after_forces() {
+  // Each failure is told by the owner of the bond's first bead, with what every rank needs to
+  // apply it as one process does (System::break_bonds, Scene::remove_bond).
+  Scene& P = part_.scene_;
+  auto& breaking = part_.kernels_->breaking;
+  struct Failure {
+    BrokenBond log;
+    int32_t chain_i, position_i, split;
+  };
+  std::vector<char> mine;
+  for (const auto& e : breaking) {
+    const int i = P.bonds.i[e.bond], j = P.bonds.j[e.bond];
+    if (static_cast<size_t>(i) >= owned_) continue;
+    const BrokenBond log{P.bonds.gid[e.bond],
+                         P.beads.gid[i],
+                         P.beads.gid[j],
+                         P.bonds.type[e.bond],
+                         P.time,
+                         P.beads.x[i] + 0.5 * P.domain.minimum_image(P.beads.x[j] - P.beads.x[i]),
+                         {e.ratio[0], e.ratio[1], e.ratio[2], e.ratio[3]}};
+    pack_log(mine, log);
+    pack(mine, P.beads.chain[i]);
+    pack(mine, P.beads.position_in_fibre[i]);
+    pack(mine, std::max(P.beads.position_in_fibre[i], P.beads.position_in_fibre[j]));
+  }
+  breaking.clear();
+  double flags[2] = {mine.empty() ? 0.0 : 1.0, error_.empty() ? 0.0 : 1.0};
+  comm_.max(flags, 2);
+  raise_if_failed(flags[1]);
+  if (flags[0] == 0) return;
+  const std::vector<char> all = comm_.all_gather(mine);
+  std::vector<Failure> failures;
+  for (const char* at = all.data(); at < all.data() + all.size();) {
+    Failure f;
+    f.log = unpack_log(at);
+    f.chain_i = unpack<int32_t>(at);
+    f.position_i = unpack<int32_t>(at);
+    f.split = unpack<int32_t>(at);
+    failures.push_back(f);
+  }
+  std::sort(failures.begin(), failures.end(),
+            [](const Failure& a, const Failure& b) { return a.log.bond_gid > b.log.bond_gid; });
+  // In decreasing bond order; a fibre cut twice in a step: the second cut finds bead i in the
+  // chain the first one gave it.
+  struct Relabel {
+    int32_t from, split, to;
+  };
+  std::vector<Relabel> done;
+  for (const Failure& f : failures) {
+    const auto it = std::lower_bound(P.bonds.gid.begin(), P.bonds.gid.end(), f.log.bond_gid);
+    if (it != P.bonds.gid.end() && *it == f.log.bond_gid)
+      P.bonds.remove(static_cast<size_t>(it - P.bonds.gid.begin()));
+    if (P.bond_types[f.log.type].fibre_bond) {
+      int32_t chain = f.chain_i;
+      for (const Relabel& r : done)
+        if (chain == r.from && f.position_i >= r.split) chain = r.to;
+      const int32_t fresh = P.book.next_chain++;
+      for (size_t k = 0; k < P.beads.size(); ++k)
+        if (P.beads.chain[k] == chain && P.beads.position_in_fibre[k] >= f.split)
+          P.beads.chain[k] = fresh;
+      done.push_back({chain, f.split, fresh});
+    } else {
+      const auto key = std::minmax(f.log.gid_i, f.log.gid_j);
+      auto& bonded = P.book.bonded_pairs;
+      const auto at =
+          std::lower_bound(bonded.begin(), bonded.end(), std::make_pair(key.first, key.second));
+      if (at != bonded.end() && *at == std::make_pair(key.first, key.second)) bonded.erase(at);
+    }
+    P.broken_bonds.push_back(f.log);
+  }
+  rebuild();  // the freed pairs may touch from now on
+}
+
+void DistributedRun::step() {
+  const double dt = part_.integration_.dt;
+  const bool verlet = part_.integration_.scheme == Scheme::VelocityVerlet;
+  auto drift = [&](double kick) {
+    try {
+      part_.kick_and_drift(kick, dt);
+      part_.move_walls();
+      part_.scene_.time += dt;
+      ++part_.scene_.step;
+    } catch (const Error& e) {
+      error_ = e.what();
+    }
+    after_drift();
+  };
+  if (verlet) drift(0.5 * dt);
+  try {
+    part_.compute_forces();
+  } catch (const Error& e) {
+    error_ = e.what();
+  }
+  after_forces();
+  if (verlet)
+    part_.integrate_second_half();
+  else
+    drift(dt);
+  try {
+    const int every = part_.integration_.check_every;
+    if (every > 0 && part_.scene_.step % every == 0) part_.check_stability();
+  } catch (const Error& e) {
+    error_ = e.what();
+  }
+}
+
+void DistributedRun::run(int64_t steps) {
+  start();
+  for (int64_t n = 0; n < steps; ++n) step();
+  double failed = error_.empty() ? 0.0 : 1.0;
+  comm_.max(&failed, 1);
+  raise_if_failed(failed);
+  gather();
+}
+
+}  // namespace fibredem

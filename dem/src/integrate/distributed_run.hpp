@@ -1,0 +1,58 @@
+// Steps a System on the ranks of its communicator by spatial decomposition (docs/parallel.md):
+// each rank owns the beads whose centres lie in its brick (parallel/brick_grid.hpp) and holds
+// copies (ghosts) of the other ranks' beads within the ghost cut-off of its brick. A pair or bond
+// with beads on two ranks is computed on both, each keeping the force on its own bead (LAMMPS'
+// newton off), with the pair's history advanced identically on both; ghosts get their owners'
+// positions, velocities and orientations every step.
+//
+// At a list build the ranks alone migrate the beads that left their brick (with their bonds,
+// pair, wall and mesh histories and adhesive bonds), exchange ghosts and build their lists. A bond
+// failure is told to every rank, which applies all of a step's failures in one order (bonds,
+// chains, bonded pairs) and builds its list again, as one process does. The whole scene is cut
+// into parts at the start of a run and gathered on every rank at its end.
+#pragma once
+#include "fibredem/integrate/system.hpp"
+#include "fibredem/parallel/communicator.hpp"
+#include "parallel/brick_grid.hpp"
+#include <unordered_map>
+
+namespace fibredem {
+
+class DistributedRun {
+ public:
+  explicit DistributedRun(System& global);
+  void run(int64_t steps);
+
+ private:
+  // This rank's part of the global scene and list, ghosts the beads its bonds and pairs reach.
+  void start();
+  // Migration, ghosts and a new list, each rank with its neighbours only.
+  void rebuild();
+  // Ghosts within `cutoff` of this rank's brick from the other ranks' owned beads.
+  void exchange_ghosts(double cutoff);
+  void forward();  // the ghosts' positions, velocities and orientations from their owners
+  void gather();   // the owned state of every rank into the global scene
+  double owned_drift2() const;
+  void step();
+  // The checks every rank makes together after a drift (a list build due) and after the forces
+  // (bonds failed: applied on every rank), each ending the run if a rank failed.
+  void after_drift();
+  void after_forces();
+  // Ends every rank with the first rank's error, if any rank has one.
+  void raise_if_failed(double failed);
+  void choose_kernels();
+
+  System& global_;
+  parallel::Communicator comm_;
+  parallel::BrickGrid grid_;
+  std::unordered_map<int64_t, int> global_index_;  // bead gid → index in the global scene
+  System part_;
+  size_t owned_ = 0;  // the part's owned beads come first, then the ghosts
+  std::vector<int> send_to_, recv_from_;
+  std::vector<std::vector<int>> send_beads_;  // owned local indices, per rank sent to
+  std::vector<size_t> recv_first_;            // first ghost of each rank received from
+  std::vector<std::vector<double>> send_buf_, recv_buf_;
+  std::string error_;  // this rank's error in the current step
+};
+
+}  // namespace fibredem

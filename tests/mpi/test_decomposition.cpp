@@ -1,0 +1,135 @@
+// The DEM on several MPI ranks (dem/src/integrate/distributed_run.hpp, docs/parallel.md): ctest
+// runs this binary on 1, 2 and 3 ranks; every rank steps the same scene alone and distributed
+// and compares.
+#include "fibredem/integrate/system.hpp"
+#include "fibredem/parallel/communicator.hpp"
+#include <gtest/gtest.h>
+#include <map>
+#include <random>
+
+using namespace fibredem;
+
+namespace {
+
+constexpr double kA = 10e-6;  // bead radius [m]
+
+// Three layers of 24 fibres of 20 beads along x and y in turn, periodic in x and y, between a
+// floor and a platen moving down at 1 m/s, every bead with a random velocity of up to 1 m/s:
+// bonds and contacts with friction across every subdomain boundary and the periodic ones, walls
+// with history, damping, a list build every few tens of steps (skin 0.1 a), and bonds that break
+// (a strength of 0.03 % strain in tension).
+System network(Scheme scheme) {
+  System s;
+  Material m;  // E = 30 GPa, G = 11.5 GPa (the defaults)
+  m.transverse_modulus = 1.1e9;
+  m.friction = 0.3;
+  const int mat = s.edit().add_material(m);
+  const int per_layer = 24, layers = 3;
+  const double side = 60 * kA, pitch = side / per_layer, gap = 1.9 * kA, z0 = 0.95 * kA;
+  s.edit().domain.lo = Vec3(0, 0, 0);
+  s.edit().domain.hi = Vec3(side, side, 10 * kA);
+  s.edit().domain.periodic[0] = s.edit().domain.periodic[1] = true;
+  std::mt19937 rng(6);
+  std::uniform_real_distribution<double> along(0, side), speed(-1, 1);
+  for (int layer = 0; layer < layers; ++layer)
+    for (int f = 0; f < per_layer; ++f) {
+      const double centre = along(rng), across = (f + 0.5) * pitch, z = z0 + layer * gap;
+      std::vector<Vec3> beads;
+      for (int k = 0; k < 20; ++k) {
+        const double p = centre + (k - 9.5) * 2 * kA;
+        beads.push_back(layer % 2 ? Vec3(across, p, z) : Vec3(p, across, z));
+      }
+      s.edit().add_fibre(beads, kA, mat);
+    }
+  for (Vec3& v : s.edit().beads.v) v = Vec3(speed(rng), speed(rng), 0.3 * speed(rng));
+  for (BondType& t : s.edit().bond_types) t.Fr0 = t.kn * 3e-4 * 2 * kA;
+  PlaneWall floor, platen;
+  floor.name = "floor";
+  platen.name = "platen";
+  platen.point = Vec3(0, 0, 2 * z0 + (layers - 1) * gap);
+  platen.normal = Vec3(0, 0, -1);
+  platen.velocity = Vec3(0, 0, -1);
+  s.edit().walls = {floor, platen};
+  s.edit().gravity = Vec3(0, 0, -9.81);
+  s.edit_contact().normal = NormalLaw::Linear;
+  s.edit_contact().skin = 0.1 * kA;
+  s.edit_integration().scheme = scheme;
+  s.edit_integration().local_damping = 0.05;
+  s.edit_integration().threads = 1;
+  s.set_up();
+  return s;
+}
+
+// The largest distance between the beads of equal gid, over the bead radius.
+double largest_gap(const System& a, const System& b) {
+  std::map<int64_t, Vec3> at;
+  for (size_t k = 0; k < a.scene().beads.size(); ++k)
+    at[a.scene().beads.gid[k]] = a.scene().beads.x[k];
+  double d = 0;
+  for (size_t k = 0; k < b.scene().beads.size(); ++k)
+    d = std::max(d, (at.at(b.scene().beads.gid[k]) - b.scene().beads.x[k]).norm());
+  return d / kA;
+}
+
+class Decomposition : public ::testing::TestWithParam<Scheme> {};
+
+// Bit-identical to one process is out of reach (the force sums run in another order), so: the
+// same trajectories to round-off over 600 steps in three runs, the same list builds, the same
+// bonds failing at the same steps, the same wall forces.
+TEST_P(Decomposition, SameTrajectoriesAsOneProcess) {
+  const parallel::Communicator world = parallel::Communicator::world();
+  System alone = network(GetParam()), ranks = network(GetParam());
+  ranks.distribute(world);
+  for (int run = 0; run < 3; ++run) {
+    alone.run(200);
+    ranks.run(200);
+    SCOPED_TRACE(::testing::Message() << "after " << 200 * (run + 1) << " steps");
+    EXPECT_EQ(alone.scene().step, ranks.scene().step);
+    EXPECT_LT(largest_gap(alone, ranks), 1e-10);
+    EXPECT_EQ(alone.neighbors().builds, ranks.neighbors().builds);
+    ASSERT_EQ(alone.scene().broken_bonds.size(), ranks.scene().broken_bonds.size());
+    for (size_t k = 0; k < alone.scene().broken_bonds.size(); ++k) {
+      EXPECT_EQ(alone.scene().broken_bonds[k].bond_gid, ranks.scene().broken_bonds[k].bond_gid);
+      EXPECT_EQ(alone.scene().broken_bonds[k].time, ranks.scene().broken_bonds[k].time);
+    }
+    for (size_t w = 0; w < 2; ++w) {
+      const Vec3 f1 = alone.scene().walls[w].force, f2 = ranks.scene().walls[w].force;
+      EXPECT_LT((f1 - f2).norm(), 1e-8 * f1.norm()) << alone.scene().walls[w].name;
+    }
+  }
+  EXPECT_GT(alone.neighbors().builds, 8);
+  EXPECT_GT(alone.scene().broken_bonds.size(), 5u);
+  const double e1 = alone.energies().strain(), e2 = ranks.energies().strain();
+  EXPECT_NEAR(e1, e2, 1e-9 * e1);
+  if (world.rank() == 0)
+    std::printf("%d ranks: %lld list builds, %zu bonds broken, largest gap %.3g a\n", world.size(),
+                static_cast<long long>(alone.neighbors().builds), alone.scene().broken_bonds.size(),
+                largest_gap(alone, ranks));
+}
+
+INSTANTIATE_TEST_SUITE_P(Schemes, Decomposition,
+                         ::testing::Values(Scheme::SymplecticEuler, Scheme::VelocityVerlet));
+
+// An instability found on one rank ends the run on every rank with that rank's message.
+TEST(DecompositionErrors, AnInstabilityOnOneRankStopsEveryRank) {
+  const parallel::Communicator world = parallel::Communicator::world();
+  System s = network(Scheme::SymplecticEuler);
+  s.distribute(world);
+  s.edit_integration().check_every = 1;
+  s.set_up();
+  s.drive().beads.v[17] = Vec3(1e6, 0, 0);
+  try {
+    s.run(5);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("unstable at step 1"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  parallel::init_mpi(argc, argv);
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
