@@ -13,6 +13,9 @@
 // time) one neighbour-list build and each force loop; their means are scaled by the builds and
 // steps of that tenth; integration and the rest is what remains of the measured run time.
 //
+// Under mpirun the scene is decomposed over the ranks (docs/parallel.md) and rank 0 prints; the
+// time split is then that of the whole scene on one process.
+//
 //   b1_settling [--steps N] [--threads N] [--write-data FILE] [--final FILE] [--checkpoint FILE]
 //     --threads N        OpenMP threads (integration.threads; default 1)
 //     --write-data FILE  also write the initial spheres as a LIGGGHTS data file (in.b1 reads it)
@@ -100,6 +103,9 @@ void write_data(const System& s, const char* path) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  parallel::init_mpi(argc, argv);
+  const parallel::Communicator world = parallel::Communicator::world();
+  if (world.rank() > 0) std::freopen("/dev/null", "w", stdout);
   int64_t steps = 10000;
   int threads = 1;
   const char* data = nullptr;
@@ -131,9 +137,12 @@ int main(int argc, char** argv) {
   const auto t_setup = Clock::now();
   s.edit_integration().threads = threads;
   s.set_up();
-  std::printf("B1 FibreNet: %zu spheres, %lld steps, dt = %.3g s, %s, kernels: %s, %d thread%s\n",
-              N, static_cast<long long>(steps), s.dt(), "velocity Verlet",
-              s.kernel_description().c_str(), threads, threads == 1 ? "" : "s");
+  s.distribute(world);
+  std::printf(
+      "B1 FibreNet: %zu spheres, %lld steps, dt = %.3g s, %s, kernels: %s, %d rank%s × %d "
+      "thread%s\n",
+      N, static_cast<long long>(steps), s.dt(), "velocity Verlet", s.kernel_description().c_str(),
+      world.size(), world.size() == 1 ? "" : "s", threads, threads == 1 ? "" : "s");
   std::printf("set-up: %.3f s\n", seconds(t_setup, Clock::now()));
 
   // The timed run, in ten chunks; the phases are sampled on a copy before and after each chunk.
@@ -183,8 +192,8 @@ int main(int argc, char** argv) {
       "kinetic energy %.4e J\n",
       1e3 * mean_z, 1e3 * top, 1e3 * z.back(), ke);
 
-  if (checkpoint_path) checkpoint::save(checkpoint_path, s);
-  if (final_path) {
+  if (checkpoint_path && world.rank() == 0) checkpoint::save(checkpoint_path, s);
+  if (final_path && world.rank() == 0) {
     FILE* f = std::fopen(final_path, "w");
     if (!f) {
       std::perror(final_path);

@@ -49,6 +49,7 @@ BrokenBond unpack_log(const char*& at) {
 
 // Every field of bead l, and its appending to another set of beads.
 void pack_bead(std::vector<char>& b, const Beads& s, size_t l) {
+  if (b.capacity() < b.size() + 256) b.reserve(2 * b.size() + 256);
   for (const auto* a : {&s.x, &s.v, &s.f, &s.w, &s.t}) pack_vec(b, (*a)[l]);
   if (s.has_orientation()) pack_quat(b, s.q[l]);
   for (const auto* a : {&s.radius, &s.mass, &s.inertia, &s.inv_mass, &s.inv_inertia})
@@ -95,11 +96,10 @@ BondRecord unpack_bond(const char*& at) {
   return r;
 }
 
-// A pair's tangential history, oriented from the bead of lower gid to the higher.
+// A pair's tangential history, oriented from bead a to bead b (gids).
 struct History {
   int64_t a, b;
   Vec3 shear;
-  bool operator<(const History& o) const { return a != o.a ? a < o.a : b < o.b; }
 };
 
 struct MeshContact {
@@ -162,7 +162,11 @@ DistributedRun::DistributedRun(System& global) : global_(global), comm_(global.c
     throw Error("integration.bond_substeps > 1 does not run on more than one rank yet");
   const Scene& G = global_.scene_;
   grid_ = parallel::BrickGrid::of(G.domain.lo, G.domain.hi, comm_.size());
-  for (size_t b = 0; b < G.beads.size(); ++b) global_index_[G.beads.gid[b]] = static_cast<int>(b);
+  int64_t gids = 0;
+  for (int64_t g : G.beads.gid) gids = std::max(gids, g + 1);
+  global_of_gid_.assign(gids, -1);
+  local_of_gid_.assign(gids, -1);
+  for (size_t b = 0; b < G.beads.size(); ++b) global_of_gid_[G.beads.gid[b]] = static_cast<int>(b);
 }
 
 void DistributedRun::choose_kernels() {
@@ -335,8 +339,7 @@ void DistributedRun::rebuild() {
     for (size_t k = 0; k < L.size(); ++k) {
       const size_t i = L.i[k], j = L.j[k];
       if ((i >= owned_ && j >= owned_) || L.shear[k].squaredNorm() == 0) continue;
-      const int64_t a = B.gid[i], b = B.gid[j];
-      held.push_back(a < b ? History{a, b, L.shear[k]} : History{b, a, Vec3(-L.shear[k])});
+      held.push_back({B.gid[i], B.gid[j], L.shear[k]});
     }
 
   // Migration: an owned bead whose centre left the brick goes to its new owner with its bonds,
@@ -368,11 +371,9 @@ void DistributedRun::rebuild() {
     for (size_t k = 0; k < L.size(); ++k)
       for (size_t end : {static_cast<size_t>(L.i[k]), static_cast<size_t>(L.j[k])})
         if (leaving(end) && L.shear[k].squaredNorm() > 0) {
-          const int64_t a = B.gid[L.i[k]], b = B.gid[L.j[k]];
-          const History h = a < b ? History{a, b, L.shear[k]} : History{b, a, Vec3(-L.shear[k])};
-          pack(history_to[dest[end]], h.a);
-          pack(history_to[dest[end]], h.b);
-          pack_vec(history_to[dest[end]], h.shear);
+          pack(history_to[dest[end]], B.gid[L.i[k]]);
+          pack(history_to[dest[end]], B.gid[L.j[k]]);
+          pack_vec(history_to[dest[end]], L.shear[k]);
           ++n_history[dest[end]];
         }
   std::vector<MeshContact> contacts;
@@ -467,9 +468,10 @@ void DistributedRun::rebuild() {
   exchange_ghosts(cutoff);
   for (PlaneWall& w : P.walls)
     if (!w.shear.empty()) w.shear.resize(B.size(), Vec3::Zero());
-  std::unordered_map<int64_t, int> local;
-  local.reserve(2 * B.size());
-  for (size_t l = 0; l < B.size(); ++l) local[B.gid[l]] = static_cast<int>(l);
+  for (size_t l = 0; l < mapped_.size(); ++l) local_of_gid_[mapped_[l]] = -1;
+  mapped_ = B.gid;
+  for (size_t l = 0; l < B.size(); ++l) local_of_gid_[B.gid[l]] = static_cast<int>(l);
+  auto local = [&](int64_t gid) { return local_of_gid_[gid]; };
 
   // The bonds of the owned beads, in gid order.
   std::sort(bonds.begin(), bonds.end(),
@@ -479,14 +481,14 @@ void DistributedRun::rebuild() {
               bonds.end());
   Bonds kept;
   for (const BondRecord& r : bonds) {
-    const auto i = local.find(r.bead_i), j = local.find(r.bead_j);
-    const bool has_i = i != local.end() && static_cast<size_t>(i->second) < owned_,
-               has_j = j != local.end() && static_cast<size_t>(j->second) < owned_;
+    const int i = local(r.bead_i), j = local(r.bead_j);
+    const bool has_i = i >= 0 && static_cast<size_t>(i) < owned_,
+               has_j = j >= 0 && static_cast<size_t>(j) < owned_;
     if (!has_i && !has_j) continue;
-    if (i == local.end() || j == local.end())
+    if (i < 0 || j < 0)
       throw Error(fmt::format("bond {} reaches beyond the ghost cut-off {:.4g} m", r.gid, cutoff));
-    kept.i.push_back(i->second);
-    kept.j.push_back(j->second);
+    kept.i.push_back(i);
+    kept.j.push_back(j);
     kept.gid.push_back(r.gid);
     kept.type.push_back(r.type);
     kept.length0.push_back(r.length0);
@@ -496,17 +498,17 @@ void DistributedRun::rebuild() {
   P.bonds = std::move(kept);
   std::stable_sort(contacts.begin(), contacts.end(),
                    [&](const MeshContact& a, const MeshContact& b) {
-    return local[a.bead] < local[b.bead];
+    return local(a.bead) < local(b.bead);
   });
   for (MeshWall& m : P.meshes) m.contacts.clear();
   for (const MeshContact& c : contacts)
-    P.meshes[c.mesh].contacts.push_back(local[c.bead], c.normal, c.shear);
+    P.meshes[c.mesh].contacts.push_back(local(c.bead), c.normal, c.shear);
   std::sort(glue.begin(), glue.end(),
             [](const Adhesive& a, const Adhesive& b) { return a.gid < b.gid; });
   AdhesiveBonds glued;
   glued.next_gid = P.adhesives.next_gid;
   for (const Adhesive& a : glue) {
-    glued.bead.push_back(local[a.bead]);
+    glued.bead.push_back(local(a.bead));
     glued.wall.push_back(a.wall);
     glued.type.push_back(a.type);
     glued.gid.push_back(a.gid);
@@ -519,26 +521,32 @@ void DistributedRun::rebuild() {
   // The list: the pairs with an owned bead, each with the history it had.
   NeighborList& list = part_.neighbors_;
   const ContactExclusion excluded{part_.contact_.exclusion_bonds, &P.book.bonded_pairs};
-  list.build(B, P.domain, excluded, false, nullptr, global_.kernels_->threads);
-  std::sort(held.begin(), held.end());
+  const Vec3 box = P.domain.length();
+  const double occupied = std::min(1.0, (box.x() / grid_.nx + 2 * cutoff) / box.x()) *
+                          std::min(1.0, (box.y() / grid_.ny + 2 * cutoff) / box.y());
+  // The histories held, named by the new local indices, are what the build carries over.
+  list.i.clear();
+  list.j.clear();
+  list.shear.clear();
+  for (const History& h : held) {
+    const int a = local(h.a), b = local(h.b);
+    if (a < 0 || b < 0) continue;
+    list.i.push_back(a);
+    list.j.push_back(b);
+    list.shear.push_back(h.shear);
+  }
+  list.build(B, P.domain, excluded, friction, nullptr, global_.kernels_->threads, occupied);
   size_t n = 0;
   for (size_t k = 0; k < list.size(); ++k)
     if (static_cast<size_t>(list.i[k]) < owned_ || static_cast<size_t>(list.j[k]) < owned_) {
       list.i[n] = list.i[k];
       list.j[n] = list.j[k];
+      if (friction) list.shear[n] = list.shear[k];
       ++n;
     }
   list.i.resize(n);
   list.j.resize(n);
-  list.shear.assign(friction ? n : 0, Vec3::Zero());
-  if (friction)
-    for (size_t k = 0; k < n; ++k) {
-      const int64_t a = B.gid[list.i[k]], b = B.gid[list.j[k]];
-      const History key{std::min(a, b), std::max(a, b), Vec3::Zero()};
-      const auto it = std::lower_bound(held.begin(), held.end(), key);
-      if (it != held.end() && it->a == key.a && it->b == key.b)
-        list.shear[k] = a < b ? it->shear : Vec3(-it->shear);
-    }
+  if (friction) list.shear.resize(n);
   P.book.max_drift2 = 0;
   choose_kernels();
 }
@@ -621,7 +629,7 @@ void DistributedRun::gather() {
   const NeighborList& PL = part_.neighbors_;
   const Beads& B = P.beads;
   const bool rot = B.has_orientation(), history = !PL.shear.empty();
-  auto global = [&](size_t l) { return global_index_.at(B.gid[l]); };
+  auto global = [&](size_t l) { return global_of_gid_[B.gid[l]]; };
   std::vector<char> mine;
   pack(mine, static_cast<uint64_t>(owned_));
   for (size_t l = 0; l < owned_; ++l) {

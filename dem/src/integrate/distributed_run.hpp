@@ -14,7 +14,6 @@
 #include "fibredem/integrate/system.hpp"
 #include "fibredem/parallel/communicator.hpp"
 #include "parallel/brick_grid.hpp"
-#include <unordered_map>
 
 namespace fibredem {
 
@@ -45,7 +44,9 @@ class DistributedRun {
   System& global_;
   parallel::Communicator comm_;
   parallel::BrickGrid grid_;
-  std::unordered_map<int64_t, int> global_index_;  // bead gid → index in the global scene
+  std::vector<int> global_of_gid_;  // bead gid → index in the global scene
+  std::vector<int> local_of_gid_;   // bead gid → index in the part (−1: not there)
+  std::vector<int64_t> mapped_;     // the gids local_of_gid_ holds
   System part_;
   size_t owned_ = 0;  // the part's owned beads come first, then the ghosts
   std::vector<int> send_to_, recv_from_;

@@ -16,10 +16,11 @@ struct CellGrid {
   // The factor a cell grows by while there are too many: ≈ 2^(1/3), so that each growth halves
   // the number of cells of a 3D grid (1.26³ = 2.0004).
   static constexpr double kCellGrowth = 1.26;
-  CellGrid(const Domain& d, double min_cell, size_t beads) {
+  CellGrid(const Domain& d, double min_cell, size_t beads, double occupied) {
     lo = d.lo;
-    // Cap the number of cells at ~2 per bead so sparse scenes in big boxes stay cheap.
-    const double max_cells = std::max<double>(27.0, 2.0 * static_cast<double>(beads));
+    // Cap the number of cells at ~2 per bead (in the occupied share of the box) so sparse scenes
+    // in big boxes stay cheap.
+    const double max_cells = std::max<double>(27.0, 2.0 * static_cast<double>(beads) / occupied);
     double cell = min_cell;
     const Vec3 L = length = d.length();
     while ((L[0] / cell) * (L[1] / cell) * (L[2] / cell) > max_cells) cell *= kCellGrowth;
@@ -46,7 +47,8 @@ struct CellGrid {
 }  // namespace
 
 void NeighborList::build(const Beads& beads, const Domain& domain, const ContactExclusion& excluded,
-                         bool keep_history, std::vector<int>* cell_order, int threads) {
+                         bool keep_history, std::vector<int>* cell_order, int threads,
+                         double occupied) {
   const size_t N = beads.size();
   // Active history by the pair's lower bead index (the list names the current beads; a sort may
   // have swapped i and j), oriented from the lower to the higher: first[a]..first[a+1] in `carried`.
@@ -73,7 +75,7 @@ void NeighborList::build(const Beads& beads, const Domain& domain, const Contact
 
   double amax = 0;
   for (double a : beads.radius) amax = std::max(amax, a);
-  const CellGrid grid(domain, 2 * amax + skin, N);
+  const CellGrid grid(domain, 2 * amax + skin, N, occupied);
 
   // Counting sort of beads by cell: head[c]..head[c+1] in `sorted`, their positions (in the image
   // of their cell) and radii in cell order in `at`, contiguous for the search.

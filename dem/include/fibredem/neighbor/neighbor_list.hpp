@@ -33,8 +33,11 @@ struct NeighborList {
 
   size_t size() const { return i.size(); }
   // The beads in cell order go to *cell_order if given. The list does not depend on `threads`.
+  // `occupied`: the share of the box the beads lie in (a rank's brick with its ghosts), which
+  // scales the number of cells.
   void build(const Beads& beads, const Domain& domain, const ContactExclusion& excluded,
-             bool keep_history, std::vector<int>* cell_order = nullptr, int threads = 1);
+             bool keep_history, std::vector<int>* cell_order = nullptr, int threads = 1,
+             double occupied = 1);
 };
 
 }  // namespace fibredem
