@@ -2,8 +2,10 @@
 // runs this binary on 1, 2 and 3 ranks; every rank steps the same scene alone and distributed
 // and compares.
 #include "fibredem/integrate/system.hpp"
+#include "fibredem/io/output.hpp"
 #include "fibredem/parallel/communicator.hpp"
 #include <gtest/gtest.h>
+#include <cmath>
 #include <map>
 #include <random>
 
@@ -124,6 +126,109 @@ TEST(DecompositionErrors, AnInstabilityOnOneRankStopsEveryRank) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("unstable at step 1"), std::string::npos) << e.what();
   }
+}
+
+// Two layers of spheres between a floor and a platen, 1 % into each other and into the walls,
+// the lower layer sliding at +10 m/s and the upper one at −10 m/s in a box periodic in x and y of
+// 20 a: every bead crosses the subdomain boundaries many times, carrying its wall histories and
+// the histories of the pairs it slides in.
+System sliding_layers() {
+  System s;
+  Material m;
+  m.transverse_modulus = 1.1e9;
+  m.friction = 0.5;
+  const int mat = s.edit().add_material(m);
+  s.edit().domain.lo = Vec3(0, 0, 0);
+  s.edit().domain.hi = Vec3(20 * kA, 20 * kA, 6 * kA);
+  s.edit().domain.periodic[0] = s.edit().domain.periodic[1] = true;
+  for (int layer = 0; layer < 2; ++layer)
+    for (int ix = 0; ix < 5; ++ix)
+      for (int iy = 0; iy < 5; ++iy) {
+        const Vec3 x((4 * ix + 1 + layer) * kA, (4 * iy + 2) * kA, (0.99 + 1.98 * layer) * kA);
+        const int b = static_cast<int>(s.scene().beads.size());
+        s.edit().add_fibre({x}, kA, mat);
+        s.edit().beads.v[b] = Vec3(layer ? -10 : 10, 0, 0);
+      }
+  PlaneWall floor, platen;
+  floor.name = "floor";
+  platen.name = "platen";
+  platen.point = Vec3(0, 0, 3.96 * kA);
+  platen.normal = Vec3(0, 0, -1);
+  s.edit().walls = {floor, platen};
+  s.edit_contact().normal = NormalLaw::Hertz;
+  s.edit_integration().threads = 1;
+  s.set_up();
+  return s;
+}
+
+TEST(DecompositionMigration, HistoriesTravelWithTheBeads) {
+  const parallel::Communicator world = parallel::Communicator::world();
+  System alone = sliding_layers(), ranks = sliding_layers();
+  ranks.distribute(world);
+  const int steps = static_cast<int>(std::ceil(20 * kA / 10 / alone.dt()));  // a box length
+  for (int run = 0; run < 4; ++run) {
+    alone.run(steps / 4);
+    ranks.run(steps / 4);
+    EXPECT_LT(largest_gap(alone, ranks), 1e-10);
+    for (size_t w = 0; w < 2; ++w) {
+      const Vec3 f1 = alone.scene().walls[w].force, f2 = ranks.scene().walls[w].force;
+      EXPECT_LT((f1 - f2).norm(), 1e-9 * f1.norm());
+      // The wall histories, by bead gid.
+      std::map<int64_t, Vec3> wall;
+      for (size_t k = 0; k < alone.scene().beads.size(); ++k)
+        wall[alone.scene().beads.gid[k]] = alone.scene().walls[w].shear[k];
+      size_t held = 0;
+      for (size_t k = 0; k < ranks.scene().beads.size(); ++k) {
+        const Vec3 ref = wall.at(ranks.scene().beads.gid[k]);
+        EXPECT_LT((ranks.scene().walls[w].shear[k] - ref).norm(), 1e-9 * kA);
+        held += ref.norm() > 0;
+      }
+      EXPECT_EQ(held, 25u);
+    }
+    // The pair histories, by the pair's gids.
+    std::map<std::pair<int64_t, int64_t>, Vec3> history;
+    const NeighborList& l1 = alone.neighbors();
+    const Beads& b1 = alone.scene().beads;
+    for (size_t k = 0; k < l1.size(); ++k) {
+      const int64_t a = b1.gid[l1.i[k]], b = b1.gid[l1.j[k]];
+      history[{std::min(a, b), std::max(a, b)}] = a < b ? l1.shear[k] : Vec3(-l1.shear[k]);
+    }
+    const NeighborList& l2 = ranks.neighbors();
+    const Beads& b2 = ranks.scene().beads;
+    size_t sliding = 0;
+    for (size_t k = 0; k < l2.size(); ++k) {
+      const int64_t a = b2.gid[l2.i[k]], b = b2.gid[l2.j[k]];
+      const Vec3 h = a < b ? l2.shear[k] : Vec3(-l2.shear[k]);
+      const Vec3 ref = history.at({std::min(a, b), std::max(a, b)});
+      EXPECT_LT((h - ref).norm(), 1e-9 * kA);
+      sliding += ref.norm() > 0;
+    }
+    EXPECT_GT(sliding, 10u);
+  }
+}
+
+// A checkpoint written by a run on all ranks goes on on one process and on all ranks, each as the
+// uninterrupted run on one process.
+TEST(DecompositionRestart, ACheckpointGoesOnAtAnotherRankCount) {
+  const parallel::Communicator world = parallel::Communicator::world();
+  System alone = network(Scheme::SymplecticEuler), ranks = network(Scheme::SymplecticEuler);
+  ranks.distribute(world);
+  alone.run(600);
+  ranks.run(300);
+  const std::string path = ::testing::TempDir() + "decomposition_restart.h5";
+  if (world.rank() == 0) checkpoint::save(path, ranks);
+  double barrier = 0;
+  world.max(&barrier, 1);
+  System on_one = checkpoint::load(path), on_all = checkpoint::load(path);
+  on_all.distribute(world);
+  on_one.run(300);
+  on_all.run(300);
+  EXPECT_LT(largest_gap(alone, on_one), 1e-10);
+  EXPECT_LT(largest_gap(alone, on_all), 1e-10);
+  EXPECT_EQ(alone.scene().broken_bonds.size(), on_all.scene().broken_bonds.size());
+  EXPECT_EQ(alone.neighbors().builds, on_all.neighbors().builds);
+  world.max(&barrier, 1);
+  if (world.rank() == 0) std::remove(path.c_str());
 }
 
 }  // namespace
