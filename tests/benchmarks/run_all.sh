@@ -10,3 +10,4 @@ work=${2:-/tmp/fibrenet-bench}
 "$here/network_bench.sh" "$build" "$work"
 "$here/skips.sh" "$build" "$work"
 "$here/time_to_solution.sh" "$build"
+"$here/mpi_speedup.sh" "$build"
