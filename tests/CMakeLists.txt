@@ -49,6 +49,9 @@ endfunction()
 # Faults of `fibrenet run`: concurrent runs, signals, SIGKILL, a full disk, --from, --resume.
 add_python_test_classes(faults tests.faults.test_run_faults
                         ConcurrentRun Interrupt Kill WriteFailure FromAndResume)
+# `fibrenet run --np 2` of a TOML case (docs/parallel.md).
+add_python_test_classes(faults tests.faults.test_ranks Ranks)
+set_tests_properties(faults.Ranks PROPERTIES PROCESSORS 2)
 if(FIBRENET_WITH_OPENFOAM)
   # fibreFoam's validation (tests/coupling).
   add_python_test_classes(coupling tests.coupling.test_fibrefoam SphereTerminalVelocity

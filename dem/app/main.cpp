@@ -7,7 +7,10 @@
 #include <algorithm>
 #include <cmath>
 #include <csignal>
+#include <cstring>
 #include <fmt/format.h>
+#include <thread>
+#include <unistd.h>
 
 using namespace fibredem;
 
@@ -57,9 +60,51 @@ void check(const std::string& path) {
         bond->name);
 }
 
+// `fibrenet run CASE --np N` of a TOML case: this command again under `mpirun -np N`, without the
+// --np option (Open MPI's run-as-root variables set as for fibreFoam). Returns only on failure.
+int run_on_ranks(int argc, char** argv, int processes) {
+  if (geteuid() == 0) {
+    setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+    setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  }
+  char self[4096];
+  const ssize_t n = readlink("/proc/self/exe", self, sizeof(self) - 1);
+  if (n <= 0) throw Error("cannot find this program's path (/proc/self/exe)");
+  self[n] = '\0';
+  std::vector<std::string> args = {"mpirun", "-np", std::to_string(processes), "--oversubscribe",
+                                   self};
+  for (int k = 1; k < argc; ++k) {
+    const std::string a = argv[k];
+    if (a == "--np" || a == "-n") {
+      ++k;
+      continue;
+    }
+    if (a.rfind("--np=", 0) == 0) continue;
+    args.push_back(a);
+  }
+  std::vector<char*> exec;
+  for (std::string& a : args) exec.push_back(a.data());
+  exec.push_back(nullptr);
+  execvp("mpirun", exec.data());
+  throw Error(fmt::format("cannot start mpirun: {}", std::strerror(errno)));
+}
+
+// An error on MPI ranks: rank 0 says it and ends every rank; another rank says it (naming itself)
+// only if rank 0, which has most likely met the same error, has not ended the run within 10 s.
+[[noreturn]] void fail_on_ranks(const parallel::Communicator& world, const std::string& line,
+                                int code) {
+  if (world.rank() > 0) std::this_thread::sleep_for(std::chrono::seconds(10));
+  fmt::print(stderr, "fibrenet{}: {}\n",
+             world.rank() > 0 ? fmt::format(" (rank {})", world.rank()) : std::string(), line);
+  std::fflush(stderr);
+  world.abort(code);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  parallel::init_mpi(argc, argv);
+  const parallel::Communicator world = parallel::Communicator::world();
   CLI::App app{"FibreNet: fibre DEM process simulator"};
   app.require_subcommand(1);
   std::string case_path;
@@ -78,7 +123,9 @@ int main(int argc, char** argv) {
   run->add_flag("--resume", run_options.resume,
                 "go on with the interrupted stage from its partial checkpoint in the output "
                 "directory");
-  run->add_option("-n,--np", processes, "OpenFOAM case: MPI processes (system/decomposeParDict)")
+  run->add_option("-n,--np", processes,
+                  "MPI processes: a TOML case's DEM on that many ranks (docs/parallel.md); an "
+                  "OpenFOAM case's fibreFoam (system/decomposeParDict)")
       ->capture_default_str();
   CLI::App* chk = app.add_subcommand("check", "build and set up a case without stepping");
   chk->add_option("case", case_path, "case file (TOML)")->required();
@@ -111,6 +158,11 @@ int main(int argc, char** argv) {
                         case_path));
       run_openfoam_case(case_path, processes);
     } else if (*run) {
+      if (processes > 1 && !world.distributed()) return run_on_ranks(argc, argv, processes);
+      if (run->count("--np") && processes != world.size())
+        throw Error(fmt::format("--np {} under an MPI launcher that started {} processes",
+                                processes, world.size()));
+      run_options.on_ranks = world.distributed();
       // SIGINT, SIGTERM: the stage stops after its current step, its files complete; a second
       // one ends the process at once (its files are still whole: every write is committed).
       for (int sig : {SIGINT, SIGTERM})
@@ -126,9 +178,11 @@ int main(int argc, char** argv) {
     if (*params) fmt::print("{}", parameter_reference(markdown));
     if (*layout) fmt::print("{}", layout::reference(markdown));
   } catch (const Interrupted& e) {
+    if (world.distributed()) fail_on_ranks(world, e.what(), 128 + e.signal);
     fmt::print(stderr, "fibrenet: {}\n", e.what());
     return 128 + e.signal;  // as a shell reports a process ended by the signal
   } catch (const std::exception& e) {
+    if (world.distributed()) fail_on_ranks(world, fmt::format("error: {}", e.what()), 1);
     fmt::print(stderr, "fibrenet: error: {}\n", e.what());
     return 1;
   }

@@ -207,6 +207,40 @@ TEST(DecompositionMigration, HistoriesTravelWithTheBeads) {
   }
 }
 
+// A rank may own nothing: one fibre in a corner of the fibre scene's box, 1 % into the floor.
+TEST(DecompositionMigration, RanksWithoutBeads) {
+  const parallel::Communicator world = parallel::Communicator::world();
+  auto corner = [] {
+    System s;
+    Material m;
+    m.transverse_modulus = 1.1e9;
+    m.friction = 0.3;
+    const int mat = s.edit().add_material(m);
+    s.edit().domain.lo = Vec3(0, 0, 0);
+    s.edit().domain.hi = Vec3(60 * kA, 60 * kA, 10 * kA);
+    s.edit().domain.periodic[0] = s.edit().domain.periodic[1] = true;
+    std::vector<Vec3> beads;
+    for (int k = 0; k < 5; ++k) beads.push_back(Vec3((3 + 2 * k) * kA, 3 * kA, 0.99 * kA));
+    s.edit().add_fibre(beads, kA, mat);
+    s.edit().walls = {PlaneWall{}};
+    s.edit().gravity = Vec3(0, 0, -9.81e4);
+    s.edit_contact().normal = NormalLaw::Linear;
+    s.edit_integration().threads = 1;
+    s.set_up();
+    return s;
+  };
+  System alone = corner(), ranks = corner();
+  ranks.distribute(world);
+  for (int run = 0; run < 10; ++run) {
+    alone.run(200);
+    ranks.run(200);
+    EXPECT_LT(largest_gap(alone, ranks), 1e-10);
+    const Vec3 f = alone.scene().walls[0].force;
+    EXPECT_LE((f - ranks.scene().walls[0].force).norm(), 1e-9 * f.norm());
+  }
+  EXPECT_GT(alone.scene().beads.x[0].z(), 1.5 * kA);  // it bounced off the floor
+}
+
 // A checkpoint written by a run on all ranks goes on on one process and on all ranks, each as the
 // uninterrupted run on one process.
 TEST(DecompositionRestart, ACheckpointGoesOnAtAnotherRankCount) {

@@ -5,6 +5,7 @@
 #include "fibredem/io/output.hpp"
 #include "case/output_lock.hpp"
 #include "case/provenance.hpp"
+#include "case/scratch_directory.hpp"
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -12,6 +13,7 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <map>
+#include <optional>
 
 namespace fibredem {
 
@@ -38,6 +40,13 @@ class Schedule {
     if (interval_ <= 0 || t < next_ - 0.5 * dt) return false;
     skip_past(t, dt);
     return true;
+  }
+  // Steps of dt from time t that surely end at or before the step where the next event is due
+  // (one short of it, so round-off in t cannot carry a chunk past it); at least 1.
+  int64_t steps_before(double t, double dt) const {
+    if (interval_ <= 0) return std::numeric_limits<int64_t>::max();
+    const double steps = std::ceil((next_ - 0.5 * dt - t) / dt) - 1;
+    return steps < 1 ? 1 : steps > 1e15 ? int64_t{1000000000000000} : static_cast<int64_t>(steps);
   }
   // The state after the events up to time t: the first event time after t (same additions as a
   // run that went through them, so a resumed run schedules the same steps).
@@ -95,21 +104,33 @@ class Driver final : public StageRun {
     std::fflush(progress_);
   }
 
+  // Step by step on one process; on MPI ranks in runs up to the next due event (snapshot, row,
+  // checkpoint), which the ranks step without gathering the scene between.
   bool advance(int64_t steps) override {
     requested_ += steps;
+    const bool ranks = s_.communicator().distributed();
     while (done_ < requested_) {
-      s_.step_once();
-      ++done_;
+      const double t = s_.scene().time, dt = s_.dt();
+      const int64_t chunk =
+          ranks ? std::min({requested_ - done_, snapshots_.steps_before(t, dt),
+                            rows_.steps_before(t, dt), checkpoints_.steps_before(t, dt)})
+                : 1;
+      s_.run(chunk);
+      done_ += chunk;
       if (snapshots_.due(s_.scene().time, s_.dt())) snapshot();
       if (rows_.due(s_.scene().time, s_.dt())) row();
       if (checkpoints_.due(s_.scene().time, s_.dt())) save_partial();
-      if (done_ % 64 == 0 && Clock::now() - last_report_ >= std::chrono::seconds(2)) report(false);
+      if ((ranks || done_ % 64 == 0) && Clock::now() - last_report_ >= std::chrono::seconds(2))
+        report(false);
       check_stop();
     }
     return requested_ >= resume_at_;
   }
+  // On MPI ranks every rank stops at the same point, when any has been asked to.
   void check_stop() override {
-    if (const int sig = stop_signal.load()) interrupt(sig);
+    double sig = stop_signal.load();
+    s_.communicator().max(&sig, 1);
+    if (sig > 0) interrupt(static_cast<int>(sig));
   }
 
   // A stage run anew: its earlier checkpoints would no longer describe its results.
@@ -278,13 +299,23 @@ void run_case(Case c, const RunOptions& options, std::FILE* progress) {
                       "from an OpenFOAM case whose constant/couplingProperties names this "
                       "file (`fibrenet run CASE_DIR`; docs/coupling.md)",
                       c.file, c.stages[k].name));
+  const parallel::Communicator ranks =
+      options.on_ranks ? parallel::Communicator::world() : parallel::Communicator();
+  const bool writer = ranks.rank() == 0;
   std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec)
-    throw Error(
-        fmt::format("cannot create the output directory {}: {}", dir.string(), ec.message()));
-  const OutputLock lock(dir);  // before anything in it is read or written
-  remove_unfinished_writes(dir, c);
+  std::optional<OutputLock> lock;
+  if (writer) {
+    fs::create_directories(dir, ec);
+    if (ec)
+      throw Error(
+          fmt::format("cannot create the output directory {}: {}", dir.string(), ec.message()));
+    lock.emplace(dir);  // before anything in it is read or written
+    remove_unfinished_writes(dir, c);
+  }
+  // Where this process writes: the output directory, or on ranks > 0 a scratch directory.
+  const ScratchDirectory scratch(writer ? "" : fmt::format("fibrenet-rank{}", ranks.rank()));
+  const fs::path out = writer ? dir : scratch.path();
+  std::FILE* log = writer ? progress : scratch.null_stream();
 
   System s;
   std::optional<ResumePoint> resume;
@@ -331,8 +362,9 @@ void run_case(Case c, const RunOptions& options, std::FILE* progress) {
     check_stages(c, s, first);
     check_schedule(c, s.dt());
   }
+  if (ranks.distributed()) s.distribute(ranks);
   const std::string resolved = c.resolved_toml();
-  {
+  if (writer) {
     const fs::path path = dir / "resolved.toml", part = dir / "resolved.toml.part";
     std::ofstream file(part);
     if (!(file << resolved) || (file.close(), !file) || (fs::rename(part, path, ec), ec))
@@ -341,12 +373,13 @@ void run_case(Case c, const RunOptions& options, std::FILE* progress) {
 
   for (size_t k = first; k < c.stages.size(); ++k) {
     const PlannedStage& stage = c.stages[k];
-    const std::string path = (dir / (stage.name + ".h5")).string();
+    const std::string path = (out / (stage.name + ".h5")).string();
     const ResumePoint* from = k == first && resume ? &*resume : nullptr;
-    std::unique_ptr<OutputFile> out =
+    if (from && !writer) fs::copy_file(dir / (stage.name + ".h5"), path);
+    std::unique_ptr<OutputFile> results =
         from ? std::make_unique<OutputFile>(path, s, OutputFile::Continue{})
              : std::make_unique<OutputFile>(path, resolved);
-    Driver d(s, stage, c.output, dir, *out, options.fluid, progress,
+    Driver d(s, stage, c.output, out, *results, options.fluid, log,
              provenance::to_text(provenance::state_defining(c.resolved, k + 1)), from);
     if (!from) d.start();
     stage.stage->run(d);

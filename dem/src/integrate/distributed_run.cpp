@@ -48,10 +48,10 @@ BrokenBond unpack_log(const char*& at) {
 }
 
 // Every field of bead l, and its appending to another set of beads.
-void pack_bead(std::vector<char>& b, const Beads& s, size_t l) {
+void pack_bead(std::vector<char>& b, const Beads& s, size_t l, bool orientation) {
   if (b.capacity() < b.size() + 256) b.reserve(2 * b.size() + 256);
   for (const auto* a : {&s.x, &s.v, &s.f, &s.w, &s.t}) pack_vec(b, (*a)[l]);
-  if (s.has_orientation()) pack_quat(b, s.q[l]);
+  if (orientation) pack_quat(b, s.q[l]);
   for (const auto* a : {&s.radius, &s.mass, &s.inertia, &s.inv_mass, &s.inv_inertia})
     pack(b, (*a)[l]);
   pack(b, s.gid[l]);
@@ -161,6 +161,10 @@ DistributedRun::DistributedRun(System& global) : global_(global), comm_(global.c
   if (global_.integration_.bond_substeps > 1)
     throw Error("integration.bond_substeps > 1 does not run on more than one rank yet");
   const Scene& G = global_.scene_;
+  rot_ = G.beads.has_orientation();
+  friction_ = global_.kernels_->friction;
+  if (friction_)
+    for (PlaneWall& w : global_.scene_.walls) w.shear.resize(G.beads.size(), Vec3::Zero());
   grid_ = parallel::BrickGrid::of(G.domain.lo, G.domain.hi, comm_.size());
   int64_t gids = 0;
   for (int64_t g : G.beads.gid) gids = std::max(gids, g + 1);
@@ -235,7 +239,7 @@ void DistributedRun::start() {
     for (MeshWall& m : S.meshes) m.force.setZero(), m.torque.setZero();
   }
   for (PlaneWall& w : S.walls)
-    if (!w.shear.empty()) {
+    if (friction_) {
       std::vector<Vec3> mine(global_of.size());
       for (size_t l = 0; l < mine.size(); ++l) mine[l] = w.shear[global_of[l]];
       w.shear.swap(mine);
@@ -265,7 +269,7 @@ void DistributedRun::start() {
   NeighborList list;
   list.skin = L.skin;
   list.builds = L.builds;
-  const bool history = !L.shear.empty();
+  const bool history = friction_;
   for (size_t k = 0; k < L.size(); ++k) {
     if (!owned(L.i[k]) && !owned(L.j[k])) continue;
     const int a = local[L.i[k]], b = local[L.j[k]];
@@ -316,7 +320,7 @@ void DistributedRun::rebuild() {
   Beads& B = P.beads;
   const NeighborList& L = part_.neighbors_;
   const int rank = comm_.rank(), ranks = comm_.size();
-  const bool rot = B.has_orientation(), friction = part_.kernels_->friction;
+  const bool friction = friction_;
 
   // The ghost cut-off: the contact cut-off, or the longest bond with the skin if longer (a bond's
   // partner must be at hand until the next build, in which no bead moves more than half the skin).
@@ -355,9 +359,9 @@ void DistributedRun::rebuild() {
       n_glue(ranks, 0);
   for (size_t l = 0; l < owned_; ++l) {
     if (dest[l] == rank) continue;
-    pack_bead(beads_to[dest[l]], B, l);
+    pack_bead(beads_to[dest[l]], B, l, rot_);
     for (const PlaneWall& w : P.walls)
-      if (!w.shear.empty()) pack_vec(beads_to[dest[l]], w.shear[l]);
+      if (friction_) pack_vec(beads_to[dest[l]], w.shear[l]);
     ++n_beads[dest[l]];
   }
   auto leaving = [&](size_t l) { return l < owned_ && dest[l] != rank; };
@@ -427,16 +431,16 @@ void DistributedRun::rebuild() {
   next.permute(stay);
   std::vector<std::vector<Vec3>> wall_shear(P.walls.size());
   for (size_t w = 0; w < P.walls.size(); ++w)
-    if (!P.walls[w].shear.empty())
+    if (friction_)
       for (int l : stay) wall_shear[w].push_back(P.walls[w].shear[l]);
   for (int s = 0; s < ranks; ++s) {
     const char* at = got[s].data();
     if (got[s].empty()) continue;
     const auto nb = unpack<uint64_t>(at);
     for (uint64_t k = 0; k < nb; ++k) {
-      unpack_bead(at, next, rot);
+      unpack_bead(at, next, rot_);
       for (size_t w = 0; w < P.walls.size(); ++w)
-        if (!P.walls[w].shear.empty()) wall_shear[w].push_back(unpack_vec(at));
+        if (friction_) wall_shear[w].push_back(unpack_vec(at));
     }
     const auto nbonds = unpack<uint64_t>(at);
     for (uint64_t k = 0; k < nbonds; ++k) bonds.push_back(unpack_bond(at));
@@ -463,11 +467,11 @@ void DistributedRun::rebuild() {
   B = std::move(next);
   owned_ = B.size();
   for (size_t w = 0; w < P.walls.size(); ++w)
-    if (!P.walls[w].shear.empty()) P.walls[w].shear = std::move(wall_shear[w]);
+    if (friction_) P.walls[w].shear = std::move(wall_shear[w]);
 
   exchange_ghosts(cutoff);
   for (PlaneWall& w : P.walls)
-    if (!w.shear.empty()) w.shear.resize(B.size(), Vec3::Zero());
+    if (friction_) w.shear.resize(B.size(), Vec3::Zero());
   for (size_t l = 0; l < mapped_.size(); ++l) local_of_gid_[mapped_[l]] = -1;
   mapped_ = B.gid;
   for (size_t l = 0; l < B.size(); ++l) local_of_gid_[B.gid[l]] = static_cast<int>(l);
@@ -554,13 +558,12 @@ void DistributedRun::rebuild() {
 void DistributedRun::exchange_ghosts(double cutoff) {
   Beads& B = part_.scene_.beads;
   const int rank = comm_.rank(), ranks = comm_.size();
-  const bool rot = B.has_orientation();
   std::vector<std::vector<char>> out(ranks);
   std::vector<std::vector<int>> beads(ranks);
   for (size_t l = 0; l < owned_; ++l)
     for (int s = 0; s < ranks; ++s)
       if (s != rank && distance_to_brick(grid_, part_.scene_.domain, s, B.x[l]) < cutoff) {
-        pack_bead(out[s], B, l);
+        pack_bead(out[s], B, l, rot_);
         beads[s].push_back(static_cast<int>(l));
       }
   const std::vector<std::vector<char>> got = comm_.all_to_all(out);
@@ -578,7 +581,7 @@ void DistributedRun::exchange_ghosts(double cutoff) {
     recv_from_.push_back(s);
     recv_first_.push_back(B.size());
     for (const char* at = got[s].data(); at < got[s].data() + got[s].size();)
-      unpack_bead(at, B, rot);
+      unpack_bead(at, B, rot_);
   }
   recv_first_.push_back(B.size());
   part_.ghost_beads_ = B.size() - owned_;
@@ -586,7 +589,7 @@ void DistributedRun::exchange_ghosts(double cutoff) {
 
 void DistributedRun::forward() {
   Beads& b = part_.scene_.beads;
-  const bool rot = b.has_orientation();
+  const bool rot = rot_;
   const size_t per = rot ? 13 : 9;
   send_buf_.resize(send_to_.size());
   recv_buf_.resize(recv_from_.size());
@@ -628,7 +631,7 @@ void DistributedRun::gather() {
   const Scene& P = part_.scene_;
   const NeighborList& PL = part_.neighbors_;
   const Beads& B = P.beads;
-  const bool rot = B.has_orientation(), history = !PL.shear.empty();
+  const bool rot = rot_, history = friction_;
   auto global = [&](size_t l) { return global_of_gid_[B.gid[l]]; };
   std::vector<char> mine;
   pack(mine, static_cast<uint64_t>(owned_));
@@ -636,8 +639,8 @@ void DistributedRun::gather() {
     pack(mine, static_cast<int32_t>(global(l)));
     for (const auto* a : {&B.x, &B.v, &B.w, &B.f, &B.t, &PL.x_ref}) pack_vec(mine, (*a)[l]);
     if (rot) pack_quat(mine, B.q[l]);
-    for (const PlaneWall& w : P.walls)
-      if (!w.shear.empty()) pack_vec(mine, w.shear[l]);
+    if (friction_)
+      for (const PlaneWall& w : P.walls) pack_vec(mine, w.shear[l]);
   }
   // Each pair once: from the owner of its bead of lower global index.
   std::vector<char> pairs;
@@ -697,8 +700,8 @@ void DistributedRun::gather() {
       for (auto* a : {&G.beads.x, &G.beads.v, &G.beads.w, &G.beads.f, &G.beads.t, &GL.x_ref})
         (*a)[g] = unpack_vec(at);
       if (rot) G.beads.q[g] = unpack_quat(at);
-      for (PlaneWall& w : G.walls)
-        if (!w.shear.empty()) w.shear[g] = unpack_vec(at);
+      if (friction_)
+        for (PlaneWall& w : G.walls) w.shear[g] = unpack_vec(at);
     }
     const auto np = unpack<uint64_t>(at);
     for (uint64_t k = 0; k < np; ++k) {

@@ -44,6 +44,9 @@ class DistributedRun {
   System& global_;
   parallel::Communicator comm_;
   parallel::BrickGrid grid_;
+  // Of the whole scene (a part may hold no bead, pair or wall contact): orientations, and the
+  // tangential history of pairs and plane walls.
+  bool rot_ = false, friction_ = false;
   std::vector<int> global_of_gid_;  // bead gid → index in the global scene
   std::vector<int> local_of_gid_;   // bead gid → index in the part (−1: not there)
   std::vector<int64_t> mapped_;     // the gids local_of_gid_ holds

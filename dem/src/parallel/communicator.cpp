@@ -140,4 +140,9 @@ std::string Communicator::first_message(const std::string& mine) const {
   return {};
 }
 
+void Communicator::abort(int code) const {
+  if (size_ > 1) MPI_Abort(comm_of(handle_), code);
+  std::exit(code);
+}
+
 }  // namespace fibredem::parallel

@@ -75,6 +75,9 @@ struct RunOptions {
   std::string from;              // a stage name; empty: the first
   bool resume = false;           // go on with the stage that left a partial checkpoint
   FluidSolver* fluid = nullptr;  // the CFD solver for stages that need one (fibreFoam)
+  // Step on the ranks of MPI_COMM_WORLD (docs/parallel.md): every rank runs the chain, rank 0
+  // writes the output directory, the others write theirs to a scratch directory they remove.
+  bool on_ranks = false;
 };
 void run_case(Case c, const RunOptions& options, std::FILE* progress = stderr);
 

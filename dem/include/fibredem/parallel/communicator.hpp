@@ -31,6 +31,8 @@ class Communicator {
                 const std::vector<int>& from, std::vector<std::vector<double>>& recv) const;
   // The message of the lowest rank that has one (empty on every rank if none has).
   std::string first_message(const std::string& mine) const;
+  // Ends every rank of the run with this exit status (MPI_Abort; alone: exit).
+  [[noreturn]] void abort(int code) const;
 
  private:
   int handle_ = 0;  // MPI_Comm_c2f of the communicator

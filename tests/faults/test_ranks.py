@@ -1,0 +1,77 @@
+"""`fibrenet run CASE --np 2` (docs/parallel.md): the chain of tests/cases/ranks_chain.toml on two
+MPI ranks against one process, and a stage that cannot run on ranks refused with one message and
+the results before it kept. Environment: FIBRENET (the fibrenet program), FIBRENET_TEST_DIR."""
+import os
+import shutil
+import subprocess
+import tempfile
+import unittest
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[2]
+FIBRENET = os.environ.get("FIBRENET", str(ROOT / "build/dem/fibrenet"))
+WORK = Path(os.environ.get("FIBRENET_TEST_DIR", ROOT / "build/tests/faults/Ranks"))
+CHAIN = ROOT / "tests/cases/ranks_chain.toml"
+
+
+def run(case, out, *extra):
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    return subprocess.run([FIBRENET, "run", str(case), "-o", str(out), *extra], env=env,
+                          capture_output=True, text=True, timeout=600)
+
+
+def series(out, name):
+    with h5py.File(out / "dynamics.h5", "r") as f:
+        return f["timeseries"][name][()]
+
+
+class Ranks(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        shutil.rmtree(WORK, ignore_errors=True)
+        WORK.mkdir(parents=True)
+        cls.scratch_before = set(Path(tempfile.gettempdir()).glob("fibrenet-rank*"))
+        cls.one = run(CHAIN, WORK / "one")
+        cls.two = run(CHAIN, WORK / "two", "--np", "2")
+
+    def test_both_runs_end_well(self):
+        for r in (self.one, self.two):
+            self.assertEqual(r.returncode, 0, r.stderr[-2000:])
+        # One progress line per stage end: rank 1 prints nothing.
+        self.assertEqual(self.two.stderr.count("dynamics step"), self.one.stderr.count("dynamics step"))
+        for name in ("generate.h5", "dynamics.h5", "dynamics.checkpoint.h5", "resolved.toml"):
+            self.assertTrue((WORK / "two" / name).exists(), name)
+        # Rank 1's scratch directory is gone.
+        self.assertEqual(set(Path(tempfile.gettempdir()).glob("fibrenet-rank*")), self.scratch_before)
+
+    def test_same_rows_as_one_process(self):
+        # The same steps and times; the kinetic energy equal to round-off until the fibres pile
+        # up on the wire (the first half: 1e-10 measured, tolerance 1e-8), then as two
+        # realisations of one pile (at the end 7e-4 measured, tolerance 5 %).
+        one, two = WORK / "one", WORK / "two"
+        np.testing.assert_array_equal(series(one, "step"), series(two, "step"))
+        np.testing.assert_array_equal(series(one, "time"), series(two, "time"))
+        k1, k2 = series(one, "kinetic"), series(two, "kinetic")
+        half = len(k1) // 2
+        np.testing.assert_allclose(k2[:half], k1[:half], rtol=1e-8)
+        self.assertLess(abs(k2[-1] - k1[-1]) / k1[-1], 0.05)
+        self.assertGreater(series(one, "contact_normal").max(), 0)  # the fibres touch
+
+    def test_a_stage_with_forces_of_its_own_is_refused_once(self):
+        text = CHAIN.read_text() + '\n[[stages]]\ntype = "deposit"\nduration = "10 us"\n'
+        case = WORK / "deposit.toml"
+        case.write_text(text)
+        r = run(case, WORK / "deposit", "--np", "2")
+        self.assertEqual(r.returncode, 1, r.stderr[-2000:])
+        self.assertEqual(r.stderr.count("fibrenet: error:"), 1, r.stderr)
+        self.assertIn("do not run on more than one rank yet", r.stderr)
+        self.assertNotIn("(rank 1)", r.stderr)
+        with h5py.File(WORK / "deposit" / "dynamics.h5", "r") as f:  # the stage before, whole
+            self.assertEqual(len(f["timeseries"]["time"]), len(series(WORK / "one", "time")))
+
+
+if __name__ == "__main__":
+    unittest.main()
