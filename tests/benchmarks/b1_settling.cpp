@@ -187,6 +187,7 @@ int main(int argc, char** argv) {
       "memory per bead: %.0f bytes (bead arrays, neighbour list with history, wall history)\n",
       bench::memory_per_bead(s));
   timed.print(stdout);
+  bench::print_rank_loads(world, s);
   std::printf(
       "final bed: mean height %.4f mm, top layer %.4f mm, max centre %.4f mm, "
       "kinetic energy %.4e J\n",

@@ -74,5 +74,6 @@ int main(int argc, char** argv) {
       timed.bead_steps() / timed.cpu(), static_cast<long long>(timed.builds()));
   std::printf("memory per bead: %.0f bytes\n", bench::memory_per_bead(s));
   timed.print(stdout);
+  bench::print_rank_loads(world, s);
   return 0;
 }

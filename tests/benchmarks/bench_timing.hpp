@@ -184,4 +184,25 @@ class TimedRun {
   int64_t steps_ = 0, builds_ = 0, pending_steps_ = 0, pending_builds_ = 0;
 };
 
+// Each rank's part at the last list build of a run on MPI ranks (docs/parallel.md, "Model"),
+// printed by rank 0; nothing on one process.
+inline void print_rank_loads(const fibredem::parallel::Communicator& world, const System& s) {
+  if (!world.distributed()) return;
+  const System::RankLoad& load = s.rank_load();
+  std::vector<char> mine;
+  for (int64_t v :
+       {load.owned, load.ghosts, load.pairs, load.bonds, load.neighbours, load.doubles_sent})
+    fibredem::parallel::pack(mine, v);
+  const std::vector<char> all = world.all_gather(mine);
+  const char* at = all.data();
+  for (int r = 0; r < world.size(); ++r) {
+    long long v[6];
+    for (long long& x : v) x = fibredem::parallel::unpack<int64_t>(at);
+    std::printf(
+        "rank %d of %d: %lld owned, %lld ghosts, %lld pairs, %lld bonds, %lld neighbours, %lld "
+        "doubles sent a step\n",
+        r, world.size(), v[0], v[1], v[2], v[3], v[4], v[5]);
+  }
+}
+
 }  // namespace bench

@@ -11,3 +11,4 @@ work=${2:-/tmp/fibrenet-bench}
 "$here/skips.sh" "$build" "$work"
 "$here/time_to_solution.sh" "$build"
 "$here/mpi_speedup.sh" "$build"
+"$here/scaling_model.py" "$build"

@@ -109,6 +109,19 @@ TEST_P(Decomposition, SameTrajectoriesAsOneProcess) {
                 largest_gap(alone, ranks));
 }
 
+// Threads inside ranks (hybrid): two threads on every rank, the same trajectories.
+TEST(DecompositionHybrid, TwoThreadsOnEveryRank) {
+  const parallel::Communicator world = parallel::Communicator::world();
+  System alone = network(Scheme::SymplecticEuler), ranks = network(Scheme::SymplecticEuler);
+  ranks.edit_integration().threads = 2;
+  ranks.set_up();
+  ranks.distribute(world);
+  alone.run(300);
+  ranks.run(300);
+  EXPECT_LT(largest_gap(alone, ranks), 1e-10);
+  EXPECT_EQ(alone.scene().broken_bonds.size(), ranks.scene().broken_bonds.size());
+}
+
 INSTANTIATE_TEST_SUITE_P(Schemes, Decomposition,
                          ::testing::Values(Scheme::SymplecticEuler, Scheme::VelocityVerlet));
 

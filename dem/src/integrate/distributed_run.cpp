@@ -313,6 +313,7 @@ void DistributedRun::start() {
       beads.push_back(local[unpack<int32_t>(at)]);
     send_beads_.push_back(std::move(beads));
   }
+  record_load();
 }
 
 void DistributedRun::rebuild() {
@@ -553,6 +554,7 @@ void DistributedRun::rebuild() {
   if (friction) list.shear.resize(n);
   P.book.max_drift2 = 0;
   choose_kernels();
+  record_load();
 }
 
 void DistributedRun::exchange_ghosts(double cutoff) {
@@ -585,6 +587,18 @@ void DistributedRun::exchange_ghosts(double cutoff) {
   }
   recv_first_.push_back(B.size());
   part_.ghost_beads_ = B.size() - owned_;
+}
+
+void DistributedRun::record_load() {
+  System::RankLoad& l = global_.rank_load_;
+  l.owned = static_cast<int64_t>(owned_);
+  l.ghosts = static_cast<int64_t>(part_.ghost_beads_);
+  l.pairs = static_cast<int64_t>(part_.neighbors_.size());
+  l.bonds = static_cast<int64_t>(part_.scene_.bonds.size());
+  l.neighbours = static_cast<int64_t>(send_to_.size());
+  l.doubles_sent = 0;
+  for (const std::vector<int>& b : send_beads_)
+    l.doubles_sent += static_cast<int64_t>(b.size()) * (rot_ ? 13 : 9);
 }
 
 void DistributedRun::forward() {

@@ -40,6 +40,7 @@ class DistributedRun {
   // Ends every rank with the first rank's error, if any rank has one.
   void raise_if_failed(double failed);
   void choose_kernels();
+  void record_load();  // into the global system's rank_load()
 
   System& global_;
   parallel::Communicator comm_;

@@ -21,7 +21,8 @@ System::System(const System& o)
       kernels_(o.kernels_ ? std::make_unique<ForceKernels>(*o.kernels_) : nullptr),
       comm_(o.comm_),
       ghost_beads_(o.ghost_beads_),
-      defer_bond_failures_(o.defer_bond_failures_) {}
+      defer_bond_failures_(o.defer_bond_failures_),
+      rank_load_(o.rank_load_) {}
 
 System& System::operator=(const System& o) {
   if (this != &o) *this = System(o);

@@ -93,6 +93,15 @@ class System {
   // rank holds the whole scene between runs. All ranks call the same functions in the same order.
   void distribute(parallel::Communicator comm) { comm_ = comm; }
   const parallel::Communicator& communicator() const { return comm_; }
+  // This rank's part at the last list build of a run on ranks (the decomposition's load and
+  // communication, docs/parallel.md "Model").
+  struct RankLoad {
+    int64_t owned = 0, ghosts = 0;  // beads
+    int64_t pairs = 0, bonds = 0;   // listed pairs and bonds with an owned bead
+    int64_t neighbours = 0;         // ranks it sends ghosts to
+    int64_t doubles_sent = 0;       // a step, to all of them
+  };
+  const RankLoad& rank_load() const { return rank_load_; }
   std::string kernel_description() const;  // the physics the chosen force kernels contain
 
  private:
@@ -124,6 +133,7 @@ class System {
   // A rank's part: the bonds that fail stay in the kernels' list for DistributedRun to apply on
   // every rank in one order.
   bool defer_bond_failures_ = false;
+  RankLoad rank_load_;
   friend class DistributedRun;
   // bond_substeps > 1: the bond forces of a sub-step and the step's mean velocities.
   std::vector<Vec3> bond_f_, bond_t_, mean_v_, mean_w_;
