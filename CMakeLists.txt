@@ -37,6 +37,10 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(OpenMP)
 find_package(MPI REQUIRED COMPONENTS C)
+# Zoltan (Debian's libtrilinos-zoltan-dev) by its library and header: the imported target of its
+# CMake config also names PT-Scotch's development files, which that package does not install.
+find_path(ZOLTAN_INCLUDE_DIR zoltan.h PATH_SUFFIXES trilinos REQUIRED)
+find_library(ZOLTAN_LIBRARY trilinos_zoltan REQUIRED)
 
 add_subdirectory(cfd_coupling)
 add_subdirectory(dem)

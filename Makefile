@@ -5,7 +5,7 @@ BUILD ?= build
 JOBS  ?= $(shell nproc)
 PACKAGES := build-essential cmake pkg-config libeigen3-dev libhdf5-dev hdf5-tools \
             libtomlplusplus-dev libcli11-dev libfmt-dev libgtest-dev libbenchmark-dev \
-            liggghts libliggghts-dev libopenmpi-dev python3-numpy python3-scipy python3-h5py python3-matplotlib \
+            liggghts libliggghts-dev libopenmpi-dev libtrilinos-zoltan-dev python3-numpy python3-scipy python3-h5py python3-matplotlib \
             paraview python3-paraview \
             openfoam libopenfoam openmpi-bin dpkg-dev clang-14 libclang-rt-14-dev llvm-14 \
             clang-format

@@ -4,8 +4,8 @@ add_library(fibredem STATIC ${FIBREDEM_SOURCES})
 target_include_directories(fibredem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(fibredem PUBLIC Eigen3::Eigen fmt::fmt PkgConfig::TOMLPP fibrecfd
-                      PRIVATE ${HDF5_C_LIBRARIES} MPI::MPI_C)
-target_include_directories(fibredem PRIVATE ${HDF5_C_INCLUDE_DIRS})
+                      PRIVATE ${HDF5_C_LIBRARIES} MPI::MPI_C ${ZOLTAN_LIBRARY})
+target_include_directories(fibredem PRIVATE ${HDF5_C_INCLUDE_DIRS} ${ZOLTAN_INCLUDE_DIR})
 set_target_properties(fibredem PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(fibredem PRIVATE OpenMP::OpenMP_CXX)

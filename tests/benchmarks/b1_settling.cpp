@@ -16,8 +16,9 @@
 // Under mpirun the scene is decomposed over the ranks (docs/parallel.md) and rank 0 prints; the
 // time split is then that of the whole scene on one process.
 //
-//   b1_settling [--steps N] [--threads N] [--write-data FILE] [--final FILE] [--checkpoint FILE]
+//   b1_settling [--steps N] [--threads N] [--rcb] [--write-data FILE] [--final FILE] [--checkpoint FILE]
 //     --threads N        OpenMP threads (integration.threads; default 1)
+//     --rcb              on ranks: Zoltan's RCB cuts (rebalanced at 1.1), not the brick grid
 //     --write-data FILE  also write the initial spheres as a LIGGGHTS data file (in.b1 reads it)
 //     --final FILE       write the final positions (id x y z vx vy vz), ids from 1 as LIGGGHTS
 //     --checkpoint FILE  write the final state as a checkpoint (the settled bed of skips.sh)
@@ -111,6 +112,7 @@ int main(int argc, char** argv) {
   const char* data = nullptr;
   const char* final_path = nullptr;
   const char* checkpoint_path = nullptr;
+  Decomposition decomposition;
   for (int k = 1; k < argc; ++k) {
     if (!std::strcmp(argv[k], "--steps") && k + 1 < argc)
       steps = std::atoll(argv[++k]);
@@ -122,9 +124,11 @@ int main(int argc, char** argv) {
       final_path = argv[++k];
     else if (!std::strcmp(argv[k], "--checkpoint") && k + 1 < argc)
       checkpoint_path = argv[++k];
+    else if (!std::strcmp(argv[k], "--rcb"))
+      decomposition.balance = Decomposition::Balance::Rcb;
     else {
       std::fprintf(stderr,
-                   "usage: %s [--steps N] [--threads N] [--write-data FILE] [--final FILE] "
+                   "usage: %s [--steps N] [--threads N] [--rcb] [--write-data FILE] [--final FILE] "
                    "[--checkpoint FILE]\n",
                    argv[0]);
       return 2;
@@ -137,7 +141,7 @@ int main(int argc, char** argv) {
   const auto t_setup = Clock::now();
   s.edit_integration().threads = threads;
   s.set_up();
-  s.distribute(world);
+  s.distribute(world, decomposition);
   std::printf(
       "B1 FibreNet: %zu spheres, %lld steps, dt = %.3g s, %s, kernels: %s, %d rank%s × %d "
       "thread%s\n",

@@ -145,7 +145,7 @@ TEST(DecompositionErrors, AnInstabilityOnOneRankStopsEveryRank) {
 // the lower layer sliding at +10 m/s and the upper one at −10 m/s in a box periodic in x and y of
 // 20 a: every bead crosses the subdomain boundaries many times, carrying its wall histories and
 // the histories of the pairs it slides in.
-System sliding_layers() {
+System sliding_layers(int columns = 5, double upper_speed = -10, bool jitter = false) {
   System s;
   Material m;
   m.transverse_modulus = 1.1e9;
@@ -155,12 +155,14 @@ System sliding_layers() {
   s.edit().domain.hi = Vec3(20 * kA, 20 * kA, 6 * kA);
   s.edit().domain.periodic[0] = s.edit().domain.periodic[1] = true;
   for (int layer = 0; layer < 2; ++layer)
-    for (int ix = 0; ix < 5; ++ix)
+    for (int ix = 0; ix < columns; ++ix)
       for (int iy = 0; iy < 5; ++iy) {
-        const Vec3 x((4 * ix + 1 + layer) * kA, (4 * iy + 2) * kA, (0.99 + 1.98 * layer) * kA);
+        // With `jitter`, y a little off the rows (0.01 a per bead): no two beads share a coordinate.
+        const double y = (4 * iy + 2 + (jitter ? 0.01 * (ix + 5 * iy + 25 * layer) : 0)) * kA;
+        const Vec3 x((4 * ix + 1 + layer) * kA, y, (0.99 + 1.98 * layer) * kA);
         const int b = static_cast<int>(s.scene().beads.size());
         s.edit().add_fibre({x}, kA, mat);
-        s.edit().beads.v[b] = Vec3(layer ? -10 : 10, 0, 0);
+        s.edit().beads.v[b] = Vec3(layer ? upper_speed : 10, 0, 0);
       }
   PlaneWall floor, platen;
   floor.name = "floor";
@@ -218,6 +220,30 @@ TEST(DecompositionMigration, HistoriesTravelWithTheBeads) {
     }
     EXPECT_GT(sliding, 10u);
   }
+}
+
+// Zoltan's RCB on a lopsided scene (both layers in two columns of five, a fifth of the box in x,
+// moving together at 10 m/s through the periodic box): the parts stay equal within two beads
+// where the brick grid would give one rank all of them, the cuts following the block (a new cut
+// whenever a part exceeds the mean by 5 %), and the trajectories are one process's.
+TEST(DecompositionBalance, RcbCutsALopsidedSceneEvenly) {
+  const parallel::Communicator world = parallel::Communicator::world();
+  System alone = sliding_layers(2, 10, true), ranks = sliding_layers(2, 10, true);
+  fibredem::Decomposition rcb;
+  rcb.balance = fibredem::Decomposition::Balance::Rcb;
+  rcb.imbalance = 1.05;
+  ranks.distribute(world, rcb);
+  const int steps = static_cast<int>(std::ceil(20 * kA / 10 / alone.dt()));
+  for (int run = 0; run < 4; ++run) {
+    alone.run(steps / 4);
+    ranks.run(steps / 4);
+    EXPECT_LT(largest_gap(alone, ranks), 1e-10);
+    double most = static_cast<double>(ranks.rank_load().owned), all = most;
+    world.max(&most, 1);
+    world.sum(&all, 1);
+    EXPECT_LE(most, std::ceil(all / world.size()) + 2) << "after run " << run;
+  }
+  if (world.distributed()) EXPECT_GT(ranks.rank_load().rebalances, 0);
 }
 
 // A rank may own nothing: one fibre in a corner of the fibre scene's box, 1 % into the floor.

@@ -1,6 +1,9 @@
 #include "distributed_run.hpp"
 #include "../interactions/force_kernels.hpp"
+#include "parallel/brick_grid.hpp"
+#include "parallel/rcb.hpp"
 #include <algorithm>
+#include <numeric>
 #include <fmt/format.h>
 
 namespace fibredem {
@@ -135,22 +138,6 @@ Adhesive unpack_adhesive(const char*& at) {
   return a;
 }
 
-// The in-plane distance of x from brick s, through the periodic sides where there are some.
-double distance_to_brick(const parallel::BrickGrid& g, const Domain& d, int s, const Vec3& x) {
-  double d2 = 0;
-  const int cell[2] = {s % g.nx, s / g.nx}, n[2] = {g.nx, g.ny};
-  for (int k = 0; k < 2; ++k) {
-    const double L = d.hi[k] - d.lo[k], lo = d.lo[k] + L * cell[k] / n[k],
-                 hi = d.lo[k] + L * (cell[k] + 1) / n[k];
-    double gap = std::max({0.0, lo - x[k], x[k] - hi});
-    if (d.periodic[k])
-      for (double shift : {-L, L})
-        gap = std::min(gap, std::max({0.0, lo - (x[k] + shift), x[k] + shift - hi}));
-    d2 += gap * gap;
-  }
-  return std::sqrt(d2);
-}
-
 }  // namespace
 
 DistributedRun::DistributedRun(System& global) : global_(global), comm_(global.comm_) {
@@ -165,7 +152,18 @@ DistributedRun::DistributedRun(System& global) : global_(global), comm_(global.c
   friction_ = global_.kernels_->friction;
   if (friction_)
     for (PlaneWall& w : global_.scene_.walls) w.shear.resize(G.beads.size(), Vec3::Zero());
-  grid_ = parallel::BrickGrid::of(G.domain.lo, G.domain.hi, comm_.size());
+  regions_ =
+      parallel::BrickGrid::of(G.domain.lo, G.domain.hi, comm_.size()).regions(G.domain.periodic);
+  if (global_.decomposition_.balance == Decomposition::Balance::Rcb) {
+    // Zoltan's cuts of the whole scene (each rank offers every P-th bead).
+    std::vector<Vec3> points;
+    for (size_t b = comm_.rank(); b < G.beads.size(); b += comm_.size()) {
+      Vec3 x = G.beads.x[b];
+      G.domain.wrap(x);
+      points.push_back(x);
+    }
+    regions_ = parallel::rcb(comm_, points, regions_);
+  }
   int64_t gids = 0;
   for (int64_t g : G.beads.gid) gids = std::max(gids, g + 1);
   global_of_gid_.assign(gids, -1);
@@ -186,7 +184,7 @@ void DistributedRun::start() {
   for (size_t b = 0; b < N; ++b) {
     Vec3 x = G.beads.x[b];
     G.domain.wrap(x);
-    owner[b] = grid_.owner(x);
+    owner[b] = regions_.owner(x);
   }
   // Ghosts: the beads of other ranks that an owned bead's bonds and listed pairs reach.
   std::vector<char> ghost(N, 0);
@@ -352,7 +350,27 @@ void DistributedRun::rebuild() {
   std::vector<int> dest(owned_);
   for (size_t l = 0; l < owned_; ++l) {
     P.domain.wrap(B.x[l]);
-    dest[l] = grid_.owner(B.x[l]);
+    dest[l] = regions_.owner(B.x[l]);
+  }
+  // Rebalancing: new cuts from Zoltan when the largest part would exceed the mean by the bound.
+  if (global_.decomposition_.balance == Decomposition::Balance::Rcb) {
+    std::vector<double> parts(ranks, 0);
+    for (int d : dest) ++parts[d];
+    comm_.sum(parts.data(), ranks);
+    const double mean = std::accumulate(parts.begin(), parts.end(), 0.0) / ranks;
+    const double imbalance = mean > 0 ? *std::max_element(parts.begin(), parts.end()) / mean : 1;
+    // Not again while the parts are as even as the last cut could make them (beads sharing a
+    // coordinate go to one side of a cut).
+    if (imbalance > global_.decomposition_.imbalance * std::max(1.0, cut_imbalance_)) {
+      const std::vector<Vec3> points(B.x.begin(),
+                                     B.x.begin() + static_cast<std::ptrdiff_t>(owned_));
+      regions_ = parallel::rcb(comm_, points, regions_);
+      std::fill(parts.begin(), parts.end(), 0.0);
+      for (size_t l = 0; l < owned_; ++l) ++parts[dest[l] = regions_.owner(B.x[l])];
+      comm_.sum(parts.data(), ranks);
+      cut_imbalance_ = *std::max_element(parts.begin(), parts.end()) / mean;
+      ++rebalances_;
+    }
   }
   std::vector<std::vector<char>> beads_to(ranks), bonds_to(ranks), history_to(ranks),
       mesh_to(ranks), glue_to(ranks);
@@ -527,8 +545,13 @@ void DistributedRun::rebuild() {
   NeighborList& list = part_.neighbors_;
   const ContactExclusion excluded{part_.contact_.exclusion_bonds, &P.book.bonded_pairs};
   const Vec3 box = P.domain.length();
-  const double occupied = std::min(1.0, (box.x() / grid_.nx + 2 * cutoff) / box.x()) *
-                          std::min(1.0, (box.y() / grid_.ny + 2 * cutoff) / box.y());
+  const auto& mine = regions_.box[rank];
+  auto extent = [&](int k) {
+    const double l = std::max(mine[2 * k], P.domain.lo[k]),
+                 h = std::min(mine[2 * k + 1], P.domain.hi[k]);
+    return std::min(1.0, (h - l + 2 * cutoff) / box[k]);
+  };
+  const double occupied = extent(0) * extent(1);
   // The histories held, named by the new local indices, are what the build carries over.
   list.i.clear();
   list.j.clear();
@@ -564,7 +587,7 @@ void DistributedRun::exchange_ghosts(double cutoff) {
   std::vector<std::vector<int>> beads(ranks);
   for (size_t l = 0; l < owned_; ++l)
     for (int s = 0; s < ranks; ++s)
-      if (s != rank && distance_to_brick(grid_, part_.scene_.domain, s, B.x[l]) < cutoff) {
+      if (s != rank && regions_.distance(s, B.x[l]) < cutoff) {
         pack_bead(out[s], B, l, rot_);
         beads[s].push_back(static_cast<int>(l));
       }
@@ -596,6 +619,7 @@ void DistributedRun::record_load() {
   l.pairs = static_cast<int64_t>(part_.neighbors_.size());
   l.bonds = static_cast<int64_t>(part_.scene_.bonds.size());
   l.neighbours = static_cast<int64_t>(send_to_.size());
+  l.rebalances = rebalances_;
   l.doubles_sent = 0;
   for (const std::vector<int>& b : send_beads_)
     l.doubles_sent += static_cast<int64_t>(b.size()) * (rot_ ? 13 : 9);

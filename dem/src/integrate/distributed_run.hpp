@@ -13,7 +13,7 @@
 #pragma once
 #include "fibredem/integrate/system.hpp"
 #include "fibredem/parallel/communicator.hpp"
-#include "parallel/brick_grid.hpp"
+#include "parallel/regions.hpp"
 
 namespace fibredem {
 
@@ -44,7 +44,9 @@ class DistributedRun {
 
   System& global_;
   parallel::Communicator comm_;
-  parallel::BrickGrid grid_;
+  parallel::Regions regions_;
+  int rebalances_ = 0;
+  double cut_imbalance_ = 1;  // max / mean part right after the last RCB cut
   // Of the whole scene (a part may hold no bead, pair or wall contact): orientations, and the
   // tangential history of pairs and plane walls.
   bool rot_ = false, friction_ = false;

@@ -22,7 +22,8 @@ System::System(const System& o)
       comm_(o.comm_),
       ghost_beads_(o.ghost_beads_),
       defer_bond_failures_(o.defer_bond_failures_),
-      rank_load_(o.rank_load_) {}
+      rank_load_(o.rank_load_),
+      decomposition_(o.decomposition_) {}
 
 System& System::operator=(const System& o) {
   if (this != &o) *this = System(o);

@@ -2,6 +2,7 @@
 // z): rank ix + nx iy owns the beads whose centres lie in brick (ix, iy).
 #pragma once
 #include "fibredem/types.hpp"
+#include "regions.hpp"
 #include <algorithm>
 #include <cmath>
 
@@ -32,13 +33,25 @@ struct BrickGrid {
     return g;
   }
 
-  // The rank owning a bead centred at x (inside the box; beyond a non-periodic side, the edge
-  // brick's).
-  int owner(const Vec3& x) const {
-    auto cell = [](double c, double l, double h, int n) {
-      return std::clamp(static_cast<int>(std::floor((c - l) / (h - l) * n)), 0, n - 1);
-    };
-    return cell(x.x(), lo.x(), hi.x(), nx) + nx * cell(x.y(), lo.y(), hi.y(), ny);
+  // Brick (i_x, i_y) is rank i_x + n_x i_y's box; the outer boxes reach beyond a non-periodic
+  // side (a periodic one wraps the beads into the box).
+  Regions regions(const bool periodic[2]) const {
+    Regions r;
+    r.lo = lo;
+    r.hi = hi;
+    r.periodic[0] = periodic[0];
+    r.periodic[1] = periodic[1];
+    for (int iy = 0; iy < ny; ++iy)
+      for (int ix = 0; ix < nx; ++ix) {
+        auto edge = [&](int k, int i, int n) {
+          if (i == 0 && !periodic[k]) return -kInfinity;
+          if (i == n && !periodic[k]) return kInfinity;
+          return lo[k] + (hi[k] - lo[k]) * i / n;
+        };
+        r.box.push_back(
+            {edge(0, ix, nx), edge(0, ix + 1, nx), edge(1, iy, ny), edge(1, iy + 1, ny)});
+      }
+    return r;
   }
 };
 

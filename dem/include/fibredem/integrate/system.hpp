@@ -24,6 +24,15 @@ class ForceKernels;
 struct ForceOutput;
 class DistributedRun;
 
+// How a run on MPI ranks cuts the box (docs/parallel.md): a brick grid in x and y, or Zoltan's
+// recursive coordinate bisection (RCB) of the beads in x and y, cut again at a list build when the
+// largest part exceeds `imbalance` × the mean.
+struct Decomposition {
+  enum class Balance { Bricks, Rcb };
+  Balance balance = Balance::Bricks;
+  double imbalance = 1.1;
+};
+
 class System {
  public:
   System();
@@ -91,7 +100,10 @@ class System {
   bool set_up_done() const { return kernels_ != nullptr; }
   // Steps run on the ranks of `comm`, each owning a subdomain of the box (docs/parallel.md); every
   // rank holds the whole scene between runs. All ranks call the same functions in the same order.
-  void distribute(parallel::Communicator comm) { comm_ = comm; }
+  void distribute(parallel::Communicator comm, Decomposition d = Decomposition()) {
+    comm_ = comm;
+    decomposition_ = d;
+  }
   const parallel::Communicator& communicator() const { return comm_; }
   // This rank's part at the last list build of a run on ranks (the decomposition's load and
   // communication, docs/parallel.md "Model").
@@ -100,6 +112,7 @@ class System {
     int64_t pairs = 0, bonds = 0;   // listed pairs and bonds with an owned bead
     int64_t neighbours = 0;         // ranks it sends ghosts to
     int64_t doubles_sent = 0;       // a step, to all of them
+    int64_t rebalances = 0;         // new RCB cuts during the run
   };
   const RankLoad& rank_load() const { return rank_load_; }
   std::string kernel_description() const;  // the physics the chosen force kernels contain
@@ -134,6 +147,7 @@ class System {
   // every rank in one order.
   bool defer_bond_failures_ = false;
   RankLoad rank_load_;
+  Decomposition decomposition_;
   friend class DistributedRun;
   // bond_substeps > 1: the bond forces of a sub-step and the step's mean velocities.
   std::vector<Vec3> bond_f_, bond_t_, mean_v_, mean_w_;

@@ -17,6 +17,7 @@ class Communicator {
   int rank() const { return rank_; }
   int size() const { return size_; }
   bool distributed() const { return size_ > 1; }
+  int handle() const { return handle_; }  // MPI_Comm_c2f of the communicator (for Zoltan)
 
   // In place over the ranks: the largest / the sum of each value.
   void max(double* values, int n) const;
