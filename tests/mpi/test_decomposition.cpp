@@ -4,6 +4,7 @@
 #include "fibredem/integrate/system.hpp"
 #include "fibredem/io/output.hpp"
 #include "fibredem/parallel/communicator.hpp"
+#include "../validation/layers_fixture.hpp"
 #include <gtest/gtest.h>
 #include <cmath>
 #include <map>
@@ -21,39 +22,11 @@ constexpr double kA = 10e-6;  // bead radius [m]
 // with history, damping, a list build every few tens of steps (skin 0.1 a), and bonds that break
 // (a strength of 0.03 % strain in tension).
 System network(Scheme scheme) {
-  System s;
-  Material m;  // E = 30 GPa, G = 11.5 GPa (the defaults)
-  m.transverse_modulus = 1.1e9;
-  m.friction = 0.3;
-  const int mat = s.edit().add_material(m);
-  const int per_layer = 24, layers = 3;
-  const double side = 60 * kA, pitch = side / per_layer, gap = 1.9 * kA, z0 = 0.95 * kA;
-  s.edit().domain.lo = Vec3(0, 0, 0);
-  s.edit().domain.hi = Vec3(side, side, 10 * kA);
-  s.edit().domain.periodic[0] = s.edit().domain.periodic[1] = true;
   std::mt19937 rng(6);
-  std::uniform_real_distribution<double> along(0, side), speed(-1, 1);
-  for (int layer = 0; layer < layers; ++layer)
-    for (int f = 0; f < per_layer; ++f) {
-      const double centre = along(rng), across = (f + 0.5) * pitch, z = z0 + layer * gap;
-      std::vector<Vec3> beads;
-      for (int k = 0; k < 20; ++k) {
-        const double p = centre + (k - 9.5) * 2 * kA;
-        beads.push_back(layer % 2 ? Vec3(across, p, z) : Vec3(p, across, z));
-      }
-      s.edit().add_fibre(beads, kA, mat);
-    }
+  System s = fibredem::testing::crossed_layers(24, 60 * kA, kA, rng);
+  std::uniform_real_distribution<double> speed(-1, 1);
   for (Vec3& v : s.edit().beads.v) v = Vec3(speed(rng), speed(rng), 0.3 * speed(rng));
   for (BondType& t : s.edit().bond_types) t.Fr0 = t.kn * 3e-4 * 2 * kA;
-  PlaneWall floor, platen;
-  floor.name = "floor";
-  platen.name = "platen";
-  platen.point = Vec3(0, 0, 2 * z0 + (layers - 1) * gap);
-  platen.normal = Vec3(0, 0, -1);
-  platen.velocity = Vec3(0, 0, -1);
-  s.edit().walls = {floor, platen};
-  s.edit().gravity = Vec3(0, 0, -9.81);
-  s.edit_contact().normal = NormalLaw::Linear;
   s.edit_contact().skin = 0.1 * kA;
   s.edit_integration().scheme = scheme;
   s.edit_integration().local_damping = 0.05;
@@ -146,14 +119,7 @@ TEST(DecompositionErrors, AnInstabilityOnOneRankStopsEveryRank) {
 // 20 a: every bead crosses the subdomain boundaries many times, carrying its wall histories and
 // the histories of the pairs it slides in.
 System sliding_layers(int columns = 5, double upper_speed = -10, bool jitter = false) {
-  System s;
-  Material m;
-  m.transverse_modulus = 1.1e9;
-  m.friction = 0.5;
-  const int mat = s.edit().add_material(m);
-  s.edit().domain.lo = Vec3(0, 0, 0);
-  s.edit().domain.hi = Vec3(20 * kA, 20 * kA, 6 * kA);
-  s.edit().domain.periodic[0] = s.edit().domain.periodic[1] = true;
+  System s = fibredem::testing::periodic_box(Vec3(20 * kA, 20 * kA, 6 * kA), 0.5);
   for (int layer = 0; layer < 2; ++layer)
     for (int ix = 0; ix < columns; ++ix)
       for (int iy = 0; iy < 5; ++iy) {
@@ -161,7 +127,7 @@ System sliding_layers(int columns = 5, double upper_speed = -10, bool jitter = f
         const double y = (4 * iy + 2 + (jitter ? 0.01 * (ix + 5 * iy + 25 * layer) : 0)) * kA;
         const Vec3 x((4 * ix + 1 + layer) * kA, y, (0.99 + 1.98 * layer) * kA);
         const int b = static_cast<int>(s.scene().beads.size());
-        s.edit().add_fibre({x}, kA, mat);
+        s.edit().add_fibre({x}, kA, 0);
         s.edit().beads.v[b] = Vec3(layer ? upper_speed : 10, 0, 0);
       }
   PlaneWall floor, platen;
@@ -243,24 +209,19 @@ TEST(DecompositionBalance, RcbCutsALopsidedSceneEvenly) {
     world.sum(&all, 1);
     EXPECT_LE(most, std::ceil(all / world.size()) + 2) << "after run " << run;
   }
-  if (world.distributed()) EXPECT_GT(ranks.rank_load().rebalances, 0);
+  if (world.distributed()) {
+    EXPECT_GT(ranks.rank_load().rebalances, 0);
+  }
 }
 
 // A rank may own nothing: one fibre in a corner of the fibre scene's box, 1 % into the floor.
 TEST(DecompositionMigration, RanksWithoutBeads) {
   const parallel::Communicator world = parallel::Communicator::world();
   auto corner = [] {
-    System s;
-    Material m;
-    m.transverse_modulus = 1.1e9;
-    m.friction = 0.3;
-    const int mat = s.edit().add_material(m);
-    s.edit().domain.lo = Vec3(0, 0, 0);
-    s.edit().domain.hi = Vec3(60 * kA, 60 * kA, 10 * kA);
-    s.edit().domain.periodic[0] = s.edit().domain.periodic[1] = true;
+    System s = fibredem::testing::periodic_box(Vec3(60 * kA, 60 * kA, 10 * kA), 0.3);
     std::vector<Vec3> beads;
     for (int k = 0; k < 5; ++k) beads.push_back(Vec3((3 + 2 * k) * kA, 3 * kA, 0.99 * kA));
-    s.edit().add_fibre(beads, kA, mat);
+    s.edit().add_fibre(beads, kA, 0);
     s.edit().walls = {PlaneWall{}};
     s.edit().gravity = Vec3(0, 0, -9.81e4);
     s.edit_contact().normal = NormalLaw::Linear;

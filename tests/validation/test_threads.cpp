@@ -3,6 +3,7 @@
 // neighbour list does not depend on the threads, and integration.threads is a case key.
 #include "fibredem/case/case_file.hpp"
 #include "fibredem/integrate/system.hpp"
+#include "layers_fixture.hpp"
 #include <gtest/gtest.h>
 #include <random>
 
@@ -18,37 +19,8 @@ constexpr int kSteps = 60;    // few: on a busy machine a two-thread step may wa
 // 1 m/s: bonds, fibre–fibre contacts with friction, walls and damping from the first step, and
 // enough pairs for every loop to run on two threads (parallel::kMinPerThread).
 System network(int threads) {
-  System s;
-  Material m;  // E = 30 GPa, G = 11.5 GPa (the defaults)
-  m.transverse_modulus = 1.1e9;
-  m.friction = 0.3;
-  const int mat = s.edit().add_material(m);
-  const int per_layer = 36, layers = 3;
-  const double side = 75.6 * kA, pitch = side / per_layer, gap = 1.9 * kA, z0 = 0.95 * kA;
-  s.edit().domain.lo = Vec3(0, 0, 0);
-  s.edit().domain.hi = Vec3(side, side, 10 * kA);
-  s.edit().domain.periodic[0] = s.edit().domain.periodic[1] = true;
   std::mt19937 rng(6);
-  std::uniform_real_distribution<double> along(0, side);
-  for (int layer = 0; layer < layers; ++layer)
-    for (int f = 0; f < per_layer; ++f) {
-      const double centre = along(rng), across = (f + 0.5) * pitch, z = z0 + layer * gap;
-      std::vector<Vec3> beads;
-      for (int k = 0; k < 20; ++k) {
-        const double p = centre + (k - 9.5) * 2 * kA;
-        beads.push_back(layer % 2 ? Vec3(across, p, z) : Vec3(p, across, z));
-      }
-      s.edit().add_fibre(beads, kA, mat);
-    }
-  PlaneWall floor, platen;
-  floor.name = "floor";
-  platen.name = "platen";
-  platen.point = Vec3(0, 0, 2 * z0 + (layers - 1) * gap);
-  platen.normal = Vec3(0, 0, -1);
-  platen.velocity = Vec3(0, 0, -1);
-  s.edit().walls = {floor, platen};
-  s.edit().gravity = Vec3(0, 0, -9.81);
-  s.edit_contact().normal = NormalLaw::Linear;
+  System s = fibredem::testing::crossed_layers(36, 75.6 * kA, kA, rng);
   s.edit_integration().local_damping = 0.05;
   s.edit_integration().threads = threads;
   s.set_up();

@@ -13,63 +13,6 @@ using parallel::unpack;
 
 namespace {
 
-void pack_vec(std::vector<char>& b, const Vec3& v) {
-  for (int c = 0; c < 3; ++c) pack(b, v[c]);
-}
-Vec3 unpack_vec(const char*& at) {
-  Vec3 v;
-  for (int c = 0; c < 3; ++c) v[c] = unpack<double>(at);
-  return v;
-}
-void pack_quat(std::vector<char>& b, const Quat& q) {
-  for (double c : {q.w(), q.x(), q.y(), q.z()}) pack(b, c);
-}
-Quat unpack_quat(const char*& at) {
-  const double w = unpack<double>(at), x = unpack<double>(at), y = unpack<double>(at),
-               z = unpack<double>(at);
-  return Quat(w, x, y, z);
-}
-void pack_log(std::vector<char>& b, const BrokenBond& e) {
-  pack(b, e.bond_gid);
-  pack(b, e.gid_i);
-  pack(b, e.gid_j);
-  pack(b, e.type);
-  pack(b, e.time);
-  pack_vec(b, e.midpoint);
-  for (double r : e.ratio) pack(b, r);
-}
-BrokenBond unpack_log(const char*& at) {
-  BrokenBond e;
-  e.bond_gid = unpack<int64_t>(at);
-  e.gid_i = unpack<int64_t>(at);
-  e.gid_j = unpack<int64_t>(at);
-  e.type = unpack<int32_t>(at);
-  e.time = unpack<double>(at);
-  e.midpoint = unpack_vec(at);
-  for (double& r : e.ratio) r = unpack<double>(at);
-  return e;
-}
-
-// Every field of bead l, and its appending to another set of beads.
-void pack_bead(std::vector<char>& b, const Beads& s, size_t l, bool orientation) {
-  if (b.capacity() < b.size() + 256) b.reserve(2 * b.size() + 256);
-  for (const auto* a : {&s.x, &s.v, &s.f, &s.w, &s.t}) pack_vec(b, (*a)[l]);
-  if (orientation) pack_quat(b, s.q[l]);
-  for (const auto* a : {&s.radius, &s.mass, &s.inertia, &s.inv_mass, &s.inv_inertia})
-    pack(b, (*a)[l]);
-  pack(b, s.gid[l]);
-  for (const auto* a : {&s.fibre, &s.position_in_fibre, &s.chain, &s.material}) pack(b, (*a)[l]);
-}
-void unpack_bead(const char*& at, Beads& s, bool orientation) {
-  for (auto* a : {&s.x, &s.v, &s.f, &s.w, &s.t}) a->push_back(unpack_vec(at));
-  if (orientation) s.q.push_back(unpack_quat(at));
-  for (auto* a : {&s.radius, &s.mass, &s.inertia, &s.inv_mass, &s.inv_inertia})
-    a->push_back(unpack<double>(at));
-  s.gid.push_back(unpack<int64_t>(at));
-  for (auto* a : {&s.fibre, &s.position_in_fibre, &s.chain, &s.material})
-    a->push_back(unpack<int32_t>(at));
-}
-
 // A bond with its beads named by gid (while beads move between ranks).
 struct BondRecord {
   int64_t gid, bead_i, bead_j;
@@ -78,26 +21,6 @@ struct BondRecord {
   Vec3 d_i;
   Quat q0;
 };
-void pack_bond(std::vector<char>& b, const BondRecord& r) {
-  pack(b, r.gid);
-  pack(b, r.bead_i);
-  pack(b, r.bead_j);
-  pack(b, r.type);
-  pack(b, r.length0);
-  pack_vec(b, r.d_i);
-  pack_quat(b, r.q0);
-}
-BondRecord unpack_bond(const char*& at) {
-  BondRecord r;
-  r.gid = unpack<int64_t>(at);
-  r.bead_i = unpack<int64_t>(at);
-  r.bead_j = unpack<int64_t>(at);
-  r.type = unpack<int32_t>(at);
-  r.length0 = unpack<double>(at);
-  r.d_i = unpack_vec(at);
-  r.q0 = unpack_quat(at);
-  return r;
-}
 
 // A pair's tangential history, oriented from bead a to bead b (gids).
 struct History {
@@ -117,25 +40,87 @@ struct Adhesive {
   Vec3 anchor;
   double area, opening;
 };
-void pack_adhesive(std::vector<char>& b, const Adhesive& a) {
-  pack(b, a.gid);
-  pack(b, a.bead);
-  pack(b, a.wall);
-  pack(b, a.type);
-  pack_vec(b, a.anchor);
-  pack(b, a.area);
-  pack(b, a.opening);
+
+// The fields of what travels between ranks, in one order for writing and reading.
+template <class Io>
+void fields(Io& io, Vec3& v) {
+  io(v[0]), io(v[1]), io(v[2]);
 }
-Adhesive unpack_adhesive(const char*& at) {
-  Adhesive a;
-  a.gid = unpack<int64_t>(at);
-  a.bead = unpack<int64_t>(at);
-  a.wall = unpack<int32_t>(at);
-  a.type = unpack<int32_t>(at);
-  a.anchor = unpack_vec(at);
-  a.area = unpack<double>(at);
-  a.opening = unpack<double>(at);
-  return a;
+template <class Io>
+void fields(Io& io, Quat& q) {
+  io(q.w()), io(q.x()), io(q.y()), io(q.z());
+}
+template <class Io>
+void fields(Io& io, BrokenBond& e) {
+  io(e.bond_gid), io(e.gid_i), io(e.gid_j), io(e.type), io(e.time), io(e.midpoint);
+  for (double& r : e.ratio) io(r);
+}
+template <class Io>
+void fields(Io& io, BondRecord& r) {
+  io(r.gid), io(r.bead_i), io(r.bead_j), io(r.type), io(r.length0), io(r.d_i), io(r.q0);
+}
+template <class Io>
+void fields(Io& io, History& h) {
+  io(h.a), io(h.b), io(h.shear);
+}
+template <class Io>
+void fields(Io& io, MeshContact& c) {
+  io(c.mesh), io(c.bead), io(c.normal), io(c.shear);
+}
+template <class Io>
+void fields(Io& io, Adhesive& a) {
+  io(a.gid), io(a.bead), io(a.wall), io(a.type), io(a.anchor), io(a.area), io(a.opening);
+}
+// Bead l's every field.
+template <class Io>
+void fields(Io& io, Beads& s, size_t l, bool orientation) {
+  for (auto* a : {&s.x, &s.v, &s.f, &s.w, &s.t}) io((*a)[l]);
+  if (orientation) io(s.q[l]);
+  for (auto* a : {&s.radius, &s.mass, &s.inertia, &s.inv_mass, &s.inv_inertia}) io((*a)[l]);
+  io(s.gid[l]);
+  for (auto* a : {&s.fibre, &s.position_in_fibre, &s.chain, &s.material}) io((*a)[l]);
+}
+
+// Appends values to a message, or takes them from one, field by field.
+struct Out {
+  std::vector<char>& bytes;
+  template <class T>
+  void operator()(const T& v) {
+    if constexpr (std::is_trivially_copyable_v<T>)
+      pack(bytes, v);
+    else
+      fields(*this, const_cast<T&>(v));  // only read
+  }
+};
+struct In {
+  const char*& at;
+  template <class T>
+  void operator()(T& v) {
+    if constexpr (std::is_trivially_copyable_v<T>)
+      v = unpack<T>(at);
+    else
+      fields(*this, v);
+  }
+};
+template <class T>
+T take(const char*& at) {
+  T v;
+  In{at}(v);
+  return v;
+}
+
+void pack_bead(std::vector<char>& b, const Beads& s, size_t l, bool orientation) {
+  if (b.capacity() < b.size() + 256) b.reserve(2 * b.size() + 256);
+  Out out{b};
+  fields(out, const_cast<Beads&>(s), l, orientation);  // only read
+}
+// Appends the bead to s.
+void unpack_bead(const char*& at, Beads& s, bool orientation) {
+  const size_t l = s.size();
+  s.add(Vec3::Zero(), 1, 1, 1, 0, 0, 0, 0);
+  if (orientation) s.q.resize(s.size());
+  In in{at};
+  fields(in, s, l, orientation);
 }
 
 }  // namespace
@@ -380,23 +365,21 @@ void DistributedRun::rebuild() {
     if (dest[l] == rank) continue;
     pack_bead(beads_to[dest[l]], B, l, rot_);
     for (const PlaneWall& w : P.walls)
-      if (friction_) pack_vec(beads_to[dest[l]], w.shear[l]);
+      if (friction_) Out{beads_to[dest[l]]}(w.shear[l]);
     ++n_beads[dest[l]];
   }
   auto leaving = [&](size_t l) { return l < owned_ && dest[l] != rank; };
   for (size_t k = 0; k < P.bonds.size(); ++k)
     for (size_t end : {static_cast<size_t>(P.bonds.i[k]), static_cast<size_t>(P.bonds.j[k])})
       if (leaving(end)) {
-        pack_bond(bonds_to[dest[end]], bonds[k]);
+        Out{bonds_to[dest[end]]}(bonds[k]);
         ++n_bonds[dest[end]];
       }
   if (friction)
     for (size_t k = 0; k < L.size(); ++k)
       for (size_t end : {static_cast<size_t>(L.i[k]), static_cast<size_t>(L.j[k])})
         if (leaving(end) && L.shear[k].squaredNorm() > 0) {
-          pack(history_to[dest[end]], B.gid[L.i[k]]);
-          pack(history_to[dest[end]], B.gid[L.j[k]]);
-          pack_vec(history_to[dest[end]], L.shear[k]);
+          Out{history_to[dest[end]]}(History{B.gid[L.i[k]], B.gid[L.j[k]], L.shear[k]});
           ++n_history[dest[end]];
         }
   std::vector<MeshContact> contacts;
@@ -408,11 +391,7 @@ void DistributedRun::rebuild() {
         contacts.push_back(mc);
         continue;
       }
-      std::vector<char>& to = mesh_to[dest[c.bead[k]]];
-      pack(to, mc.mesh);
-      pack(to, mc.bead);
-      pack_vec(to, mc.normal);
-      pack_vec(to, mc.shear);
+      Out{mesh_to[dest[c.bead[k]]]}(mc);
       ++n_mesh[dest[c.bead[k]]];
     }
   }
@@ -425,7 +404,7 @@ void DistributedRun::rebuild() {
       glue.push_back(a);
       continue;
     }
-    pack_adhesive(glue_to[dest[ad.bead[k]]], a);
+    Out{glue_to[dest[ad.bead[k]]]}(a);
     ++n_glue[dest[ad.bead[k]]];
   }
   std::vector<std::vector<char>> out(ranks);
@@ -459,29 +438,16 @@ void DistributedRun::rebuild() {
     for (uint64_t k = 0; k < nb; ++k) {
       unpack_bead(at, next, rot_);
       for (size_t w = 0; w < P.walls.size(); ++w)
-        if (friction_) wall_shear[w].push_back(unpack_vec(at));
+        if (friction_) wall_shear[w].push_back(take<Vec3>(at));
     }
     const auto nbonds = unpack<uint64_t>(at);
-    for (uint64_t k = 0; k < nbonds; ++k) bonds.push_back(unpack_bond(at));
+    for (uint64_t k = 0; k < nbonds; ++k) bonds.push_back(take<BondRecord>(at));
     const auto nh = unpack<uint64_t>(at);
-    for (uint64_t k = 0; k < nh; ++k) {
-      History h;
-      h.a = unpack<int64_t>(at);
-      h.b = unpack<int64_t>(at);
-      h.shear = unpack_vec(at);
-      held.push_back(h);
-    }
+    for (uint64_t k = 0; k < nh; ++k) held.push_back(take<History>(at));
     const auto nm = unpack<uint64_t>(at);
-    for (uint64_t k = 0; k < nm; ++k) {
-      MeshContact mc;
-      mc.mesh = unpack<int32_t>(at);
-      mc.bead = unpack<int64_t>(at);
-      mc.normal = unpack_vec(at);
-      mc.shear = unpack_vec(at);
-      contacts.push_back(mc);
-    }
+    for (uint64_t k = 0; k < nm; ++k) contacts.push_back(take<MeshContact>(at));
     const auto ng = unpack<uint64_t>(at);
-    for (uint64_t k = 0; k < ng; ++k) glue.push_back(unpack_adhesive(at));
+    for (uint64_t k = 0; k < ng; ++k) glue.push_back(take<Adhesive>(at));
   }
   B = std::move(next);
   owned_ = B.size();
@@ -675,10 +641,10 @@ void DistributedRun::gather() {
   pack(mine, static_cast<uint64_t>(owned_));
   for (size_t l = 0; l < owned_; ++l) {
     pack(mine, static_cast<int32_t>(global(l)));
-    for (const auto* a : {&B.x, &B.v, &B.w, &B.f, &B.t, &PL.x_ref}) pack_vec(mine, (*a)[l]);
-    if (rot) pack_quat(mine, B.q[l]);
+    for (const auto* a : {&B.x, &B.v, &B.w, &B.f, &B.t, &PL.x_ref}) Out{mine}((*a)[l]);
+    if (rot) Out{mine}(B.q[l]);
     if (friction_)
-      for (const PlaneWall& w : P.walls) pack_vec(mine, w.shear[l]);
+      for (const PlaneWall& w : P.walls) Out{mine}(w.shear[l]);
   }
   // Each pair once: from the owner of its bead of lower global index.
   std::vector<char> pairs;
@@ -690,17 +656,17 @@ void DistributedRun::gather() {
     ++npairs;
     pack(pairs, static_cast<int32_t>(std::min(gi, gj)));
     pack(pairs, static_cast<int32_t>(std::max(gi, gj)));
-    if (history) pack_vec(pairs, lower_is_i ? PL.shear[k] : Vec3(-PL.shear[k]));
+    if (history) Out{pairs}(lower_is_i ? PL.shear[k] : Vec3(-PL.shear[k]));
   }
   pack(mine, npairs);
   mine.insert(mine.end(), pairs.begin(), pairs.end());
-  for (const MeshWall& m : P.meshes) {
-    pack(mine, static_cast<uint64_t>(m.contacts.size()));
-    for (size_t c = 0; c < m.contacts.size(); ++c) {
-      pack(mine, static_cast<int32_t>(global(m.contacts.bead[c])));
-      pack_vec(mine, m.contacts.normal[c]);
-      pack_vec(mine, m.contacts.shear[c]);
-    }
+  uint64_t ncontacts = 0;
+  for (const MeshWall& m : P.meshes) ncontacts += m.contacts.size();
+  pack(mine, ncontacts);
+  for (size_t m = 0; m < P.meshes.size(); ++m) {
+    const MeshWall::Contacts& c = P.meshes[m].contacts;
+    for (size_t k = 0; k < c.size(); ++k)
+      Out{mine}(MeshContact{static_cast<int32_t>(m), global(c.bead[k]), c.normal[k], c.shear[k]});
   }
   pack(mine, static_cast<uint64_t>(P.adhesives.size()));
   for (size_t k = 0; k < P.adhesives.size(); ++k) {
@@ -708,7 +674,7 @@ void DistributedRun::gather() {
     pack(mine, P.adhesives.opening[k]);
   }
   pack(mine, static_cast<uint64_t>(P.broken_adhesives.size()));
-  for (const BrokenBond& e : P.broken_adhesives) pack_log(mine, e);
+  for (const BrokenBond& e : P.broken_adhesives) Out{mine}(e);
 
   // The walls' forces: sums of the owned beads' parts.
   std::vector<double> loads;
@@ -729,34 +695,28 @@ void DistributedRun::gather() {
     Vec3 shear;
   };
   std::vector<Pair> list;
-  std::vector<std::vector<std::pair<int32_t, std::pair<Vec3, Vec3>>>> contacts(G.meshes.size());
+  std::vector<MeshContact> contacts;
   std::vector<BrokenBond> unglued;
   for (const char* at = all.data(); at < all.data() + all.size();) {
     const auto n = unpack<uint64_t>(at);
     for (uint64_t k = 0; k < n; ++k) {
       const auto g = unpack<int32_t>(at);
       for (auto* a : {&G.beads.x, &G.beads.v, &G.beads.w, &G.beads.f, &G.beads.t, &GL.x_ref})
-        (*a)[g] = unpack_vec(at);
-      if (rot) G.beads.q[g] = unpack_quat(at);
+        (*a)[g] = take<Vec3>(at);
+      if (rot) G.beads.q[g] = take<Quat>(at);
       if (friction_)
-        for (PlaneWall& w : G.walls) w.shear[g] = unpack_vec(at);
+        for (PlaneWall& w : G.walls) w.shear[g] = take<Vec3>(at);
     }
     const auto np = unpack<uint64_t>(at);
     for (uint64_t k = 0; k < np; ++k) {
       Pair p;
       p.i = unpack<int32_t>(at);
       p.j = unpack<int32_t>(at);
-      p.shear = history ? unpack_vec(at) : Vec3::Zero();
+      p.shear = history ? take<Vec3>(at) : Vec3::Zero();
       list.push_back(p);
     }
-    for (size_t m = 0; m < G.meshes.size(); ++m) {
-      const auto nc = unpack<uint64_t>(at);
-      for (uint64_t c = 0; c < nc; ++c) {
-        const auto bead = unpack<int32_t>(at);
-        const Vec3 normal = unpack_vec(at), shear = unpack_vec(at);
-        contacts[m].push_back({bead, {normal, shear}});
-      }
-    }
+    const auto nc = unpack<uint64_t>(at);
+    for (uint64_t k = 0; k < nc; ++k) contacts.push_back(take<MeshContact>(at));
     const auto na = unpack<uint64_t>(at);
     for (uint64_t k = 0; k < na; ++k) {
       const auto gid = unpack<int64_t>(at);
@@ -765,7 +725,7 @@ void DistributedRun::gather() {
       G.adhesives.opening[it - G.adhesives.gid.begin()] = opening;
     }
     const auto nu = unpack<uint64_t>(at);
-    for (uint64_t k = 0; k < nu; ++k) unglued.push_back(unpack_log(at));
+    for (uint64_t k = 0; k < nu; ++k) unglued.push_back(take<BrokenBond>(at));
   }
   std::sort(list.begin(), list.end(),
             [](const Pair& a, const Pair& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
@@ -778,9 +738,10 @@ void DistributedRun::gather() {
     if (history) GL.shear[k] = list[k].shear;
   }
   GL.builds = PL.builds;
+  // Each mesh's contacts sorted by bead (a bead's in the order its owner held them).
+  std::stable_sort(contacts.begin(), contacts.end(),
+                   [](const MeshContact& a, const MeshContact& b) { return a.bead < b.bead; });
   for (size_t m = 0; m < G.meshes.size(); ++m) {
-    std::stable_sort(contacts[m].begin(), contacts[m].end(),
-                     [](const auto& a, const auto& b) { return a.first < b.first; });
     MeshWall& gm = G.meshes[m];
     const MeshWall& pm = P.meshes[m];
     gm.centre = pm.centre;
@@ -788,8 +749,9 @@ void DistributedRun::gather() {
     gm.velocity = pm.velocity;
     gm.angular_velocity = pm.angular_velocity;
     gm.contacts.clear();
-    for (const auto& [bead, ns] : contacts[m]) gm.contacts.push_back(bead, ns.first, ns.second);
   }
+  for (const MeshContact& c : contacts)
+    G.meshes[c.mesh].contacts.push_back(static_cast<int32_t>(c.bead), c.normal, c.shear);
   size_t at = 0;
   for (size_t w = 0; w < G.walls.size(); ++w, at += 3) {
     G.walls[w].point = P.walls[w].point;
@@ -858,7 +820,7 @@ void DistributedRun::after_forces() {
                          P.time,
                          P.beads.x[i] + 0.5 * P.domain.minimum_image(P.beads.x[j] - P.beads.x[i]),
                          {e.ratio[0], e.ratio[1], e.ratio[2], e.ratio[3]}};
-    pack_log(mine, log);
+    Out{mine}(log);
     pack(mine, P.beads.chain[i]);
     pack(mine, P.beads.position_in_fibre[i]);
     pack(mine, std::max(P.beads.position_in_fibre[i], P.beads.position_in_fibre[j]));
@@ -872,7 +834,7 @@ void DistributedRun::after_forces() {
   std::vector<Failure> failures;
   for (const char* at = all.data(); at < all.data() + all.size();) {
     Failure f;
-    f.log = unpack_log(at);
+    f.log = take<BrokenBond>(at);
     f.chain_i = unpack<int32_t>(at);
     f.position_i = unpack<int32_t>(at);
     f.split = unpack<int32_t>(at);
