@@ -64,7 +64,7 @@ void static_deflection(const Setting& c, int id) {
   Beam b = make_cantilever(c.bonds);
   const double P = 1e-6;
   const int tip = b.tip;
-  b.s.push_force_hook([tip, P](Scene& s, double) { s.beads.f[tip].z() -= P; });
+  b.s.push_force_hook({[tip, P](const HookStep& h) { h.scene.beads.f[tip].z() -= P; }});
   configure(b, c);
   const double exact = P * std::pow(b.L, 3) / (3 * b.E * b.I()) + P * b.L / (b.kappa * b.G * b.A());
   double t_above[2] = {0, 0}, err = 1, cpu = 0;  // last CPU time with error above 1 %, 0.1 %
@@ -182,7 +182,7 @@ int main() {
     // The static shape under the tip load, as the release state of the frequency runs.
     Beam pre = make_cantilever(bonds);
     const int tip = pre.tip;
-    pre.s.push_force_hook([tip](Scene& s, double) { s.beads.f[tip].z() -= 1e-6; });
+    pre.s.push_force_hook({[tip](const HookStep& h) { h.scene.beads.f[tip].z() -= 1e-6; }});
     configure(pre, Setting{Scheme::SymplecticEuler, 0.25, "viscous", 1.5, 1, bonds});
     fibredem::testing::relax(pre.s, 1e-10, 2000000);
     for (Scheme scheme : {Scheme::SymplecticEuler, Scheme::VelocityVerlet})

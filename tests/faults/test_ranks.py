@@ -1,6 +1,7 @@
 """`fibrenet run CASE --np 2` (docs/parallel.md): the chain of tests/cases/ranks_chain.toml on two
-MPI ranks against one process, and a stage that cannot run on ranks refused with one message and
-the results before it kept. Environment: FIBRENET (the fibrenet program), FIBRENET_TEST_DIR."""
+MPI ranks against one process, then with a deposit stage (the embedded flow's drag on ranks), and
+an error on the ranks printed once with the results before it kept. Environment: FIBRENET (the
+fibrenet program), FIBRENET_TEST_DIR."""
 import os
 import shutil
 import subprocess
@@ -23,9 +24,19 @@ def run(case, out, *extra):
                           capture_output=True, text=True, timeout=600)
 
 
-def series(out, name):
-    with h5py.File(out / "dynamics.h5", "r") as f:
+def series(out, name, stage="dynamics"):
+    with h5py.File(out / f"{stage}.h5", "r") as f:
         return f["timeseries"][name][()]
+
+
+def deposit_case():
+    """The chain with a deposit in place of the dynamics stage: the fibres carried onto the wire by
+    air at 20 m/s, with the mat's branch of the drag."""
+    deposit = 'type = "deposit"\nfluid_velocity = [0, 0, "-20 m/s"]'
+    text = CHAIN.read_text().replace('type = "dynamics"', deposit)
+    case = WORK / "deposit.toml"
+    case.write_text(text)
+    return case
 
 
 class Ranks(unittest.TestCase):
@@ -60,18 +71,39 @@ class Ranks(unittest.TestCase):
         self.assertLess(abs(k2[-1] - k1[-1]) / k1[-1], 0.05)
         self.assertGreater(series(one, "contact_normal").max(), 0)  # the fibres touch
 
-    def test_a_stage_with_forces_of_its_own_is_refused_once(self):
-        text = CHAIN.read_text() + '\n[[stages]]\ntype = "deposit"\nduration = "10 us"\n'
-        case = WORK / "deposit.toml"
+    def test_a_deposit_on_ranks_gives_the_rows_and_pressure_drop_of_one_process(self):
+        # As the dynamics stage: round-off over the first half (measured 3e-10 at most, tolerance
+        # 1e-8), two realisations of one pile at the end; the pressure drop is the drag of the last
+        # step summed over the ranks (measured 2e-5 apart, tolerance 2 %).
+        case = deposit_case()
+        one, two = run(case, WORK / "deposit_one"), run(case, WORK / "deposit_two", "--np", "2")
+        for r in (one, two):
+            self.assertEqual(r.returncode, 0, r.stderr[-2000:])
+        a, b = WORK / "deposit_one", WORK / "deposit_two"
+        np.testing.assert_array_equal(series(a, "time", "deposit"), series(b, "time", "deposit"))
+        k1, k2 = series(a, "kinetic", "deposit"), series(b, "kinetic", "deposit")
+        half = len(k1) // 2
+        np.testing.assert_allclose(k2[:half], k1[:half], rtol=1e-8)
+        drops = []
+        for out in (a, b):
+            with h5py.File(out / "deposit.h5", "r") as f:
+                drops.append(f["curve"].attrs["pressure_drop"])
+        self.assertGreater(drops[0], 0)
+        self.assertLess(abs(drops[1] - drops[0]) / drops[0], 0.02, drops)
+
+    def test_an_error_on_the_ranks_is_printed_once_and_keeps_the_stages_before(self):
+        # A press to a gap above the sheet: refused when the stage starts, on every rank.
+        press = '\n[[stages]]\ntype = "press"\ntarget_thickness = "1 mm"\nduration = "10 us"\n'
+        text = CHAIN.read_text() + press
+        case = WORK / "press.toml"
         case.write_text(text)
-        r = run(case, WORK / "deposit", "--np", "2")
+        r = run(case, WORK / "press", "--np", "2")
         self.assertEqual(r.returncode, 1, r.stderr[-2000:])
         self.assertEqual(r.stderr.count("fibrenet: error:"), 1, r.stderr)
-        self.assertIn("do not run on more than one rank yet", r.stderr)
+        self.assertIn("is not below the network's thickness", r.stderr)
         self.assertNotIn("(rank 1)", r.stderr)
-        with h5py.File(WORK / "deposit" / "dynamics.h5", "r") as f:  # the stage before, whole
+        with h5py.File(WORK / "press" / "dynamics.h5", "r") as f:  # the stage before, whole
             self.assertEqual(len(f["timeseries"]["time"]), len(series(WORK / "one", "time")))
-
 
 if __name__ == "__main__":
     unittest.main()

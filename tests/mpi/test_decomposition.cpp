@@ -2,6 +2,7 @@
 // runs this binary on 1, 2 and 3 ranks; every rank steps the same scene alone and distributed
 // and compares.
 #include "fibredem/integrate/system.hpp"
+#include "fibredem/interactions/embedded_flow.hpp"
 #include "fibredem/io/output.hpp"
 #include "fibredem/parallel/communicator.hpp"
 #include "../validation/layers_fixture.hpp"
@@ -93,6 +94,86 @@ TEST(DecompositionHybrid, TwoThreadsOnEveryRank) {
   ranks.run(300);
   EXPECT_LT(largest_gap(alone, ranks), 1e-10);
   EXPECT_EQ(alone.scene().broken_bonds.size(), ranks.scene().broken_bonds.size());
+}
+
+// Bond sub-steps on ranks (four per step, the impulse method): the ghosts forwarded after every
+// sub-step, failures in a sub-step applied on every rank, the step's bond forces and mean
+// velocities migrating with their beads. The network comes apart faster on the longer step (558
+// failures in the first 200 steps), which amplifies round-off: the gap grows about five-fold every
+// 200 steps, from 4e-12 to 6e-11 a on 2 ranks and 1.2e-10 a on 3 (tolerance 1e-9 a).
+TEST(DecompositionSubsteps, BondSubstepsAsOneProcess) {
+  const parallel::Communicator world = parallel::Communicator::world();
+  auto substepped = [] {
+    System s = network(Scheme::SymplecticEuler);
+    s.edit_integration().local_damping = 0;  // not with sub-steps
+    s.edit_integration().global_damping = 2000;
+    s.edit_integration().bond_substeps = 4;
+    s.set_up();
+    return s;
+  };
+  System alone = substepped(), ranks = substepped();
+  ranks.distribute(world);
+  for (int run = 0; run < 3; ++run) {
+    alone.run(200);
+    ranks.run(200);
+    SCOPED_TRACE(::testing::Message() << "after " << 200 * (run + 1) << " steps");
+    EXPECT_LT(largest_gap(alone, ranks), 1e-9);
+    EXPECT_EQ(alone.neighbors().builds, ranks.neighbors().builds);
+    ASSERT_EQ(alone.scene().broken_bonds.size(), ranks.scene().broken_bonds.size());
+    for (size_t k = 0; k < alone.scene().broken_bonds.size(); ++k)
+      EXPECT_EQ(alone.scene().broken_bonds[k].time, ranks.scene().broken_bonds[k].time);
+  }
+  EXPECT_GT(alone.neighbors().builds, 8);
+  EXPECT_GT(alone.scene().broken_bonds.size(), 5u);
+  if (world.rank() == 0)
+    std::printf(
+        "%d ranks, 4 bond sub-steps: %lld list builds, %zu bonds broken, largest gap %.3g a\n",
+        world.size(), static_cast<long long>(alone.neighbors().builds),
+        alone.scene().broken_bonds.size(), largest_gap(alone, ranks));
+}
+
+// A force hook on ranks: the fibre network in water flowing down at 0.1 m/s with its dense-mat
+// branch, the mat's solid fraction measured on the whole scene every 20 steps. The same
+// trajectories, and the drag summed over the ranks equal to one process's; a hook that adds
+// forces to given beads is refused on more than one rank.
+TEST(DecompositionHooks, EmbeddedFlowAsOneProcess) {
+  const parallel::Communicator world = parallel::Communicator::world();
+  System alone = network(Scheme::SymplecticEuler), ranks = network(Scheme::SymplecticEuler),
+         dry = network(Scheme::SymplecticEuler);
+  EmbeddedFlow water;
+  water.velocity = Vec3(0, 0, -0.1);
+  water.density = 1000;
+  water.viscosity = 1e-3;
+  water.mat_refresh = 20 * alone.dt();
+  Vec3 drag_alone, drag_ranks;
+  alone.push_force_hook(embedded_flow_hook(alone.scene(), water, &drag_alone));
+  ranks.push_force_hook(embedded_flow_hook(ranks.scene(), water, &drag_ranks));
+  ranks.distribute(world);
+  for (int run = 0; run < 3; ++run) {
+    alone.run(100);
+    ranks.run(100);
+    dry.run(100);
+    world.sum(drag_ranks.data(), 3);
+    SCOPED_TRACE(::testing::Message() << "after " << 100 * (run + 1) << " steps");
+    EXPECT_LT(largest_gap(alone, ranks), 1e-10);
+    EXPECT_LT((drag_alone - drag_ranks).norm(), 1e-9 * drag_alone.norm());
+  }
+  EXPECT_GT(largest_gap(alone, dry), 1e-4);  // the drag moves the fibres
+  EXPECT_EQ(alone.scene().broken_bonds.size(), ranks.scene().broken_bonds.size());
+  if (world.rank() == 0)
+    std::printf("%d ranks: drag %.6g N, largest gap %.3g a (from the dry run %.3g a)\n",
+                world.size(), drag_alone.z(), largest_gap(alone, ranks), largest_gap(alone, dry));
+  if (!world.distributed()) return;
+  System loaded = network(Scheme::SymplecticEuler);
+  loaded.push_force_hook({[](const HookStep& h) { h.scene.beads.f[0].z() -= 1e-6; }});
+  loaded.distribute(world);
+  try {
+    loaded.run(1);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("do not run on more than one rank yet"), std::string::npos)
+        << e.what();
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Schemes, Decomposition,

@@ -56,7 +56,7 @@ TEST(GridCoupling, FluidSourceIsMinusTheBeadsDragImpulse) {
   System s = scene();
   const FluidDrag drag(s.scene(), FluidDrag::Law::Segment, 1.2, 1.8e-5, false);
   GridCoupling c(s.scene(), grid(), drag, 1.5, Vec3(1e-4, 1e-4, 25e-6));
-  s.push_force_hook([&c](Scene& scene, double dt) { c.apply(scene, dt); });
+  s.push_force_hook({[&c](const HookStep& h) { c.apply(h.scene, h.dt); }});
   s.set_up();
   for (int fluid_step = 0; fluid_step < 3; ++fluid_step) {
     c.set_fluid_velocity(random_velocity(grid().size()), s.scene());

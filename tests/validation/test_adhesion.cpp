@@ -155,10 +155,10 @@ TEST(Adhesion, FibreStripPeelsAboveKendallsForceAndHoldsBelow) {
     s.edit_integration().global_damping = 1000;
     s.edit_integration().sort_every = 0;  // bead 0 stays the free end
     const double F = f * G * w, ramp = 0.5e-3;
-    s.push_force_hook([F, ramp](Scene& sc, double) {
-      const double r = sc.time < ramp ? 0.5 * (1 - std::cos(kPi * sc.time / ramp)) : 1.0;
-      sc.beads.f[0] += Vec3(0, 0, r * F);
-    });
+    s.push_force_hook({[F, ramp](const HookStep& h) {
+      const double t = h.scene.time, r = t < ramp ? 0.5 * (1 - std::cos(kPi * t / ramp)) : 1.0;
+      h.scene.beads.f[0] += Vec3(0, 0, r * F);
+    }});
     s.set_up();
     while (s.scene().time < 3e-3 && s.scene().adhesives.size() > 0) s.run(1000);
     std::printf("[ figure   ] adhesion peel by %.2f G w: %zu of %d bonds left after %.3g s\n", f,

@@ -18,10 +18,10 @@ Beam damped_cantilever(int bonds = 20) {
 
 void add_tip_load(Beam& b, const Vec3& force, const Vec3& torque) {
   const int tip = b.tip;
-  b.s.push_force_hook([tip, force, torque](Scene& s, double) {
-    s.beads.f[tip] += force;
-    s.beads.t[tip] += torque;
-  });
+  b.s.push_force_hook({[tip, force, torque](const HookStep& h) {
+    h.scene.beads.f[tip] += force;
+    h.scene.beads.t[tip] += torque;
+  }});
 }
 
 double tip_speed_tolerance(const Beam& b) { return 1e-9; }

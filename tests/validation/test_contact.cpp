@@ -628,7 +628,7 @@ TEST(LinearContact, StaticOverlapEqualsLoadOverStiffness) {
     s.edit().add_fibre({Vec3(c.a0 + c.a1, 0, 0)}, c.a1, mat);
     s.edit().beads.make_kinematic(0);
     const double F = 1e-2;  // [N], pushing bead 1 towards bead 0
-    s.push_force_hook([F](Scene& sys, double) { sys.beads.f[1].x() -= F; });
+    s.push_force_hook({[F](const HookStep& h) { h.scene.beads.f[1].x() -= F; }});
     s.set_up();
     s.run(200000);
     const double a_star = 2 * c.a0 * c.a1 / (c.a0 + c.a1);

@@ -70,7 +70,8 @@ double permeability(const System& s, const Vec3& dir, EmbeddedFlow flow) {
   flow.buoyancy = false;
   Scene scene = s.scene();
   for (Vec3& f : scene.beads.f) f.setZero();
-  embedded_flow_hook(scene, flow)(scene, 0.0);
+  const std::function<const Scene&()> whole = [&scene]() -> const Scene& { return scene; };
+  embedded_flow_hook(scene, flow).apply({scene, 0.0, scene.beads.size(), whole});
   double drag = 0;
   for (const Vec3& f : scene.beads.f) drag += f.dot(dir);
   return kMu * kU / (drag / std::pow(kBox, 3));

@@ -21,7 +21,7 @@ constexpr double kTipLoad = 1e-6;  // [N] (δ/L ~ 1e-3, as in test_beam.cpp)
 Beam loaded_cantilever(double damping_per_s = 0, double safety = 0.25) {
   Beam b = make_cantilever(20, damping_per_s);
   const int tip = b.tip;
-  b.s.push_force_hook([tip](Scene& s, double) { s.beads.f[tip].z() -= kTipLoad; });
+  b.s.push_force_hook({[tip](const HookStep& h) { h.scene.beads.f[tip].z() -= kTipLoad; }});
   b.s.edit_integration().safety = safety;
   b.s.set_up();
   return b;
@@ -63,7 +63,7 @@ System pressed_sphere(NormalLaw law, double F, double E, double nu) {
   s.edit().domain.hi = Vec3::Constant(4e-3);
   s.edit().add_fibre({Vec3(0, 0, 1e-3)}, 1e-3, 0);
   s.edit().walls.emplace_back();
-  s.push_force_hook([F](Scene& sys, double) { sys.beads.f[0].z() -= F; });
+  s.push_force_hook({[F](const HookStep& h) { h.scene.beads.f[0].z() -= F; }});
   s.set_up();
   return s;
 }

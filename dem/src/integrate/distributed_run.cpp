@@ -126,12 +126,11 @@ void unpack_bead(const char*& at, Beads& s, bool orientation) {
 }  // namespace
 
 DistributedRun::DistributedRun(System& global) : global_(global), comm_(global.comm_) {
-  if (!global_.force_hooks_.empty())
-    throw Error(
-        "this stage adds forces of its own (drag, test loads, servo controls), which do not run "
-        "on more than one rank yet: run it on one");
-  if (global_.integration_.bond_substeps > 1)
-    throw Error("integration.bond_substeps > 1 does not run on more than one rank yet");
+  for (const ForceHook& h : global_.force_hooks_)
+    if (!h.on_ranks)
+      throw Error(
+          "this stage adds forces of its own that do not run on more than one rank yet (a fluid "
+          "coupled through fibreFoam, a test load on given beads): run it on one");
   const Scene& G = global_.scene_;
   rot_ = G.beads.has_orientation();
   friction_ = global_.kernels_->friction;
@@ -270,6 +269,8 @@ void DistributedRun::start() {
   part_.neighbors_ = std::move(list);
   part_.ghost_beads_ = ghosts.size();
   part_.defer_bond_failures_ = true;
+  part_.force_hooks_ = global_.force_hooks_;
+  part_.whole_scene_ = [this]() -> const Scene& { return whole_scene(); };
   choose_kernels();
 
   // The exchange: each rank asks the owners of its ghosts for them, in its ghost order.
@@ -361,11 +362,11 @@ void DistributedRun::rebuild() {
       mesh_to(ranks), glue_to(ranks);
   std::vector<uint64_t> n_beads(ranks, 0), n_bonds(ranks, 0), n_history(ranks, 0), n_mesh(ranks, 0),
       n_glue(ranks, 0);
+  const std::vector<std::vector<Vec3>*> carried = travelling();
   for (size_t l = 0; l < owned_; ++l) {
     if (dest[l] == rank) continue;
     pack_bead(beads_to[dest[l]], B, l, rot_);
-    for (const PlaneWall& w : P.walls)
-      if (friction_) Out{beads_to[dest[l]]}(w.shear[l]);
+    for (const std::vector<Vec3>* a : carried) Out{beads_to[dest[l]]}((*a)[l]);
     ++n_beads[dest[l]];
   }
   auto leaving = [&](size_t l) { return l < owned_ && dest[l] != rank; };
@@ -427,18 +428,16 @@ void DistributedRun::rebuild() {
     if (dest[l] == rank) stay.push_back(static_cast<int>(l));
   Beads next = B;
   next.permute(stay);
-  std::vector<std::vector<Vec3>> wall_shear(P.walls.size());
-  for (size_t w = 0; w < P.walls.size(); ++w)
-    if (friction_)
-      for (int l : stay) wall_shear[w].push_back(P.walls[w].shear[l]);
+  std::vector<std::vector<Vec3>> kept_values(carried.size());
+  for (size_t c = 0; c < carried.size(); ++c)
+    for (int l : stay) kept_values[c].push_back((*carried[c])[l]);
   for (int s = 0; s < ranks; ++s) {
     const char* at = got[s].data();
     if (got[s].empty()) continue;
     const auto nb = unpack<uint64_t>(at);
     for (uint64_t k = 0; k < nb; ++k) {
       unpack_bead(at, next, rot_);
-      for (size_t w = 0; w < P.walls.size(); ++w)
-        if (friction_) wall_shear[w].push_back(take<Vec3>(at));
+      for (std::vector<Vec3>& values : kept_values) values.push_back(take<Vec3>(at));
     }
     const auto nbonds = unpack<uint64_t>(at);
     for (uint64_t k = 0; k < nbonds; ++k) bonds.push_back(take<BondRecord>(at));
@@ -451,12 +450,10 @@ void DistributedRun::rebuild() {
   }
   B = std::move(next);
   owned_ = B.size();
-  for (size_t w = 0; w < P.walls.size(); ++w)
-    if (friction_) P.walls[w].shear = std::move(wall_shear[w]);
+  for (size_t c = 0; c < carried.size(); ++c) *carried[c] = std::move(kept_values[c]);
 
   exchange_ghosts(cutoff);
-  for (PlaneWall& w : P.walls)
-    if (friction_) w.shear.resize(B.size(), Vec3::Zero());
+  for (std::vector<Vec3>* a : carried) a->resize(B.size(), Vec3::Zero());
   for (size_t l = 0; l < mapped_.size(); ++l) local_of_gid_[mapped_[l]] = -1;
   mapped_ = B.gid;
   for (size_t l = 0; l < B.size(); ++l) local_of_gid_[B.gid[l]] = static_cast<int>(l);
@@ -629,6 +626,22 @@ double DistributedRun::owned_drift2() const {
   double d = 0;
   for (size_t l = 0; l < owned_; ++l) d = std::max(d, (b.x[l] - ref[l]).squaredNorm());
   return d;
+}
+
+const Scene& DistributedRun::whole_scene() {
+  const Beads& B = part_.scene_.beads;
+  std::vector<char> mine;
+  for (size_t l = 0; l < owned_; ++l) {
+    pack(mine, static_cast<int32_t>(global_of_gid_[B.gid[l]]));
+    Out{mine}(B.x[l]);
+  }
+  const std::vector<char> all = comm_.all_gather(mine);
+  Scene& G = global_.scene_;
+  for (const char* at = all.data(); at < all.data() + all.size();) {
+    const auto g = unpack<int32_t>(at);
+    G.beads.x[g] = take<Vec3>(at);
+  }
+  return G;
 }
 
 void DistributedRun::gather() {
@@ -873,42 +886,75 @@ void DistributedRun::after_forces() {
   rebuild();  // the freed pairs may touch from now on
 }
 
+std::vector<std::vector<Vec3>*> DistributedRun::travelling() {
+  std::vector<std::vector<Vec3>*> carried;
+  if (friction_)
+    for (PlaneWall& w : part_.scene_.walls) carried.push_back(&w.shear);
+  if (part_.integration_.bond_substeps > 1)
+    for (auto* a : {&part_.bond_f_, &part_.bond_t_, &part_.mean_v_, &part_.mean_w_})
+      carried.push_back(a);
+  return carried;
+}
+
+void DistributedRun::step_substepped() {
+  // System::step_bonds_substepped, with the ghosts forwarded after each sub-step's drift and the
+  // failures of each sub-step applied on every rank (after_forces).
+  part_.begin_substeps();
+  for (int k = 0; k < part_.integration_.bond_substeps; ++k) {
+    attempt([this] { part_.compute_bond_forces(); });
+    after_forces();
+    attempt([this] { part_.bond_substep_drift(); });
+    forward();
+  }
+  attempt([this] {
+    part_.move_walls();
+    part_.scene_.time += part_.integration_.dt;
+    ++part_.scene_.step;
+  });
+  part_.swap_mean_velocities();
+  after_drift();  // the ghosts' mean velocities; a list build when due
+  attempt([this] { part_.compute_other_forces(); });
+  after_forces();
+  part_.swap_mean_velocities();
+  part_.end_substeps();
+}
+
 void DistributedRun::step() {
   const double dt = part_.integration_.dt;
   const bool verlet = part_.integration_.scheme == Scheme::VelocityVerlet;
   auto drift = [&](double kick) {
-    try {
+    attempt([&] {
       part_.kick_and_drift(kick, dt);
       part_.move_walls();
       part_.scene_.time += dt;
       ++part_.scene_.step;
-    } catch (const Error& e) {
-      error_ = e.what();
-    }
+    });
     after_drift();
   };
   if (verlet) drift(0.5 * dt);
-  try {
-    part_.compute_forces();
-  } catch (const Error& e) {
-    error_ = e.what();
-  }
+  attempt([this] { part_.compute_forces(); });
   after_forces();
   if (verlet)
     part_.integrate_second_half();
   else
     drift(dt);
-  try {
-    const int every = part_.integration_.check_every;
-    if (every > 0 && part_.scene_.step % every == 0) part_.check_stability();
-  } catch (const Error& e) {
-    error_ = e.what();
-  }
 }
 
 void DistributedRun::run(int64_t steps) {
   start();
-  for (int64_t n = 0; n < steps; ++n) step();
+  if (part_.integration_.bond_substeps > 1) {
+    part_.begin_substeps();
+    part_.bond_f_.assign(part_.scene_.beads.size(), Vec3::Zero());
+    part_.bond_t_.assign(part_.scene_.beads.size(), Vec3::Zero());
+  }
+  const int every = part_.integration_.check_every;
+  for (int64_t n = 0; n < steps; ++n) {
+    if (part_.integration_.bond_substeps > 1)
+      step_substepped();
+    else
+      step();
+    if (every > 0 && part_.scene_.step % every == 0) attempt([this] { part_.check_stability(); });
+  }
   double failed = error_.empty() ? 0.0 : 1.0;
   comm_.max(&failed, 1);
   raise_if_failed(failed);

@@ -31,14 +31,30 @@ class DistributedRun {
   void exchange_ghosts(double cutoff);
   void forward();  // the ghosts' positions, velocities and orientations from their owners
   void gather();   // the owned state of every rank into the global scene
+  // The global scene with every bead's position now (a force hook's HookStep::whole); its other
+  // fields stay as the run started (bonds failed since are still listed).
+  const Scene& whole_scene();
   double owned_drift2() const;
   void step();
+  void step_substepped();  // integration.bond_substeps > 1
+  // The per-bead values that migrate with a bead besides its own fields: its plane-wall
+  // histories, and with bond sub-steps the step's bond forces and mean velocities.
+  std::vector<std::vector<Vec3>*> travelling();
   // The checks every rank makes together after a drift (a list build due) and after the forces
   // (bonds failed: applied on every rank), each ending the run if a rank failed.
   void after_drift();
   void after_forces();
   // Ends every rank with the first rank's error, if any rank has one.
   void raise_if_failed(double failed);
+  // Runs `what`, keeping its Error for the next check every rank makes together.
+  template <class F>
+  void attempt(F&& what) {
+    try {
+      what();
+    } catch (const Error& e) {
+      error_ = e.what();
+    }
+  }
   void choose_kernels();
   void record_load();  // into the global system's rank_load()
 

@@ -207,7 +207,12 @@ void System::compute_forces(const ForceOutput& out, bool bonds) {
   if (kernels_->meshes[0]) kernels_->meshes[0](in, out, *kernels_, nullptr);
   kernels_->adhesive_breaking.clear();
   if (kernels_->adhesion[0]) kernels_->adhesion[0](in, out, *kernels_, nullptr);
-  for (auto& hook : force_hooks_) hook(scene_, integration_.dt);
+  if (!force_hooks_.empty()) {
+    const std::function<const Scene&()> alone = [this]() -> const Scene& { return scene_; };
+    const HookStep step{scene_, integration_.dt, scene_.beads.size() - ghost_beads_,
+                        whole_scene_ ? whole_scene_ : alone};
+    for (auto& hook : force_hooks_) hook.apply(step);
+  }
   apply_local_damping();
   if (!kernels_->breaking.empty() && !defer_bond_failures_) break_bonds();
   if (!kernels_->adhesive_breaking.empty()) break_adhesives();
@@ -225,7 +230,7 @@ void System::compute_bond_forces() {
                      {bond_f_, bond_t_, neighbors_.shear, scene_.walls, scene_.meshes,
                       scene_.adhesives.opening},
                      *kernels_, nullptr);
-  if (!kernels_->breaking.empty()) break_bonds();
+  if (!kernels_->breaking.empty() && !defer_bond_failures_) break_bonds();
 }
 
 void System::apply_local_damping() {
@@ -399,29 +404,49 @@ void System::step_bonds_substepped() {
   // Izaguirre, Reich & Skeel, J. Chem. Phys. 110 (1999) 9853). Contacts, walls, hooks and the
   // neighbour list see the outer step only; beads.f, beads.t end as the other forces at x_{n+1}
   // plus the bond forces of the last sub-step.
-  Beads& b = scene_.beads;
   const int n = integration_.bond_substeps;
-  const double dt = integration_.dt, h = dt / n;
-  mean_v_.assign(b.size(), Vec3::Zero());
-  mean_w_.assign(b.size(), Vec3::Zero());
+  begin_substeps();
   for (int k = 0; k < n; ++k) {
     compute_bond_forces();
-    scene_.book.max_drift2 = std::max(scene_.book.max_drift2,
-                                      kick_drift(b, bond_f_, bond_t_, neighbors_.x_ref, h, h,
-                                                 kernels_->threads, {&mean_v_, &mean_w_}, 1.0 / n));
+    bond_substep_drift();
   }
   move_walls();
-  scene_.time += dt;
+  scene_.time += integration_.dt;
   ++scene_.step;
   maybe_rebuild(true);
-  b.v.swap(mean_v_);
-  b.w.swap(mean_w_);
-  compute_forces({b.f, b.t, neighbors_.shear, scene_.walls, scene_.meshes,
+  swap_mean_velocities();
+  compute_other_forces();
+  swap_mean_velocities();
+  end_substeps();
+}
+
+void System::compute_other_forces() {
+  compute_forces({scene_.beads.f, scene_.beads.t, neighbors_.shear, scene_.walls, scene_.meshes,
                   scene_.adhesives.opening},
                  false);
-  b.v.swap(mean_v_);
-  b.w.swap(mean_w_);
-  kick(b, dt, kernels_->threads, &bond_f_, &bond_t_);
+}
+
+void System::begin_substeps() {
+  mean_v_.assign(scene_.beads.size(), Vec3::Zero());
+  mean_w_.assign(scene_.beads.size(), Vec3::Zero());
+}
+
+void System::bond_substep_drift() {
+  const int n = integration_.bond_substeps;
+  const double h = integration_.dt / n;
+  scene_.book.max_drift2 =
+      std::max(scene_.book.max_drift2,
+               kick_drift(scene_.beads, bond_f_, bond_t_, neighbors_.x_ref, h, h, kernels_->threads,
+                          {&mean_v_, &mean_w_}, 1.0 / n));
+}
+
+void System::swap_mean_velocities() {
+  scene_.beads.v.swap(mean_v_);
+  scene_.beads.w.swap(mean_w_);
+}
+
+void System::end_substeps() {
+  kick(scene_.beads, integration_.dt, kernels_->threads, &bond_f_, &bond_t_);
 }
 
 void System::step_once() {

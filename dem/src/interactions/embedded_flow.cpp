@@ -4,8 +4,8 @@
 
 namespace fibredem {
 
-std::function<void(Scene&, double)> embedded_flow_hook(const Scene& s, const EmbeddedFlow& flow,
-                                                       Vec3* drag_sum, SavedState saved) {
+ForceHook embedded_flow_hook(const Scene& s, const EmbeddedFlow& flow, Vec3* drag_sum,
+                             SavedState saved) {
   const FluidDrag drag(s, flow.drag, flow.density, flow.viscosity, flow.buoyancy, flow.sphere_law,
                        flow.rotation, flow.mat);
   // φ_o, the mat's branch and the interstitial velocity U / (1 − φ_o) by bond gid, and the time
@@ -28,7 +28,9 @@ std::function<void(Scene&, double)> embedded_flow_hook(const Scene& s, const Emb
     }
   };
   auto mat = std::make_shared<Mat>();
-  return [drag, flow, mat, drag_sum, saved](Scene& sys, double dt) {
+  return {[drag, flow, mat, drag_sum, saved](const HookStep& step) {
+    Scene& sys = step.scene;
+    const double dt = step.dt;
     Mat& m = *mat;
     if (drag.mat() && !m.looked && saved.array) {  // resumed: the measurement it was using
       m.looked = true;
@@ -39,7 +41,7 @@ std::function<void(Scene&, double)> embedded_flow_hook(const Scene& s, const Emb
     }
     if (drag.mat() && (!m.measured || sys.time - m.measured_at >= flow.mat_refresh - 0.5 * dt)) {
       m.set(drag, flow.velocity,
-            mat_solid_fraction(sys, Vec3(flow.mat_cell, flow.mat_cell, flow.mat_cell_z)));
+            mat_solid_fraction(step.whole(), Vec3(flow.mat_cell, flow.mat_cell, flow.mat_cell_z)));
       m.measured_at = sys.time;
       if (saved.array) {
         saved.array("mat.phi") = m.phi;
@@ -48,16 +50,19 @@ std::function<void(Scene&, double)> embedded_flow_hook(const Scene& s, const Emb
     }
     Vec3 total = Vec3::Zero();
     drag.apply(
-        sys,
+        sys, step.owned,
         [&](const FluidDrag::Site& x) {
       const auto g = static_cast<size_t>(x.key);
       if (x.key < 0 || g >= m.branch.size()) return FluidDrag::Local{flow.velocity};
       return FluidDrag::Local{m.u[g], 1.0, m.branch[g]};
         },
-        [&total](const FluidDrag::Site&, const Vec3& f, double) { total += f; });
+        [&total](const FluidDrag::Site&, const Vec3& f, double, double share) {
+      total += share * f;
+    });
     drag.apply_rotation(sys, [](size_t) { return Vec3::Zero(); });  // a uniform flow has no spin
     if (drag_sum) *drag_sum = total;
-  };
+          },
+          true};
 }
 
 }  // namespace fibredem

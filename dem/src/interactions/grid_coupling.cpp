@@ -133,8 +133,8 @@ GridCoupling::Mat GridCoupling::mat(const Scene& s) const {
 void GridCoupling::apply(Scene& s, double dt) {
   drag_sum_.setZero();
   drag_.apply(
-      s, [this](const FluidDrag::Site& x) { return site(x).fluid; },
-      [this, dt](const FluidDrag::Site& x, const Vec3& f, double beta) {
+      s, s.beads.size(), [this](const FluidDrag::Site& x) { return site(x).fluid; },
+      [this, dt](const FluidDrag::Site& x, const Vec3& f, double beta, double) {
     Site& y = site(x);
     y.impulse += f * dt;
     y.beta_dt += beta * dt;

@@ -102,6 +102,7 @@ class Deposit final : public Stage {
     for (int64_t done = 0; done < total; done += chunk)
       if (run.advance(std::min(chunk, total - done)) && settling.settled(s)) break;
     s.pop_force_hook();
+    s.communicator().sum(drag_.data(), 3);  // on ranks each holds the drag on its own beads
   }
 
   // Each fluid step: the DEM sub-steps it in the fluid velocity of its start (C1), then hands the
@@ -124,7 +125,7 @@ class Deposit final : public Stage {
                     "× safety {:.4g} s, shortest drag relaxation time {:.4g} s)",
                     s.dt(), substeps, dt_dem, tau));
     const int64_t fluid_steps = (run.planned_steps() + substeps - 1) / substeps;
-    s.push_force_hook([&coupling](Scene& scene, double dt) { coupling.apply(scene, dt); });
+    s.push_force_hook({[&coupling](const HookStep& h) { coupling.apply(h.scene, h.dt); }});
     Settling settling(run, *this);
     for (int64_t k = 0; k < fluid_steps; ++k) {
       coupling.set_fluid_velocity(fluid.velocity(), s.scene());

@@ -11,6 +11,7 @@
 #pragma once
 #include "fibredem/interactions/contact.hpp"
 #include "fibredem/interactions/energies.hpp"
+#include "fibredem/interactions/force_hook.hpp"
 #include "fibredem/integrate/integration.hpp"
 #include "fibredem/neighbor/neighbor_list.hpp"
 #include "fibredem/parallel/communicator.hpp"
@@ -54,9 +55,8 @@ class System {
   IntegrationSettings& edit_integration();
   const NeighborList& neighbors() const { return neighbors_; }
 
-  // Called with the scene and dt after the interaction forces of every step, in order: drag,
-  // test loads, servo controls.
-  using ForceHook = std::function<void(Scene&, double)>;
+  // Called in order every step after the interaction forces: drag, test loads, servo controls
+  // (force_hook.hpp).
   void push_force_hook(ForceHook hook) { force_hooks_.push_back(std::move(hook)); }
   void pop_force_hook() { force_hooks_.pop_back(); }
   size_t force_hook_count() const { return force_hooks_.size(); }
@@ -122,7 +122,17 @@ class System {
   void compute_forces(const ForceOutput& out, bool bonds = true);
   void move_walls();
   void step_bonds_substepped();  // symplectic Euler with the bonds on dt / bond_substeps
-  void compute_bond_forces();    // into bond_f_, bond_t_ (bonds that fail are removed)
+  // Its pieces (DistributedRun steps them with the ghosts forwarded between): the step's mean
+  // velocities zeroed; one sub-step's kick and drift by the bond forces, adding to the means;
+  // the velocities and the means swapped (the other forces read the means); the forces but the
+  // bonds'; the outer kick, then the last sub-step's bond forces added to the forces.
+  void begin_substeps();
+  void bond_substep_drift();
+  void swap_mean_velocities();
+  void compute_other_forces();
+  void end_substeps();
+  // Into bond_f_, bond_t_; bonds that fail are removed (on a rank's part: left to DistributedRun).
+  void compute_bond_forces();
   // Kick by `kick` with the current forces, drift by dt; the largest drift goes to the book.
   void kick_and_drift(double kick, double dt);
   void integrate_first_half();
@@ -148,6 +158,8 @@ class System {
   bool defer_bond_failures_ = false;
   RankLoad rank_load_;
   Decomposition decomposition_;
+  // A rank's part: the whole scene as HookStep::whole gives it (DistributedRun); empty: scene_.
+  std::function<const Scene&()> whole_scene_;
   friend class DistributedRun;
   // bond_substeps > 1: the bond forces of a sub-step and the step's mean velocities.
   std::vector<Vec3> bond_f_, bond_t_, mean_v_, mean_w_;

@@ -5,6 +5,7 @@
 // (G10)); loose beads a sphere law (fluid_drag.hpp).
 #pragma once
 #include "fibredem/interactions/fluid_drag.hpp"
+#include "fibredem/interactions/force_hook.hpp"
 
 namespace fibredem {
 
@@ -33,9 +34,11 @@ struct SavedState {
   std::function<std::vector<double>&(const std::string&)> array;
 };
 
-// A force hook (System::push_force_hook). Fibre aspect ratios are taken from the scene as it is now.
-// Each call writes the fluid's drag summed over the beads [N] to *drag when it is given.
-std::function<void(Scene&, double)> embedded_flow_hook(const Scene& s, const EmbeddedFlow& flow,
-                                                       Vec3* drag = nullptr, SavedState saved = {});
+// A force hook that runs on MPI ranks (force_hook.hpp). Fibre aspect ratios are taken from the
+// scene as it is now. Each call writes the fluid's drag on this process's beads [N] to *drag when
+// it is given (on ranks, summed over the ranks it is the drag on all beads). φ_o is measured on
+// the whole scene (HookStep::whole), so the ranks see the mat one process sees.
+ForceHook embedded_flow_hook(const Scene& s, const EmbeddedFlow& flow, Vec3* drag = nullptr,
+                             SavedState saved = {});
 
 }  // namespace fibredem

@@ -49,9 +49,10 @@ class FluidDrag {
   bool mat() const { return mat_ && law_ == Law::Segment; }
   // Adds buoyancy −ρ_f V g and the drag in the fluid fluid(site) (a Local) to the forces, and
   // reports each drag force with its secant coefficient β [kg/s] (segments: a third of the
-  // resistance's trace) to record(site, force, β).
+  // resistance's trace) to record(site, force, β, share), share the part of the force on the
+  // beads of index below `owned` (on MPI ranks this rank's; HookStep).
   template <class Fluid, class Record>
-  void apply(Scene& s, Fluid&& fluid, Record&& record) const;
+  void apply(Scene& s, size_t owned, Fluid&& fluid, Record&& record) const;
 
   // (R1) T = 8πμa³(Ω − ω) on every bead, Ω = spin(bead index) half the fluid's vorticity there;
   // the fluid receives no torque (as in CFDEMcoupling). Nothing unless `rotation`.
@@ -104,7 +105,7 @@ void FluidDrag::for_each_site(const Scene& s, F&& f) const {
 }
 
 template <class Fluid, class Record>
-void FluidDrag::apply(Scene& s, Fluid&& fluid, Record&& record) const {
+void FluidDrag::apply(Scene& s, size_t owned, Fluid&& fluid, Record&& record) const {
   Beads& b = s.beads;
   if (buoyancy_ && density_ > 0)
     for (size_t i = 0; i < b.size(); ++i)
@@ -117,9 +118,10 @@ void FluidDrag::apply(Scene& s, Fluid&& fluid, Record&& record) const {
     fibrecfd::segment_drag(batch, density_, viscosity_);
     for (int m = 0; m < batch.size; ++m) {
       const Vec3 F(batch.force[0][m], batch.force[1][m], batch.force[2][m]);
-      b.f[s.bonds.i[bonds[m]]] += 0.5 * F;
-      b.f[s.bonds.j[bonds[m]]] += 0.5 * F;
-      record(sites[m], F, batch.mean_resistance[m]);
+      const size_t i = s.bonds.i[bonds[m]], j = s.bonds.j[bonds[m]];
+      b.f[i] += 0.5 * F;
+      b.f[j] += 0.5 * F;
+      record(sites[m], F, batch.mean_resistance[m], 0.5 * ((i < owned) + (j < owned)));
     }
     batch.size = 0;
   };
@@ -139,7 +141,7 @@ void FluidDrag::apply(Scene& s, Fluid&& fluid, Record&& record) const {
                                            viscosity_, at.eps);
       const double whole = dense_ ? 1 / at.eps : 1;  // set I
       b.f[i] += whole * d.force;
-      record(site, whole * d.force, whole * d.beta);
+      record(site, whole * d.force, whole * d.beta, static_cast<size_t>(i) < owned ? 1.0 : 0.0);
     }
   });
   flush();
