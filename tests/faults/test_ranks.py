@@ -51,8 +51,9 @@ class Ranks(unittest.TestCase):
     def test_both_runs_end_well(self):
         for r in (self.one, self.two):
             self.assertEqual(r.returncode, 0, r.stderr[-2000:])
-        # One progress line per stage end: rank 1 prints nothing.
-        self.assertEqual(self.two.stderr.count("dynamics step"), self.one.stderr.count("dynamics step"))
+        # One line at each stage's end (the lines between come every 2 s): rank 1 prints nothing.
+        for r in (self.one, self.two):
+            self.assertEqual(r.stderr.count("(100%)"), 2, r.stderr)
         for name in ("generate.h5", "dynamics.h5", "dynamics.checkpoint.h5", "resolved.toml"):
             self.assertTrue((WORK / "two" / name).exists(), name)
         # Rank 1's scratch directory is gone.

@@ -343,6 +343,21 @@ void read_integration(Section& top, System& s, toml::table& out) {
   out.insert("integration", std::move(i.resolved));
 }
 
+Decomposition read_parallel(Section& top, toml::table& out) {
+  Section p(top.table("parallel"), case_table("parallel"), "parallel");
+  Decomposition d;
+  d.balance = p.choice("balance", balances()).value;
+  d.imbalance = p.quantity("imbalance");
+  if (d.imbalance < 1) p.fail("imbalance", "the largest part is at least the mean: give ≥ 1");
+  d.bricks_x = p.small_integer("bricks_x");
+  d.bricks_y = p.small_integer("bricks_y");
+  for (const char* key : {"bricks_x", "bricks_y"})
+    if (d.balance != Decomposition::Balance::Bricks && p.has(key))
+      p.fail(key, "is for balance = \"bricks\" (RCB makes its own cuts)");
+  out.insert("parallel", std::move(p.resolved));
+  return d;
+}
+
 OutputSchedule read_output(Section& top, toml::table& out) {
   Section o(top.table("output"), case_table("output"), "output");
   OutputSchedule sched;
@@ -375,6 +390,7 @@ Case parse_case(std::string_view text, const std::string& file_name) {
   read_contact(top, s, out);
   check_overlaps(s, items);
   read_integration(top, s, out);
+  c.decomposition = read_parallel(top, out);
   c.output = read_output(top, out);
   std::vector<std::string> provided;
   if (s.scene().beads.size() > 0) provided.push_back("beads");

@@ -40,6 +40,7 @@ std::vector<TableSchema> declare() {
         {"walls", T::Tables, dim::none, "[]", "plane walls"},
         {"meshes", T::Tables, dim::none, "[]", "triangle-mesh walls read from STL files"},
         {"integration", T::Table, dim::none, "{}", "time stepping and damping"},
+        {"parallel", T::Table, dim::none, "{}", "how a run on MPI ranks cuts the box"},
         {"output", T::Table, dim::none, "{}", "what each stage writes and when"},
         {"stages", T::Tables, dim::none, kRequired, "the stage chain, run in order"}}},
       {"domain",
@@ -175,6 +176,20 @@ std::vector<TableSchema> declare() {
          "the bonds' and π/3 of the bonds' (resonance); > 1 needs symplectic_euler and no "
          "local_damping",
          B::Positive}}},
+      {"parallel",
+       "[parallel]",
+       "How a run on MPI ranks (fibrenet run --np N, docs/parallel.md) cuts the box; the same "
+       "results at any setting, to round-off.",
+       {choice_key("balance", balances(), "the partition"),
+        {"imbalance", T::Quantity, dim::none, literal(Decomposition().imbalance),
+         "rcb: new cuts at a list build when the largest part would exceed this × the mean, at "
+         "least 1",
+         B::Positive},
+        {"bricks_x", T::Integer, dim::none, "0",
+         "bricks: the bricks along x (0: chosen for the least boundary); must divide the ranks",
+         B::NonNegative},
+        {"bricks_y", T::Integer, dim::none, "0", "bricks: the bricks along y (0: chosen)",
+         B::NonNegative}}},
       {"output",
        "[output]",
        "What each stage writes to DIR/<stage>.h5 (DIR: fibrenet run --output), and when.",

@@ -56,6 +56,7 @@ void difference(const toml::node* was, const toml::node* is, const std::string& 
 toml::table state_defining(const toml::table& resolved, size_t stages) {
   toml::table t = resolved;
   t.erase("output");
+  t.erase("parallel");
   if (toml::table* in = t["integration"].as_table()) in->erase("threads");
   if (toml::array* st = t["stages"].as_array())
     while (st->size() > stages) st->pop_back();

@@ -362,7 +362,13 @@ void run_case(Case c, const RunOptions& options, std::FILE* progress) {
     check_stages(c, s, first);
     check_schedule(c, s.dt());
   }
-  if (ranks.distributed()) s.distribute(ranks);
+  if (ranks.distributed()) {
+    try {
+      s.distribute(ranks, c.decomposition);
+    } catch (const Error& e) {
+      throw Error(fmt::format("{}: {}", c.file, e.what()));
+    }
+  }
   const std::string resolved = c.resolved_toml();
   if (writer) {
     const fs::path path = dir / "resolved.toml", part = dir / "resolved.toml.part";

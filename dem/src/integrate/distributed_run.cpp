@@ -137,7 +137,9 @@ DistributedRun::DistributedRun(System& global) : global_(global), comm_(global.c
   if (friction_)
     for (PlaneWall& w : global_.scene_.walls) w.shear.resize(G.beads.size(), Vec3::Zero());
   regions_ =
-      parallel::BrickGrid::of(G.domain.lo, G.domain.hi, comm_.size()).regions(G.domain.periodic);
+      parallel::BrickGrid::of(G.domain.lo, G.domain.hi, comm_.size(),
+                              global_.decomposition_.bricks_x, global_.decomposition_.bricks_y)
+          .regions(G.domain.periodic);
   if (global_.decomposition_.balance == Decomposition::Balance::Rcb) {
     // Zoltan's cuts of the whole scene (each rank offers every P-th bead).
     std::vector<Vec3> points;
@@ -548,12 +550,14 @@ void DistributedRun::exchange_ghosts(double cutoff) {
   const int rank = comm_.rank(), ranks = comm_.size();
   std::vector<std::vector<char>> out(ranks);
   std::vector<std::vector<int>> beads(ranks);
-  for (size_t l = 0; l < owned_; ++l)
-    for (int s = 0; s < ranks; ++s)
-      if (s != rank && regions_.distance(s, B.x[l]) < cutoff) {
-        pack_bead(out[s], B, l, rot_);
-        beads[s].push_back(static_cast<int>(l));
-      }
+  std::vector<int> near;
+  for (size_t l = 0; l < owned_; ++l) {
+    regions_.near(B.x[l], cutoff, rank, near);
+    for (int s : near) {
+      pack_bead(out[s], B, l, rot_);
+      beads[s].push_back(static_cast<int>(l));
+    }
+  }
   const std::vector<std::vector<char>> got = comm_.all_to_all(out);
   send_to_.clear();
   send_beads_.clear();

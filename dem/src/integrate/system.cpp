@@ -31,6 +31,13 @@ System& System::operator=(const System& o) {
 }
 System& System::operator=(System&&) noexcept = default;
 
+void System::distribute(parallel::Communicator comm, Decomposition d) {
+  const std::string conflict = comm.distributed() ? d.conflict(comm.size()) : "";
+  if (!conflict.empty()) throw Error(conflict);
+  comm_ = comm;
+  decomposition_ = d;
+}
+
 Scene& System::edit() {
   kernels_.reset();
   return scene_;

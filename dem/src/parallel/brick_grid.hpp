@@ -13,16 +13,19 @@ struct BrickGrid {
   Vec3 lo = Vec3::Zero(), hi = Vec3::Ones();
 
   // The factorisation ranks = nx ny whose bricks have the least boundary between them
-  // (nx L_y + ny L_x), as LAMMPS' processors * * 1.
-  static BrickGrid of(const Vec3& box_lo, const Vec3& box_hi, int ranks) {
+  // (nx L_y + ny L_x), as LAMMPS' processors * * 1; a count given (> 0) is kept (it must
+  // divide the ranks: Decomposition::conflict).
+  static BrickGrid of(const Vec3& box_lo, const Vec3& box_hi, int ranks, int given_x = 0,
+                      int given_y = 0) {
     BrickGrid g;
     g.lo = box_lo;
     g.hi = box_hi;
     const Vec3 L = box_hi - box_lo;
     double best = kInfinity;
     for (int nx = 1; nx <= ranks; ++nx) {
-      if (ranks % nx) continue;
+      if (ranks % nx || (given_x > 0 && nx != given_x)) continue;
       const int ny = ranks / nx;
+      if (given_y > 0 && ny != given_y) continue;
       const double cut = (nx - 1) * L.y() + (ny - 1) * L.x();
       if (cut < best) {
         best = cut;
@@ -51,6 +54,7 @@ struct BrickGrid {
         r.box.push_back(
             {edge(0, ix, nx), edge(0, ix + 1, nx), edge(1, iy, ny), edge(1, iy + 1, ny)});
       }
+    r.index();
     return r;
   }
 };

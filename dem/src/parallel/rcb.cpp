@@ -92,6 +92,7 @@ Regions rcb(const Communicator& comm, const std::vector<Vec3>& points, const Reg
     }
   }
   Zoltan_Destroy(&zz);
+  out.index();
   return out;
 }
 

@@ -23,6 +23,7 @@ struct Case {
   toml::table document;  // the case as written: its lines name the keys of later errors
   System system;         // the scene as built, not yet set up
   OutputSchedule output;
+  Decomposition decomposition;  // on MPI ranks ([parallel])
   std::vector<PlannedStage> stages;
   // The case as understood: every key, in SI, defaults filled in ("auto" stays "auto": the time
   // step follows the critical step at every set-up).

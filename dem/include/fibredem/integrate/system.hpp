@@ -15,6 +15,7 @@
 #include "fibredem/integrate/integration.hpp"
 #include "fibredem/neighbor/neighbor_list.hpp"
 #include "fibredem/parallel/communicator.hpp"
+#include "fibredem/parallel/decomposition.hpp"
 #include "fibredem/state/scene.hpp"
 #include <functional>
 #include <memory>
@@ -24,15 +25,6 @@ namespace fibredem {
 class ForceKernels;
 struct ForceOutput;
 class DistributedRun;
-
-// How a run on MPI ranks cuts the box (docs/parallel.md): a brick grid in x and y, or Zoltan's
-// recursive coordinate bisection (RCB) of the beads in x and y, cut again at a list build when the
-// largest part exceeds `imbalance` × the mean.
-struct Decomposition {
-  enum class Balance { Bricks, Rcb };
-  Balance balance = Balance::Bricks;
-  double imbalance = 1.1;
-};
 
 class System {
  public:
@@ -100,10 +92,8 @@ class System {
   bool set_up_done() const { return kernels_ != nullptr; }
   // Steps run on the ranks of `comm`, each owning a subdomain of the box (docs/parallel.md); every
   // rank holds the whole scene between runs. All ranks call the same functions in the same order.
-  void distribute(parallel::Communicator comm, Decomposition d = Decomposition()) {
-    comm_ = comm;
-    decomposition_ = d;
-  }
+  // Throws Error when `d` cannot cut the communicator's ranks (Decomposition::conflict).
+  void distribute(parallel::Communicator comm, Decomposition d = Decomposition());
   const parallel::Communicator& communicator() const { return comm_; }
   // This rank's part at the last list build of a run on ranks (the decomposition's load and
   // communication, docs/parallel.md "Model").
