@@ -5,7 +5,6 @@ fibrenet program), FIBRENET_TEST_DIR."""
 import os
 import shutil
 import subprocess
-import tempfile
 import unittest
 from pathlib import Path
 
@@ -44,7 +43,6 @@ class Ranks(unittest.TestCase):
     def setUpClass(cls):
         shutil.rmtree(WORK, ignore_errors=True)
         WORK.mkdir(parents=True)
-        cls.scratch_before = set(Path(tempfile.gettempdir()).glob("fibrenet-rank*"))
         cls.one = run(CHAIN, WORK / "one")
         cls.two = run(CHAIN, WORK / "two", "--np", "2")
 
@@ -56,8 +54,9 @@ class Ranks(unittest.TestCase):
             self.assertEqual(r.stderr.count("(100%)"), 2, r.stderr)
         for name in ("generate.h5", "dynamics.h5", "dynamics.checkpoint.h5", "resolved.toml"):
             self.assertTrue((WORK / "two" / name).exists(), name)
-        # Rank 1's scratch directory is gone.
-        self.assertEqual(set(Path(tempfile.gettempdir()).glob("fibrenet-rank*")), self.scratch_before)
+        # Rank 0 writes the files one process writes; rank 1 writes none.
+        names = [sorted(p.name for p in (WORK / d).iterdir()) for d in ("one", "two")]
+        self.assertEqual(names[0], names[1])
 
     def test_same_rows_as_one_process(self):
         # The same steps and times; the kinetic energy equal to round-off until the fibres pile

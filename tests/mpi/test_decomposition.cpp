@@ -198,18 +198,19 @@ TEST(DecompositionErrors, AnInstabilityOnOneRankStopsEveryRank) {
 // Two layers of spheres between a floor and a platen, 1 % into each other and into the walls,
 // the lower layer sliding at +10 m/s and the upper one at −10 m/s in a box periodic in x and y of
 // 20 a: every bead crosses the subdomain boundaries many times, carrying its wall histories and
-// the histories of the pairs it slides in.
-System sliding_layers(int columns = 5, double upper_speed = -10, bool jitter = false) {
+// the histories of the pairs it slides in. Every bead also moves at `sideways` in y.
+System sliding_layers(int columns = 5, double upper_speed = -10, bool jitter = false, int rows = 5,
+                      double sideways = 0) {
   System s = fibredem::testing::periodic_box(Vec3(20 * kA, 20 * kA, 6 * kA), 0.5);
   for (int layer = 0; layer < 2; ++layer)
     for (int ix = 0; ix < columns; ++ix)
-      for (int iy = 0; iy < 5; ++iy) {
+      for (int iy = 0; iy < rows; ++iy) {
         // With `jitter`, y a little off the rows (0.01 a per bead): no two beads share a coordinate.
         const double y = (4 * iy + 2 + (jitter ? 0.01 * (ix + 5 * iy + 25 * layer) : 0)) * kA;
         const Vec3 x((4 * ix + 1 + layer) * kA, y, (0.99 + 1.98 * layer) * kA);
         const int b = static_cast<int>(s.scene().beads.size());
         s.edit().add_fibre({x}, kA, 0);
-        s.edit().beads.v[b] = Vec3(layer ? upper_speed : 10, 0, 0);
+        s.edit().beads.v[b] = Vec3(layer ? upper_speed : 10, sideways, 0);
       }
   PlaneWall floor, platen;
   floor.name = "floor";
@@ -269,21 +270,24 @@ TEST(DecompositionMigration, HistoriesTravelWithTheBeads) {
   }
 }
 
-// Zoltan's RCB on a lopsided scene (both layers in two columns of five, a fifth of the box in x,
-// moving together at 10 m/s through the periodic box): the parts stay equal within two beads
-// where the brick grid would give one rank all of them, the cuts following the block (a new cut
-// whenever a part exceeds the mean by 5 %), and the trajectories are one process's.
+// Zoltan's RCB on a lopsided scene (both layers in a block of two columns and two rows, a fifth
+// of the box in x and y, moving together at (10, 7) m/s through the periodic box, so that no cut
+// stays even): the parts stay equal within two beads where the brick grid would give one rank all
+// of them, the cuts following the block (a new cut whenever a part exceeds the mean by 5 %), and
+// the trajectories are one process's.
 TEST(DecompositionBalance, RcbCutsALopsidedSceneEvenly) {
   const parallel::Communicator world = parallel::Communicator::world();
-  System alone = sliding_layers(2, 10, true), ranks = sliding_layers(2, 10, true);
+  System alone = sliding_layers(2, 10, true, 2, 7), ranks = sliding_layers(2, 10, true, 2, 7);
   fibredem::Decomposition rcb;
   rcb.balance = fibredem::Decomposition::Balance::Rcb;
   rcb.imbalance = 1.05;
   ranks.distribute(world, rcb);
   const int steps = static_cast<int>(std::ceil(20 * kA / 10 / alone.dt()));
+  int64_t rebalances = 0;  // the cuts are kept from one run to the next
   for (int run = 0; run < 4; ++run) {
     alone.run(steps / 4);
     ranks.run(steps / 4);
+    rebalances += ranks.rank_load().rebalances;
     EXPECT_LT(largest_gap(alone, ranks), 1e-10);
     double most = static_cast<double>(ranks.rank_load().owned), all = most;
     world.max(&most, 1);
@@ -291,8 +295,62 @@ TEST(DecompositionBalance, RcbCutsALopsidedSceneEvenly) {
     EXPECT_LE(most, std::ceil(all / world.size()) + 2) << "after run " << run;
   }
   if (world.distributed()) {
-    EXPECT_GT(ranks.rank_load().rebalances, 0);
+    EXPECT_GT(rebalances, 2);
   }
+  if (world.rank() == 0)
+    std::printf("%d ranks: %lld new cuts\n", world.size(), (long long)rebalances);
+}
+
+// RCB by measured time: bonded fibres in the left half of the box and as many loose spheres, out
+// of each other's reach, in the right half, every bead at a random velocity of up to 5 m/s. A
+// fibre bead costs its bond besides its step, a sphere its step alone: cut by CPU time (each
+// rank's beads weighing its time a bead), the ranks holding fibres own fewer beads. The
+// trajectories are one process's.
+TEST(DecompositionBalance, TimeWeightsGiveTheCostlierBeadsToMoreRanks) {
+  const parallel::Communicator world = parallel::Communicator::world();
+  auto scene = [] {
+    System s = fibredem::testing::periodic_box(Vec3(40 * kA, 20 * kA, 10 * kA), 0.3);
+    for (int f = 0; f < 8; ++f) {
+      std::vector<Vec3> beads;
+      for (int k = 0; k < 8; ++k)
+        beads.push_back(Vec3((1.25 + 2.5 * f) * kA, (2 + 2 * k) * kA, 5 * kA));
+      s.edit().add_fibre(beads, kA, 0);
+    }
+    for (int ix = 0; ix < 8; ++ix)
+      for (int iy = 0; iy < 8; ++iy)
+        s.edit().add_fibre({Vec3((21.25 + 2.5 * ix) * kA, (1.25 + 2.5 * iy) * kA, 5 * kA)}, kA, 0);
+    std::mt19937 rng(4);
+    std::uniform_real_distribution<double> speed(-5, 5);
+    for (Vec3& v : s.edit().beads.v) v = Vec3(speed(rng), speed(rng), speed(rng));
+    s.edit_contact().skin = 0.1 * kA;
+    s.edit_integration().threads = 1;
+    s.set_up();
+    return s;
+  };
+  System alone = scene(), ranks = scene();
+  fibredem::Decomposition timed;
+  timed.balance = fibredem::Decomposition::Balance::Rcb;
+  timed.weights = fibredem::Decomposition::Weights::Time;
+  ranks.distribute(world, timed);
+  for (int run = 0; run < 4; ++run) {
+    alone.run(500);
+    ranks.run(500);
+    EXPECT_LT(largest_gap(alone, ranks), 1e-10);
+  }
+  EXPECT_GT(alone.neighbors().builds, 4);
+  double fewest = static_cast<double>(ranks.rank_load().owned), most = fewest;
+  fewest = -fewest;
+  world.max(&fewest, 1);
+  world.max(&most, 1);
+  fewest = -fewest;
+  // Measured: 2.6-2.8x on 2 ranks; 1.4x to 19x on 3 (the 3 parts' per-rank times mix fibres and
+  // spheres, and the cuts swing between list builds).
+  if (world.distributed()) {
+    EXPECT_GT(most, (world.size() == 2 ? 1.5 : 1.2) * fewest);
+  }
+  if (world.rank() == 0)
+    std::printf("%d ranks by time: %g to %g beads a rank, %lld list builds\n", world.size(), fewest,
+                most, static_cast<long long>(alone.neighbors().builds));
 }
 
 // A rank may own nothing: one fibre in a corner of the fibre scene's box, 1 % into the floor.

@@ -106,6 +106,26 @@ TEST(CaseFile, ResolvedCaseHasEveryDefaultAndReadsBack) {
   EXPECT_EQ(again.resolved_toml(), c.resolved_toml());
 }
 
+// [parallel]: the decomposition read, keys of the other balancing refused, an imbalance below 1.
+TEST(CaseFile, ParallelKeysChooseTheDecomposition) {
+  const std::string rcb = kMinimal + "[parallel]\nbalance = \"rcb\"\nweights = \"time\"\n";
+  const Case c = parse_case(rcb, "case.toml");
+  EXPECT_EQ(c.decomposition.balance, Decomposition::Balance::Rcb);
+  EXPECT_EQ(c.decomposition.weights, Decomposition::Weights::Time);
+  EXPECT_DOUBLE_EQ(c.decomposition.imbalance, 1.1);
+  EXPECT_EQ(parse_case(kMinimal + "[parallel]\nbricks_y = 2\n", "case.toml").decomposition.bricks_y,
+            2);
+  EXPECT_EQ(error_of(kMinimal + "[parallel]\nweights = \"time\"\n"),
+            "case.toml:22: key 'parallel.weights': is for balance = \"rcb\" (the brick grid cuts "
+            "the box evenly)");
+  EXPECT_EQ(error_of(kMinimal + "[parallel]\nbalance = \"rcb\"\nbricks_x = 2\n"),
+            "case.toml:23: key 'parallel.bricks_x': is for balance = \"bricks\" (RCB makes its "
+            "own cuts)");
+  EXPECT_EQ(error_of(kMinimal + "[parallel]\nbalance = \"rcb\"\nimbalance = 0.9\n"),
+            "case.toml:23: key 'parallel.imbalance': the largest part is at least the mean: give "
+            "≥ 1");
+}
+
 TEST(CaseFile, PolylinesKeepTheirCurl) {
   std::vector<Vec3> arc;
   for (int k = 0; k <= 6; ++k)

@@ -263,11 +263,11 @@ TEST(Checkpoint, RestoresEveryField) {
 // A field added to a checkpointed struct must be added to visit() in dem/src/io/checkpoint.cpp;
 // this catches the addition (sizes on LP64 with libstdc++, as the fields are saved today). System's
 // communicator and decomposition, its rank's load and a rank's part fields (ghost_beads_,
-// defer_bond_failures_, whole_scene_) belong to the run, not to the state: a checkpoint goes on at
-// any rank count.
+// defer_bond_failures_, whole_scene_, rcb_) belong to the run, not to the state: a checkpoint goes
+// on at any rank count.
 TEST(Checkpoint, SavesEveryFieldOfTheStructs) {
   const std::pair<const char*, std::pair<size_t, size_t>> sizes[] = {
-      {"System", {sizeof(System), 1536}},
+      {"System", {sizeof(System), 1648}},
       {"Domain", {sizeof(Domain), 56}},
       {"Beads", {sizeof(Beads), 384}},
       {"Bonds", {sizeof(Bonds), 168}},

@@ -101,8 +101,8 @@ TEST(Regions, BinnedLookupEqualsTheScanOfEveryBox) {
   for (int ranks : {1, 2, 3, 5, 8, 12, 40})
     for (bool periodic : {false, true})
       for (double cutoff : {0.003, 0.05, 0.4}) {
-        SCOPED_TRACE(::testing::Message() << ranks << " ranks, periodic " << periodic
-                                          << ", cut-off " << cutoff);
+        SCOPED_TRACE(::testing::Message()
+                     << ranks << " ranks, periodic " << periodic << ", cut-off " << cutoff);
         const bool sides[2] = {periodic, periodic};
         const Regions bricks = BrickGrid::of(Vec3(0, 0, 0), Vec3(1, 2, 1), ranks).regions(sides);
         expect_lookup_as_scan(bricks, rng, cutoff);

@@ -349,10 +349,14 @@ Decomposition read_parallel(Section& top, toml::table& out) {
   d.balance = p.choice("balance", balances()).value;
   d.imbalance = p.quantity("imbalance");
   if (d.imbalance < 1) p.fail("imbalance", "the largest part is at least the mean: give ≥ 1");
+  d.weights = p.choice("weights", weightings()).value;
+  if (d.balance != Decomposition::Balance::Rcb && d.weights != Decomposition::Weights::Beads)
+    p.fail("weights", "is for balance = \"rcb\" (the brick grid cuts the box evenly)");
   d.bricks_x = p.small_integer("bricks_x");
   d.bricks_y = p.small_integer("bricks_y");
-  for (const char* key : {"bricks_x", "bricks_y"})
-    if (d.balance != Decomposition::Balance::Bricks && p.has(key))
+  for (const auto& [key, n] :
+       {std::pair{"bricks_x", d.bricks_x}, std::pair{"bricks_y", d.bricks_y}})
+    if (d.balance != Decomposition::Balance::Bricks && n > 0)
       p.fail(key, "is for balance = \"bricks\" (RCB makes its own cuts)");
   out.insert("parallel", std::move(p.resolved));
   return d;

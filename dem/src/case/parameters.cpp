@@ -185,6 +185,7 @@ std::vector<TableSchema> declare() {
          "rcb: new cuts at a list build when the largest part would exceed this × the mean, at "
          "least 1",
          B::Positive},
+        choice_key("weights", weightings(), "rcb: what the parts share equally"),
         {"bricks_x", T::Integer, dim::none, "0",
          "bricks: the bricks along x (0: chosen for the least boundary); must divide the ranks",
          B::NonNegative},

@@ -5,7 +5,6 @@
 #include "fibredem/io/output.hpp"
 #include "case/output_lock.hpp"
 #include "case/provenance.hpp"
-#include "case/scratch_directory.hpp"
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -136,6 +135,7 @@ class Driver final : public StageRun {
   // A stage run anew: its earlier checkpoints would no longer describe its results.
   void start() {
     for (const std::string& old : {final_, partial_}) {
+      if (!out_.writes()) break;
       std::error_code ec;
       fs::remove(old, ec);
       if (ec) throw Error(fmt::format("cannot remove the earlier {}: {}", old, ec.message()));
@@ -149,9 +149,11 @@ class Driver final : public StageRun {
     if (snapshot_step_ != s_.scene().step) snapshot();
     if (row_step_ != s_.scene().step) row();
     out_.write_broken_bonds(s_);
-    checkpoint::save(final_, s_, {case_toml_, "", 0, 0, {}, {}});
-    std::error_code ignored;  // there is none unless checkpoint_every wrote one
-    fs::remove(partial_, ignored);
+    if (out_.writes()) {
+      checkpoint::save(final_, s_, {case_toml_, "", 0, 0, {}, {}});
+      std::error_code ignored;  // there is none unless checkpoint_every wrote one
+      fs::remove(partial_, ignored);
+    }
     report(true);
   }
 
@@ -165,6 +167,7 @@ class Driver final : public StageRun {
     row_step_ = s_.scene().step;
   }
   void save_partial() {
+    if (!out_.writes()) return;
     checkpoint::Provenance p{case_toml_, stage_.name, t0_, done_, {}, {}};
     p.stage_values.assign(values_.begin(), values_.end());
     p.stage_arrays.assign(arrays_.begin(), arrays_.end());
@@ -312,10 +315,12 @@ void run_case(Case c, const RunOptions& options, std::FILE* progress) {
     lock.emplace(dir);  // before anything in it is read or written
     remove_unfinished_writes(dir, c);
   }
-  // Where this process writes: the output directory, or on ranks > 0 a scratch directory.
-  const ScratchDirectory scratch(writer ? "" : fmt::format("fibrenet-rank{}", ranks.rank()));
-  const fs::path out = writer ? dir : scratch.path();
-  std::FILE* log = writer ? progress : scratch.null_stream();
+  // Ranks > 0 write nothing (their files are Discard, their progress lines go nowhere).
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> nowhere(writer ? nullptr
+                                                                 : std::fopen("/dev/null", "w"),
+                                                          std::fclose);
+  std::FILE* log = writer ? progress : nowhere.get();
+  if (!log) throw Error("cannot open /dev/null for the progress lines of a rank > 0");
 
   System s;
   std::optional<ResumePoint> resume;
@@ -379,13 +384,13 @@ void run_case(Case c, const RunOptions& options, std::FILE* progress) {
 
   for (size_t k = first; k < c.stages.size(); ++k) {
     const PlannedStage& stage = c.stages[k];
-    const std::string path = (out / (stage.name + ".h5")).string();
+    const std::string path = (dir / (stage.name + ".h5")).string();
     const ResumePoint* from = k == first && resume ? &*resume : nullptr;
-    if (from && !writer) fs::copy_file(dir / (stage.name + ".h5"), path);
     std::unique_ptr<OutputFile> results =
-        from ? std::make_unique<OutputFile>(path, s, OutputFile::Continue{})
-             : std::make_unique<OutputFile>(path, resolved);
-    Driver d(s, stage, c.output, out, *results, options.fluid, log,
+        !writer ? std::make_unique<OutputFile>(OutputFile::Discard{})
+        : from  ? std::make_unique<OutputFile>(path, s, OutputFile::Continue{})
+                : std::make_unique<OutputFile>(path, resolved);
+    Driver d(s, stage, c.output, dir, *results, options.fluid, log,
              provenance::to_text(provenance::state_defining(c.resolved, k + 1)), from);
     if (!from) d.start();
     stage.stage->run(d);

@@ -134,14 +134,23 @@ DistributedRun::DistributedRun(System& global) : global_(global), comm_(global.c
   const Scene& G = global_.scene_;
   rot_ = G.beads.has_orientation();
   friction_ = global_.kernels_->friction;
+  timed_ = global_.decomposition_.balance == Decomposition::Balance::Rcb &&
+           global_.decomposition_.weights == Decomposition::Weights::Time;
   if (friction_)
     for (PlaneWall& w : global_.scene_.walls) w.shear.resize(G.beads.size(), Vec3::Zero());
   regions_ =
       parallel::BrickGrid::of(G.domain.lo, G.domain.hi, comm_.size(),
                               global_.decomposition_.bricks_x, global_.decomposition_.bricks_y)
           .regions(G.domain.periodic);
-  if (global_.decomposition_.balance == Decomposition::Balance::Rcb) {
+  System::RcbState& rcb = global_.rcb_;
+  const bool rcb_kept = rcb.boxes.size() == static_cast<size_t>(comm_.size()) &&
+                        rcb.lo == G.domain.lo && rcb.hi == G.domain.hi;
+  if (global_.decomposition_.balance == Decomposition::Balance::Rcb && rcb_kept) {
+    regions_.box = rcb.boxes;  // the last run's cuts, in the same box
+    regions_.index();
+  } else if (global_.decomposition_.balance == Decomposition::Balance::Rcb) {
     // Zoltan's cuts of the whole scene (each rank offers every P-th bead).
+    rcb = System::RcbState{};
     std::vector<Vec3> points;
     for (size_t b = comm_.rank(); b < G.beads.size(); b += comm_.size()) {
       Vec3 x = G.beads.x[b];
@@ -149,6 +158,9 @@ DistributedRun::DistributedRun(System& global) : global_(global), comm_(global.c
       points.push_back(x);
     }
     regions_ = parallel::rcb(comm_, points, regions_);
+    rcb.boxes = regions_.box;
+    rcb.lo = G.domain.lo;
+    rcb.hi = G.domain.hi;
   }
   int64_t gids = 0;
   for (int64_t g : G.beads.gid) gids = std::max(gids, g + 1);
@@ -341,24 +353,32 @@ void DistributedRun::rebuild() {
     dest[l] = regions_.owner(B.x[l]);
   }
   // Rebalancing: new cuts from Zoltan when the largest part would exceed the mean by the bound.
-  if (global_.decomposition_.balance == Decomposition::Balance::Rcb) {
+  // Time weights are known after enough timed steps (the same count on every rank).
+  System::RcbState& rcb = global_.rcb_;
+  const bool known = !timed_ || rcb.steps_timed >= kTimedSteps;
+  const double weight = timed_ ? rcb.busy / static_cast<double>(std::max<size_t>(1, owned_)) : 1;
+  if (global_.decomposition_.balance == Decomposition::Balance::Rcb && known) {
     std::vector<double> parts(ranks, 0);
-    for (int d : dest) ++parts[d];
+    for (int d : dest) parts[d] += weight;
     comm_.sum(parts.data(), ranks);
     const double mean = std::accumulate(parts.begin(), parts.end(), 0.0) / ranks;
     const double imbalance = mean > 0 ? *std::max_element(parts.begin(), parts.end()) / mean : 1;
     // Not again while the parts are as even as the last cut could make them (beads sharing a
     // coordinate go to one side of a cut).
-    if (imbalance > global_.decomposition_.imbalance * std::max(1.0, cut_imbalance_)) {
+    if (imbalance > global_.decomposition_.imbalance * std::max(1.0, rcb.cut_imbalance)) {
       const std::vector<Vec3> points(B.x.begin(),
                                      B.x.begin() + static_cast<std::ptrdiff_t>(owned_));
-      regions_ = parallel::rcb(comm_, points, regions_);
+      const std::vector<double> weights(timed_ ? owned_ : 0, weight);
+      regions_ = parallel::rcb(comm_, points, regions_, timed_ ? &weights : nullptr);
       std::fill(parts.begin(), parts.end(), 0.0);
-      for (size_t l = 0; l < owned_; ++l) ++parts[dest[l] = regions_.owner(B.x[l])];
+      for (size_t l = 0; l < owned_; ++l) parts[dest[l] = regions_.owner(B.x[l])] += weight;
       comm_.sum(parts.data(), ranks);
-      cut_imbalance_ = *std::max_element(parts.begin(), parts.end()) / mean;
+      rcb.cut_imbalance = *std::max_element(parts.begin(), parts.end()) / mean;
+      rcb.boxes = regions_.box;
       ++rebalances_;
     }
+    rcb.busy = 0;
+    rcb.steps_timed = 0;
   }
   std::vector<std::vector<char>> beads_to(ranks), bonds_to(ranks), history_to(ranks),
       mesh_to(ranks), glue_to(ranks);
@@ -958,6 +978,7 @@ void DistributedRun::run(int64_t steps) {
     else
       step();
     if (every > 0 && part_.scene_.step % every == 0) attempt([this] { part_.check_stability(); });
+    ++global_.rcb_.steps_timed;
   }
   double failed = error_.empty() ? 0.0 : 1.0;
   comm_.max(&failed, 1);

@@ -14,6 +14,7 @@
 #include "fibredem/integrate/system.hpp"
 #include "fibredem/parallel/communicator.hpp"
 #include "parallel/regions.hpp"
+#include <ctime>
 
 namespace fibredem {
 
@@ -46,15 +47,19 @@ class DistributedRun {
   void after_forces();
   // Ends every rank with the first rank's error, if any rank has one.
   void raise_if_failed(double failed);
-  // Runs `what`, keeping its Error for the next check every rank makes together.
+  // Runs `what`, this rank's own work, keeping its Error for the next check every rank makes
+  // together; with time weights its CPU time is counted (System::RcbState::busy).
   template <class F>
   void attempt(F&& what) {
+    const std::clock_t start = timed_ ? std::clock() : 0;
     try {
       what();
     } catch (const Error& e) {
       error_ = e.what();
     }
+    if (timed_) global_.rcb_.busy += static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
   }
+
   void choose_kernels();
   void record_load();  // into the global system's rank_load()
 
@@ -62,7 +67,10 @@ class DistributedRun {
   parallel::Communicator comm_;
   parallel::Regions regions_;
   int rebalances_ = 0;
-  double cut_imbalance_ = 1;  // max / mean part right after the last RCB cut
+  // Time weights (System::RcbState): each of this rank's beads weighs the CPU time of its own
+  // work since the last cut over its beads; fewer steps than kTimedSteps tell too little.
+  bool timed_ = false;
+  static constexpr int64_t kTimedSteps = 20;
   // Of the whole scene (a part may hold no bead, pair or wall contact): orientations, and the
   // tangential history of pairs and plane walls.
   bool rot_ = false, friction_ = false;

@@ -23,7 +23,8 @@ System::System(const System& o)
       ghost_beads_(o.ghost_beads_),
       defer_bond_failures_(o.defer_bond_failures_),
       rank_load_(o.rank_load_),
-      decomposition_(o.decomposition_) {}
+      decomposition_(o.decomposition_),
+      rcb_(o.rcb_) {}
 
 System& System::operator=(const System& o) {
   if (this != &o) *this = System(o);

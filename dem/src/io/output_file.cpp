@@ -100,9 +100,12 @@ OutputFile::OutputFile(const std::string& path, const System& s, Continue) : pat
   xdmf::write(impl_->xdmf_path, impl_->snapshots);
 }
 
+OutputFile::OutputFile(Discard) {}
+
 OutputFile::~OutputFile() = default;
 
 void OutputFile::write_snapshot(const System& s) {
+  if (!writes()) return;
   s.check_stability();  // between the run's checks a blow-up must not reach the file as NaN
   const std::string name = fmt::format("{:06d}", impl_->snapshots.size());
   const std::filesystem::path dir(impl_->snapshot_dir);
@@ -159,6 +162,7 @@ void OutputFile::write_snapshot(const System& s) {
 }
 
 void OutputFile::append_timeseries(System& s) {
+  if (!writes()) return;
   s.check_stability();
   h5::File& f = impl_->file;
   const Energies E = s.energies();
@@ -207,6 +211,7 @@ void OutputFile::append_timeseries(System& s) {
 }
 
 void OutputFile::write_broken_bonds(const System& s) {
+  if (!writes()) return;
   append_broken_bonds(s);
   impl_->file.commit();  // synced: the stage's results survive a power loss from here on
 }
@@ -225,6 +230,7 @@ void OutputFile::append_broken_bonds(const System& s) {
 }
 
 void OutputFile::write_curve(const Curve& c, const std::string& group) {
+  if (!writes()) return;
   h5::File& f = impl_->file;
   const std::string g = "/" + group;
   f.remove(g);
@@ -235,6 +241,7 @@ void OutputFile::write_curve(const Curve& c, const std::string& group) {
 }
 
 void OutputFile::write_structure(const System& s) {
+  if (!writes()) return;
   const NetworkReport r = report_network(s);
   Curve c;
   c.attributes = {{"fibres", static_cast<double>(r.fibres)},
@@ -254,6 +261,8 @@ void OutputFile::write_structure(const System& s) {
   write_curve(c, "structure");
 }
 
-void OutputFile::commit() { impl_->file.commit(); }
+void OutputFile::commit() {
+  if (writes()) impl_->file.commit();
+}
 
 }  // namespace fibredem

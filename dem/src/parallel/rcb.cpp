@@ -11,6 +11,7 @@ namespace {
 
 struct Points {
   const std::vector<Vec3>* x;
+  const std::vector<double>* weights;
   int rank, ranks;
 };
 
@@ -19,11 +20,13 @@ int count(void* data, int* ierr) {
   return static_cast<int>(static_cast<Points*>(data)->x->size());
 }
 
-void ids(void* data, int, int, ZOLTAN_ID_PTR global, ZOLTAN_ID_PTR local, int, float*, int* ierr) {
+void ids(void* data, int, int, ZOLTAN_ID_PTR global, ZOLTAN_ID_PTR local, int, float* weight,
+         int* ierr) {
   const Points& p = *static_cast<Points*>(data);
   for (size_t k = 0; k < p.x->size(); ++k) {
     global[k] = static_cast<ZOLTAN_ID_TYPE>(k * p.ranks + p.rank);
     local[k] = static_cast<ZOLTAN_ID_TYPE>(k);
+    if (p.weights) weight[k] = static_cast<float>((*p.weights)[k]);
   }
   *ierr = ZOLTAN_OK;
 }
@@ -50,7 +53,8 @@ void check(int code, const char* call) {
 
 }  // namespace
 
-Regions rcb(const Communicator& comm, const std::vector<Vec3>& points, const Regions& frame) {
+Regions rcb(const Communicator& comm, const std::vector<Vec3>& points, const Regions& frame,
+            const std::vector<double>* weights) {
   static const bool initialised = [] {
     float version = 0;
     check(Zoltan_Initialize(0, nullptr, &version), "Zoltan_Initialize");
@@ -59,10 +63,10 @@ Regions rcb(const Communicator& comm, const std::vector<Vec3>& points, const Reg
   (void)initialised;
   Zoltan_Struct* zz = Zoltan_Create(MPI_Comm_f2c(comm.handle()));
   if (!zz) throw Error("Zoltan: Zoltan_Create failed");
-  Points data{&points, comm.rank(), comm.size()};
+  Points data{&points, weights, comm.rank(), comm.size()};
   const char* params[][2] = {{"LB_METHOD", "RCB"},     {"KEEP_CUTS", "1"},
                              {"RETURN_LISTS", "NONE"}, {"NUM_GID_ENTRIES", "1"},
-                             {"NUM_LID_ENTRIES", "1"}, {"OBJ_WEIGHT_DIM", "0"},
+                             {"NUM_LID_ENTRIES", "1"}, {"OBJ_WEIGHT_DIM", weights ? "1" : "0"},
                              {"DEBUG_LEVEL", "0"},     {"RCB_OUTPUT_LEVEL", "0"}};
   for (const auto& [key, value] : params) check(Zoltan_Set_Param(zz, key, value), key);
   Zoltan_Set_Num_Obj_Fn(zz, count, &data);

@@ -17,6 +17,7 @@
 #include "fibredem/parallel/communicator.hpp"
 #include "fibredem/parallel/decomposition.hpp"
 #include "fibredem/state/scene.hpp"
+#include <array>
 #include <functional>
 #include <memory>
 
@@ -148,6 +149,16 @@ class System {
   bool defer_bond_failures_ = false;
   RankLoad rank_load_;
   Decomposition decomposition_;
+  // RCB on ranks, carried from run to run (DistributedRun): the last cuts (per rank x_lo, x_hi,
+  // y_lo, y_hi) in the box they were made for, the imbalance right after them, and the CPU time
+  // and steps this rank has measured since (time weights).
+  struct RcbState {
+    std::vector<std::array<double, 4>> boxes;
+    Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();
+    double cut_imbalance = 1, busy = 0;
+    int64_t steps_timed = 0;
+  };
+  RcbState rcb_;
   // A rank's part: the whole scene as HookStep::whole gives it (DistributedRun); empty: scene_.
   std::function<const Scene&()> whole_scene_;
   friend class DistributedRun;

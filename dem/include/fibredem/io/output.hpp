@@ -21,6 +21,9 @@ class OutputFile {
   // snapshots and broken-bond entries written after that state are dropped.
   struct Continue {};
   OutputFile(const std::string& path, const System& s, Continue);
+  // Writes nothing and computes nothing (an MPI rank > 0: rank 0 writes the run's files).
+  struct Discard {};
+  explicit OutputFile(Discard);
   ~OutputFile();
   OutputFile(const OutputFile&) = delete;
   OutputFile& operator=(const OutputFile&) = delete;
@@ -38,6 +41,7 @@ class OutputFile {
   void write_structure(const System& s);
   void commit();  // writes the file as it is now (each write above does)
   const std::string& path() const { return path_; }
+  bool writes() const { return impl_ != nullptr; }  // false: Discard
 
  private:
   void append_broken_bonds(const System& s);  // in memory, until the next commit
