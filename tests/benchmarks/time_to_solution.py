@@ -1,12 +1,14 @@
 #!/usr/bin/env python3
 """Time to solution of a whole stage chain (docs/benchmarks.md, "Time to solution").
 
-Runs `fibrenet run CASE --output DIR` once and prints, for each stage, its wall time (from the
-moment the previous stage ended to the stage's end line, so its set-up and writing included),
-its steps, beads and bead-steps per second, and as the last line `total: <seconds> s`, the wall
-time of the whole chain. The beads of a stage are those of its last snapshot.
-  usage: time_to_solution.py FIBRENET CASE [DIR]      (DIR default: a temporary directory)
+Runs `fibrenet run CASE --output DIR [--np N]` once and prints, for each stage, its wall time
+(from the moment the previous stage ended to the stage's end line, so its set-up and writing
+included), its steps, beads and bead-steps per second, and as the last line `total: <seconds> s`,
+the wall time of the whole chain. The beads of a stage are those of its last snapshot.
+  usage: time_to_solution.py FIBRENET CASE [--output DIR] [--np N]
+         (DIR default: a temporary directory; N: MPI ranks, default 1)
 """
+import argparse
 import re
 import subprocess
 import sys
@@ -27,10 +29,11 @@ def beads_of(results):
         return f["snapshots"][last]["fibre"].shape[0]
 
 
-def main(fibrenet, case, out):
+def main(fibrenet, case, out, ranks):
     start = last = time.monotonic()
     rows = []
-    with subprocess.Popen([fibrenet, "run", case, "--output", out], stderr=subprocess.PIPE,
+    command = [fibrenet, "run", case, "--output", out, "--np", str(ranks)]
+    with subprocess.Popen(command, stderr=subprocess.PIPE,
                           stdout=subprocess.DEVNULL, text=True, bufsize=1) as run:
         for line in run.stderr:
             sys.stderr.write(line)
@@ -52,10 +55,14 @@ def main(fibrenet, case, out):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) not in (3, 4):
-        sys.exit(__doc__.strip().splitlines()[-1].strip())
-    if len(sys.argv) == 4:
-        main(sys.argv[1], sys.argv[2], sys.argv[3])
+    parser = argparse.ArgumentParser(description="Time to solution of a stage chain.")
+    parser.add_argument("fibrenet")
+    parser.add_argument("case")
+    parser.add_argument("--output", help="output directory (default: a temporary one)")
+    parser.add_argument("--np", type=int, default=1, help="MPI ranks (fibrenet run --np)")
+    a = parser.parse_args()
+    if a.output:
+        main(a.fibrenet, a.case, a.output, a.np)
     else:
         with tempfile.TemporaryDirectory(prefix="fibrenet-tts-") as d:
-            main(sys.argv[1], sys.argv[2], d)
+            main(a.fibrenet, a.case, d, a.np)
