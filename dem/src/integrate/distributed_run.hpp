@@ -14,7 +14,7 @@
 #include "fibredem/integrate/system.hpp"
 #include "fibredem/parallel/communicator.hpp"
 #include "parallel/regions.hpp"
-#include <ctime>
+#include <time.h>
 
 namespace fibredem {
 
@@ -51,13 +51,19 @@ class DistributedRun {
   // together; with time weights its CPU time is counted (System::RcbState::busy).
   template <class F>
   void attempt(F&& what) {
-    const std::clock_t start = timed_ ? std::clock() : 0;
+    const double start = timed_ ? cpu_seconds() : 0;
     try {
       what();
     } catch (const Error& e) {
       error_ = e.what();
     }
-    if (timed_) global_.rcb_.busy += static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
+    if (timed_) global_.rcb_.busy += cpu_seconds() - start;
+  }
+  // The CPU time of this thread [s] (not of MPI's helper threads, which a process clock counts).
+  static double cpu_seconds() {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
   }
 
   void choose_kernels();
