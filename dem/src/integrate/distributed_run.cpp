@@ -966,11 +966,6 @@ void DistributedRun::step() {
 
 void DistributedRun::run(int64_t steps) {
   start();
-  if (part_.integration_.bond_substeps > 1) {
-    part_.begin_substeps();
-    part_.bond_f_.assign(part_.scene_.beads.size(), Vec3::Zero());
-    part_.bond_t_.assign(part_.scene_.beads.size(), Vec3::Zero());
-  }
   const int every = part_.integration_.check_every;
   for (int64_t n = 0; n < steps; ++n) {
     if (part_.integration_.bond_substeps > 1)

@@ -74,22 +74,24 @@ struct Regions {
       return;
     }
     // The bins of the square of half-side `cutoff` about x, wrapped on periodic sides.
-    std::vector<int> span[2];
+    int from[2], to[2];
     for (int k = 0; k < 2; ++k) {
       const int n = bins_[k];
-      int from = unclamped_bin(k, x[k] - cutoff), to = unclamped_bin(k, x[k] + cutoff);
+      from[k] = unclamped_bin(k, x[k] - cutoff);
+      to[k] = unclamped_bin(k, x[k] + cutoff);
       if (!periodic[k]) {
-        from = std::clamp(from, 0, n - 1);
-        to = std::clamp(to, 0, n - 1);
-      } else if (to - from + 1 >= n) {
-        from = 0;
-        to = n - 1;
+        from[k] = std::clamp(from[k], 0, n - 1);
+        to[k] = std::clamp(to[k], 0, n - 1);
+      } else if (to[k] - from[k] + 1 >= n) {
+        from[k] = 0;
+        to[k] = n - 1;
       }
-      for (int i = from; i <= to; ++i) span[k].push_back(((i % n) + n) % n);
     }
-    for (int j : span[1])
-      for (int i : span[0]) {
-        const size_t b = static_cast<size_t>(i + bins_[0] * j);
+    auto wrapped = [](int i, int n) { return ((i % n) + n) % n; };
+    for (int j = from[1]; j <= to[1]; ++j)
+      for (int i = from[0]; i <= to[0]; ++i) {
+        const size_t b =
+            static_cast<size_t>(wrapped(i, bins_[0]) + bins_[0] * wrapped(j, bins_[1]));
         for (size_t k = start_[b]; k < start_[b + 1]; ++k) out.push_back(listed_[k]);
       }
     std::sort(out.begin(), out.end());
