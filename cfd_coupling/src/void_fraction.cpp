@@ -44,6 +44,10 @@ VoidFractionGrid::VoidFractionGrid(const Vec3& lo, const Vec3& hi, std::array<in
 void VoidFractionGrid::clear() { std::fill(solid_.begin(), solid_.end(), 0.0); }
 
 VoidFractionGrid::Axis1D VoidFractionGrid::axis_weights(int a, double x) const {
+  return axis_weights(a, x, h_[a]);
+}
+
+VoidFractionGrid::Axis1D VoidFractionGrid::axis_weights(int a, double x, double h) const {
   const double len = hi_[a] - lo_[a];
   if (periodic_[a]) {
     x -= len * std::floor((x - lo_[a]) / len);
@@ -53,7 +57,7 @@ VoidFractionGrid::Axis1D VoidFractionGrid::axis_weights(int a, double x) const {
                             std::to_string(hi_[a]) + "]");
   }
   const double s = (x - lo_[a]) / dx_[a] - 0.5;  // continuous cell index; centres at integers
-  const double r = h_[a] / dx_[a];               // half-width in cells
+  const double r = h / dx_[a];                   // half-width in cells
   const int first = static_cast<int>(std::ceil(s - r));
   const int last = static_cast<int>(std::floor(s + r));
   const int n = n_[a];
@@ -160,6 +164,35 @@ Vec3 VoidFractionGrid::interpolate(const std::vector<Vec3>& field, const Vec3& p
   Vec3 v = Vec3::Zero();
   for_each_weight(position, [&](std::size_t c, double w) { v += w * field[c]; });
   return v;
+}
+
+std::vector<Vec3> VoidFractionGrid::averaged(const std::vector<Vec3>& field,
+                                             double half_width) const {
+  if (field.size() != solid_.size())
+    throw std::invalid_argument("VoidFractionGrid::averaged: field has the wrong size");
+  for (int a = 0; a < 3; ++a)
+    if (!(half_width > 0.5 * dx_[a]) || !std::isfinite(half_width))
+      throw std::invalid_argument(
+          "VoidFractionGrid::averaged: half-width " + std::to_string(half_width) +
+          " m must exceed half the cell edge (" + std::to_string(0.5 * dx_[a]) + " m) on axis " +
+          std::to_string(a));
+  std::vector<Vec3> in = field, out(field.size());
+  for (int a = 0; a < 3; ++a) {  // separable: one pass per axis
+    const std::size_t stride = a == 0   ? 1
+                               : a == 1 ? n_[0]
+                                        : static_cast<std::size_t>(n_[0]) * n_[1];
+    std::vector<Axis1D> w(n_[a]);
+    for (int i = 0; i < n_[a]; ++i) w[i] = axis_weights(a, lo_[a] + (i + 0.5) * dx_[a], half_width);
+    for (std::size_t c = 0; c < in.size(); ++c) {
+      const std::size_t i = (c / stride) % n_[a], base = c - i * stride;
+      Vec3 v = Vec3::Zero();
+      for (std::size_t m = 0; m < w[i].idx.size(); ++m)
+        v += w[i].w[m] * in[base + w[i].idx[m] * stride];
+      out[c] = v;
+    }
+    in.swap(out);
+  }
+  return in;
 }
 
 double VoidFractionGrid::total_solid_volume() const {

@@ -188,12 +188,12 @@ min_duration = "30 ms"
 
 
 class MatPermeability(unittest.TestCase):
-    """A fixed random planar mat of straight fibres (a = 10 um, 0.5 mm, solid fraction 0.05)
-    filling a periodic 1 mm cube, air driven across it at Re = 0.01 by a mean pressure gradient G:
-    the permeability k = mu U_s / G against Davies' filter media (tolerance 30 %), and the same
-    within 5 % on meshes of 0.2 and 0.1 mm cells with the same kernel half-width, 0.3 mm
-    (docs/coupling.md, "Drag in a mat"). The dilute law's result and that of a kernel of half the
-    width are printed beside."""
+    """A fixed random planar mat of straight fibres (a = 10 um, 0.5 mm, solid fraction 0.05 and
+    0.1) filling a periodic 1 mm cube, air driven across it at Re = 0.01 by a mean pressure
+    gradient G: the permeability k = mu U_s / G against Davies' filter media (tolerance 30 %), and
+    within 5 % of itself over a factor 2 in cell size (0.2, 0.1, 0.05 mm) and in kernel half-width
+    (0.3, 0.15 mm), the mat's segments reading the flow averaged over eight fibre spacings (G12)
+    (docs/coupling.md, "Drag in a mat"). The dilute law's result is printed beside."""
     A, BOX, MU, RHO = 10e-6, 1e-3, 1.8e-5, 1.2
 
     def mat(self, phi=0.05, length=0.5e-3, seed=7):
@@ -232,24 +232,30 @@ class MatPermeability(unittest.TestCase):
         return self.MU * float(np.mean(eps * u)) / G
 
     def test_against_davies_and_the_mesh(self):
-        fibres = self.mat()
-        phi = len(fibres) * math.pi * self.A ** 2 * 0.5e-3 / self.BOX ** 3
-        davies = self.A ** 2 / (16 * phi ** 1.5 * (1 + 56 * phi ** 3))
-        G = self.MU * 7.5e-3 / davies  # U_s about 7.5 mm/s: Re = 0.01
-        coarse = self.permeability("mat_coarse", fibres, 5, 1.5, G)
-        fine = self.permeability("mat_fine", fibres, 10, 3.0, G)
-        narrow = self.permeability("mat_narrow", fibres, 10, 1.5, G)
-        dilute = self.permeability("mat_dilute", fibres, 5, 1.5, G, mat_drag=False)
-        print(f"mat (phi = {phi:.4f}): k/a^2 = {coarse / self.A ** 2:.3f} (0.2 mm cells), "
-              f"{fine / self.A ** 2:.3f} (0.1 mm), Davies {davies / self.A ** 2:.3f}: errors "
-              f"{coarse / davies - 1:+.3f}, {fine / davies - 1:+.3f}; kernel 0.15 mm: "
-              f"{narrow / davies - 1:+.3f}; dilute law: {dilute / davies - 1:+.3f}")
-        self.assertLess(abs(coarse / davies - 1), 0.30)
-        self.assertLess(abs(fine / coarse - 1), 0.05)
-        # The narrow kernel is reported: 0.15 mm against four spacings of 80 um.
-        warning = "is below four fibre spacings of the mat"
-        self.assertIn(warning, (WORK / "mat_narrow" / "log.fibreFoam").read_text())
-        self.assertNotIn(warning, (WORK / "mat_dilute" / "log.fibreFoam").read_text())
+        for phi_target, runs in ((0.05, ((5, 1.5), (10, 3.0), (10, 1.5), (20, 3.0))),
+                                 (0.1, ((10, 3.0), (10, 1.5)))):
+            fibres = self.mat(phi=phi_target)
+            phi = len(fibres) * math.pi * self.A ** 2 * 0.5e-3 / self.BOX ** 3
+            davies = self.A ** 2 / (16 * phi ** 1.5 * (1 + 56 * phi ** 3))
+            G = self.MU * 7.5e-3 / davies  # U_s about 7.5 mm/s: Re = 0.01
+            k = {(cells, width): self.permeability(f"mat_{phi_target}_{cells}_{width}", fibres,
+                                                   cells, width, G)
+                 for cells, width in runs}
+            print(f"mat (phi = {phi:.4f}), k/Davies - 1 by cell edge and kernel half-width: " +
+                  ", ".join(f"{1 / c:.2f} mm, {w / c:.3f} mm: {v / davies - 1:+.3f}"
+                            for (c, w), v in k.items()))
+            for v in k.values():
+                self.assertLess(abs(v / davies - 1), 0.30)
+            # Neighbours in the list differ by a factor 2 in the cell edge or in the kernel.
+            values = list(k.values())
+            for x, y in zip(values, values[1:]):
+                self.assertLess(abs(y / x - 1), 0.05)
+        name = "mat_0.1_10_1.5"
+        self.assertIn("read the flow averaged over a half-width",
+                      (WORK / name / "log.fibreFoam").read_text())
+        dilute = self.permeability("mat_dilute", fibres, 10, 1.5, G, mat_drag=False)
+        print(f"dilute law (phi = {phi:.4f}): {dilute / davies - 1:+.3f}")
+        self.assertNotIn("read the flow averaged", (WORK / "mat_dilute" / "log.fibreFoam").read_text())
 
 
 class JefferyOrbit(unittest.TestCase):

@@ -87,6 +87,36 @@ TEST(VoidFraction, InterpolationOfConstantIsConstant) {
   }
 }
 
+// averaged(): a constant stays constant at closed and periodic boundaries (the weights of each
+// centre are normalised), a periodic grid keeps the field's sum (its weights are the same at every
+// centre), and one cell's value spreads as the product of the per-axis kernels at that centre:
+// the kernel of a point at the cell's centre, read back at the others (1e-14).
+TEST(VoidFraction, AveragedKeepsConstantsAndSumsAndIsTheKernel) {
+  for (const auto periodic :
+       {std::array<bool, 3>{true, true, true}, std::array<bool, 3>{false, true, false}}) {
+    VoidFractionGrid g(kLo, kHi, {8, 6, 5}, periodic, 0.4e-3);
+    const Vec3 c(1.0, -2.0, 0.5);
+    for (const Vec3& v : g.averaged(std::vector<Vec3>(g.cell_count(), c), 1.3e-3))
+      EXPECT_LT((v - c).norm(), 1e-14 * c.norm());
+    std::vector<Vec3> one(g.cell_count(), Vec3::Zero());
+    const std::size_t at = g.index({2, 3, 1});
+    one[at] = Vec3(1.0, 0.0, 0.0);
+    const std::vector<Vec3> a = g.averaged(one, 1.3e-3);
+    const VoidFractionGrid wide(kLo, kHi, {8, 6, 5}, periodic, 1.3e-3);
+    std::vector<double> kernel(g.cell_count(), 0.0);
+    wide.spread(g.cell_centre({2, 3, 1}), 1.0, kernel);
+    double sum = 0;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      sum += a[k].x();
+      if (periodic[0] && periodic[2]) EXPECT_NEAR(a[k].x(), kernel[k], 1e-14);
+    }
+    if (periodic[0] && periodic[2]) EXPECT_NEAR(sum, 1.0, 1e-14);
+  }
+  VoidFractionGrid g(kLo, kHi, {8, 6, 5}, {true, true, true}, 0.4e-3);
+  EXPECT_THROW(g.averaged(std::vector<Vec3>(g.cell_count()), 0.2e-3), std::invalid_argument);
+  EXPECT_THROW(g.averaged(std::vector<Vec3>(3), 1e-3), std::invalid_argument);
+}
+
 // Transpose consistency: interpolate(g, x) = sum_c g_c w_c(x), and
 // sum_c g_c spread(x, q)_c = q interpolate(g, x). Tolerance 1e-12 relative.
 TEST(VoidFraction, SpreadIsTransposeOfInterpolate) {

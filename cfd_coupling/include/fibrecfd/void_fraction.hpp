@@ -64,6 +64,9 @@ class VoidFractionGrid {
   // x).
   double interpolate(const std::vector<double>& field, const Vec3& position) const;
   Vec3 interpolate(const std::vector<Vec3>& field, const Vec3& position) const;
+  // The field averaged about each cell centre with the kernel (V1) of half-width `half_width`
+  // [m] (> half of every cell edge, else std::invalid_argument), separably, axis by axis.
+  std::vector<Vec3> averaged(const std::vector<Vec3>& field, double half_width) const;
 
   double solid_volume(std::size_t cell) const { return solid_[cell]; }  // [m^3]
   double total_solid_volume() const;                                    // [m^3]
@@ -98,6 +101,7 @@ class VoidFractionGrid {
 
  private:
   Axis1D axis_weights(int axis, double x) const;
+  Axis1D axis_weights(int axis, double x, double half_width) const;
   template <class F>
   void for_each_weight(const Vec3& position, F&& f) const;
 

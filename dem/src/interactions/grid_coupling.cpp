@@ -58,7 +58,10 @@ void GridCoupling::set_fluid_velocity(std::vector<double> u, const Scene& s) {
     fill_solid_volume(s, grid_);
     eps_ = grid_.void_fractions();
   }
-  if (drag_.mat()) mat_phi_ = mat_solid_fraction(s, mat_cell_);
+  if (drag_.mat()) {
+    mat_phi_ = mat_solid_fraction(s, mat_cell_);
+    set_mat_velocity(s);
+  }
   drag_.for_each_site(s, [this](const FluidDrag::Site& x, int, int) { site(x); });
   if (drag_.rotation()) {
     fill_spin();
@@ -79,12 +82,28 @@ GridCoupling::Site& GridCoupling::site(const FluidDrag::Site& x) {
   return sites_[slots[id]];
 }
 
+// (G12): the superficial velocity εu averaged over a volume that holds many fibres.
+void GridCoupling::set_mat_velocity(const Scene& s) {
+  mat_u_.clear();
+  mat_width_ = 0;
+  const Mat m = mat(s);
+  if (m.spacing == 0) return;
+  fill_solid_volume(s, grid_);
+  std::vector<Vec3> superficial(u_.size());
+  for (size_t c = 0; c < u_.size(); ++c) superficial[c] = grid_.void_fraction(c) * u_[c];
+  mat_width_ = std::max(kMatAverageSpacings * m.spacing, 0.51 * grid_.cell_size().maxCoeff());
+  mat_u_ = grid_.averaged(superficial, mat_width_);
+}
+
 FluidDrag::Local GridCoupling::fluid_at(const FluidDrag::Site& x) const {
   FluidDrag::Local at{grid_.interpolate(u_, x.point)};
   if (x.key < 0 && drag_.uses_void_fraction()) at.eps = grid_.interpolate(eps_, x.point);
-  if (x.key >= 0 && drag_.mat())  // a bond that appeared during the step has no φ_o yet
-    at.mat = drag_.mat_resistance(
-        static_cast<size_t>(x.key) < mat_phi_.size() ? mat_phi_[static_cast<size_t>(x.key)] : 0.0);
+  if (x.key >= 0 && drag_.mat()) {  // a bond that appeared during the step has no φ_o yet
+    const auto g = static_cast<size_t>(x.key);
+    const double phi = g < mat_phi_.size() ? mat_phi_[g] : 0.0;
+    at.mat = drag_.mat_resistance(phi);
+    if (!mat_u_.empty() && phi >= kInMat) at.u = grid_.interpolate(mat_u_, x.point) / (1 - phi);
+  }
   return at;
 }
 
@@ -120,7 +139,7 @@ GridCoupling::Mat GridCoupling::mat(const Scene& s) const {
   int n = 0;
   for (size_t k = 0; k < s.bonds.size(); ++k) {
     const auto g = static_cast<size_t>(s.bonds.gid[k]);
-    if (g >= mat_phi_.size() || mat_phi_[g] < 0.01) continue;
+    if (g >= mat_phi_.size() || mat_phi_[g] < kInMat) continue;
     phi += mat_phi_[g];
     radius += s.beads.radius[s.bonds.i[k]];
     ++n;

@@ -134,18 +134,13 @@ class Deposit final : public Stage {
       if (settling.settled(s)) break;
     }
     drag_ = coupling.drag();
-    // A kernel narrower than about four fibre spacings reads the flow each fibre has slowed, and
-    // over-predicts the mat's permeability (docs/coupling.md, "Drag in a mat").
     const GridCoupling::Mat mat = coupling.mat(s.scene());
-    const double h = coupling.grid().kernel_half_width();
-    if (mat.spacing > 0 && h < 4 * mat.spacing)
+    if (mat.spacing > 0)
       fluid.message(fmt::format(
-          "fibreFoam: warning: the void-fraction kernel's half-width {:.3g} m is below four fibre "
-          "spacings of the mat ({:.3g} m at a solid fraction of {:.3g}): its drag is "
-          "under-predicted (docs/coupling.md, \"Drag in a mat\"); kernel_width = {:.1f} would "
-          "reach it",
-          h, 4 * mat.spacing, mat.solid_fraction,
-          std::ceil(40 * mat.spacing / h * kernel_width_) / 10));
+          "fibreFoam: the mat's segments (mean solid fraction of the other fibres {:.3g}, fibre "
+          "spacing {:.3g} m) read the flow averaged over a half-width of {:.3g} m "
+          "(docs/coupling.md, (G12))",
+          mat.solid_fraction, mat.spacing, coupling.mat_average_half_width()));
     s.pop_force_hook();
     s.set_dt(dt_dem);
   }

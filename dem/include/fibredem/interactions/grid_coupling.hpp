@@ -1,7 +1,8 @@
 // The DEM side of the exchange with a CFD solver on a uniform grid (docs/coupling.md,
 // "Exchange", (C1)-(C5)). At the start of each fluid step the fluid velocity is interpolated with
 // the void-fraction kernel's weights at every drag site (segment midpoints, loose beads) and held
-// over the DEM sub-steps, with the void fraction of the beads there; after them the void fraction, the drag coefficient K_sl and the drag
+// over the DEM sub-steps, with the void fraction of the beads there (a segment in a mat reads
+// instead the superficial velocity averaged over many fibre spacings, (G12)); after them the void fraction, the drag coefficient K_sl and the drag
 // reaction are spread back from the same sites with the same weights, so the momentum the fluid
 // receives is minus the beads' drag impulse to round-off.
 #pragma once
@@ -32,6 +33,10 @@ class GridCoupling {
     double solid_fraction = 0, spacing = 0;
   };
   Mat mat(const Scene& s) const;
+  // The half-width [m] of the average (G12) the mat's segments read the flow with at the start of
+  // the step: kMatAverageSpacings mean fibre spacings; 0 without a mat.
+  double mat_average_half_width() const { return mat_width_; }
+  static constexpr double kMatAverageSpacings = 8;
   // The fields for the fluid after `interval` [s] of sub-steps since set_fluid_velocity.
   ExchangeFields exchange(const Scene& s, double interval, const Exchange& what);
 
@@ -49,12 +54,16 @@ class GridCoupling {
   Site& site(const FluidDrag::Site& s);  // adds a site that appeared during the step
   FluidDrag::Local fluid_at(const FluidDrag::Site& x) const;
   void fill_spin();
+  void set_mat_velocity(const Scene& s);
+  static constexpr double kInMat = 0.01;  // φ_o from which a segment is in a mat
   fibrecfd::VoidFractionGrid grid_;
   FluidDrag drag_;
   std::vector<Vec3> u_;
   std::vector<double> eps_;  // per cell, at the start of the step; 1 unless the drag uses it
   Vec3 mat_cell_;
   std::vector<double> mat_phi_;  // by bond gid: φ_o at the start of the step (mat_fraction.hpp)
+  std::vector<Vec3> mat_u_;      // per cell: the average (G12) of εu; empty without a mat
+  double mat_width_ = 0;
   std::vector<Vec3> spin_;       // per cell: half the vorticity of u_ (central differences)
   std::vector<Vec3> bead_spin_;  // by bead gid, interpolated at the start of the step
   std::vector<Site> sites_;
