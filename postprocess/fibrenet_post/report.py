@@ -38,6 +38,22 @@ def _scalar_row(stage: Stage, key: str, label: str, scale: float) -> list[list[s
     return []
 
 
+def _pressure_drop_rows(stage: Stage) -> list[list[str]]:
+    """A deposit's pressure drop across the fibres (/curve attribute pressure_drop, docs/coupling.md
+    (G11)) and the same per basis weight."""
+    drop = stage.curve_attrs.get("pressure_drop")
+    if drop is None:
+        return []
+    if not isinstance(drop, (int, float)):
+        stage.problem(f"/curve attribute pressure_drop is not a number (shape {np.shape(drop)}): not shown")
+        return []
+    rows = [["pressure drop across the fibres [Pa]", number(drop)]]
+    weight = stage.structure.get("basis_weight")
+    if isinstance(weight, (int, float)) and weight > 0:
+        rows.append(["pressure drop per basis weight [Pa per g/m²]", number(drop / (weight * 1e3))])
+    return rows
+
+
 def _structure(stage: Stage, out: Path) -> Section:
     """Figures of /structure and pictures of the last snapshot (Figure 4)."""
     s = Section(f"{stage.name}: structure")
@@ -46,6 +62,7 @@ def _structure(stage: Stage, out: Path) -> Section:
     if a is not None:
         rows.append(["orientation a_xx, a_xy, a_yy", f"{a[0, 0]:.3f}, {a[0, 1]:.3f}, {a[1, 1]:.3f}"])
     rows += _scalar_row(stage, *ANISOTROPY)
+    rows += _pressure_drop_rows(stage)
     if rows:
         s.tables.append((["quantity", "value"], rows))
     snap, box = stage.last_snapshot(), stage.box()

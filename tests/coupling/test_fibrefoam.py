@@ -196,17 +196,20 @@ class MatPermeability(unittest.TestCase):
     (docs/coupling.md, "Drag in a mat"). The dilute law's result is printed beside."""
     A, BOX, MU, RHO = 10e-6, 1e-3, 1.8e-5, 1.2
 
-    def mat(self, phi=0.05, length=0.5e-3, seed=7):
+    def mat(self, phi=0.05, length=0.5e-3, seed=7, isotropic=False):
         rng = np.random.default_rng(seed)
         segments, fibres, volume = math.ceil(length / (2 * self.A)), [], 0.0
         while volume < phi * self.BOX ** 3:
             c, azimuth = rng.uniform(0, self.BOX, 3), rng.uniform(0, 2 * math.pi)
             t = np.array([math.cos(azimuth), math.sin(azimuth), 0.0])
+            if isotropic:
+                t = rng.normal(size=3)
+                t /= np.linalg.norm(t)
             fibres.append([c + (k * length / segments - length / 2) * t for k in range(segments + 1)])
             volume += math.pi * self.A ** 2 * length
         return fibres
 
-    def permeability(self, name, fibres, cells, kernel_width, G, mat_drag=True):
+    def permeability(self, name, fibres, cells, kernel_width, G, mat_drag=True, axis=2):
         box = self.BOX
         text = [f'[domain]\nlo = [0, 0, 0]\nhi = [{box!r}, {box!r}, {box!r}]\n'
                 f'periodic = ["x", "y", "z"]', material("1500 kg/m^3", "1 GPa"),
@@ -223,11 +226,12 @@ class MatPermeability(unittest.TestCase):
         case = FoamCase(lo=(0.0,) * 3, hi=(box,) * 3, cells=(cells,) * 3,
                         patches={side: cyc for side in ("xmin", "xmax", "ymin", "ymax", "zmin", "zmax")},
                         delta_t=1e-4, end_time=3e-3, dem_case="\n".join(text) + "\n",
-                        extra_coupling={"drivingPressureGradient": f"(0 0 {G})"},
+                        extra_coupling={"drivingPressureGradient":
+                                        "({} {} {})".format(*(G if a == axis else 0 for a in range(3)))},
                         rho=self.RHO, nu=self.MU / self.RHO)
         out, r = run(case, name)
         self.assertEqual(r.returncode, 0, r.stderr)
-        u = internal_field(out / "0.003" / "U")[:, 2]
+        u = internal_field(out / "0.003" / "U")[:, axis]
         eps = internal_field(out / "0.003" / "voidfraction")[:, 0]
         return self.MU * float(np.mean(eps * u)) / G
 
@@ -256,6 +260,25 @@ class MatPermeability(unittest.TestCase):
         dilute = self.permeability("mat_dilute", fibres, 10, 1.5, G, mat_drag=False)
         print(f"dilute law (phi = {phi:.4f}): {dilute / davies - 1:+.3f}")
         self.assertNotIn("read the flow averaged", (WORK / "mat_dilute" / "log.fibreFoam").read_text())
+
+    def test_along_the_plane_and_isotropic(self):
+        """The planar mat with the flow along its plane against Drummond & Tahir's arrays averaged
+        over the orientations, 2 / (1/k_par + 1/k_perp), and an isotropic 3-D mat against Jackson &
+        James, at phi = 0.05 on the default kernel (1.5 cells of 0.1 mm); 30 %."""
+        for isotropic, axis in ((False, 0), (True, 2)):
+            fibres = self.mat(isotropic=isotropic)
+            phi = len(fibres) * math.pi * self.A ** 2 * 0.5e-3 / self.BOX ** 3
+            if isotropic:
+                ref = self.A ** 2 * 3 * (-math.log(phi) - 0.931) / (20 * phi)
+            else:
+                par = (-math.log(phi) - 1.476 + 2 * phi - phi ** 2 / 2) / (4 * phi)
+                perp = (-math.log(phi) - 1.476 + 2 * phi - 1.774 * phi ** 2 + 4.076 * phi ** 3) / (8 * phi)
+                ref = self.A ** 2 * 2 / (1 / par + 1 / perp)
+            k = self.permeability(f"mat_{'isotropic' if isotropic else 'along'}", fibres, 10, 1.5,
+                                  self.MU * 7.5e-3 / ref, axis=axis)
+            print(f"{'isotropic' if isotropic else 'planar, along'} mat (phi = {phi:.4f}): "
+                  f"k/reference - 1 = {k / ref - 1:+.3f}")
+            self.assertLess(abs(k / ref - 1), 0.30)
 
 
 class JefferyOrbit(unittest.TestCase):

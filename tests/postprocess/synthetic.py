@@ -144,7 +144,8 @@ def write_run(run_dir: Path) -> Path:
     text = parameters(chain)
     net = network()
     write_stage(run_dir / "generate.h5", text, [net], timeseries(), structure=structure(3e-4))
-    write_stage(run_dir / "deposit.h5", text, [net, net], timeseries(), structure=structure())
+    write_stage(run_dir / "deposit.h5", text, [net, net], timeseries(), curve=({}, {"pressure_drop": 282.6}),
+                structure=structure())
     write_stage(run_dir / "deposit.checkpoint.h5", text, [net])
     write_stage(run_dir / "zd.h5", text, [net], timeseries(), curve=zd_curve(noise=0.02))
     write_stage(run_dir / "tensile.h5", text, [net], timeseries(), curve=tensile_curve())

@@ -52,6 +52,9 @@ class ReportTest(unittest.TestCase):
         self.assertEqual(md.count("| orientation a_xx, a_xy, a_yy | 0.600, 0.050, 0.400 |"), 2)
         self.assertEqual(md.count("| anisotropy (major/minor eigenvalue) | 1.576 |"), 2)
         self.assertEqual(md.count("| mean fibre length [mm] | 0.78 |"), 2)
+        # the deposit's pressure drop (/curve attribute), alone and per basis weight
+        self.assertEqual(md.count("| pressure drop across the fibres [Pa] | 282.6 |"), 1)
+        self.assertEqual(md.count("| pressure drop per basis weight [Pa per g/m²] | 14.13 |"), 1)
         self.assertNotIn("Warning", md)
         # the ZD fit (truth n = 2.67, 2 % noise) and the cluster figures are in the tables
         n = float(re.search(r"\| n \| ([\d.]+) ± ([\d.]+) \|", md).group(1))
