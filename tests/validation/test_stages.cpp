@@ -434,7 +434,7 @@ namespace {
 // one common bead pair, every touching pair bonded: lap_um / 20 + 1 bonds) between the tensile
 // grips; no contacts matter. Strengths other than shear are infinite.
 std::string strip(bool joint, double shear_strength, double scale, int lap_um = 0,
-                  double max_strain = 2e-4) {
+                  double max_strain = 2e-4, const std::string& record_strain = "1e-6") {
   std::string text = R"(
 [domain]
 lo = [0, 0, 0]
@@ -487,8 +487,7 @@ type = "tensile"
 duration = "1 ms"
 strain_rate = "10 1/s"
 max_strain = )" +
-          std::to_string(max_strain) + R"(
-record_strain = 1e-6
+          std::to_string(max_strain) + "\nrecord_strain = " + record_strain + R"(
 grip_length = "0.1 mm"
 )";
   return text;
@@ -675,6 +674,39 @@ TEST(Stages, LapJointStrengthScalesLinearlyWithTheBondStrengthFactor) {
     EXPECT_LT(force[k] / (scale * Fs0), 6.0) << "scale " << scale;
   }
   EXPECT_NEAR(force[1] / force[0], 2.0, 2 * 1e-2);
+}
+
+// The tensile stage as a sequence of equilibria (method = "quasistatic", docs/model.md §7), a
+// point every 1e-7 in strain (an increment each; the joint's force rises by 0.5 % of F_s per
+// point): a single fibre gives EA within 0.5 %, a one-bond lap joint breaks at the bond's shear
+// strength within 1 % (the peak is the last balanced point below it: no dynamic overshoot), and
+// the six-bond joint's cascade gives the slow dynamic test's strength within 2 % and doubles with
+// the bond strength factor within 1 %.
+TEST(Stages, QuasistaticTensileGivesEAAndTheJointStrengths) {
+  const std::string quasistatic = "method = \"quasistatic\"\n";
+  const fs::path fibre = run_dir("fibre_grips_qs");
+  run(strip(false, 0, 1) + quasistatic, fibre);
+  const double EA = 30e9 * kPi * 1e-10;
+  const double E = curve_attribute(fibre / "tensile.h5", "modulus") *
+                   curve_attribute(fibre / "tensile.h5", "width") *
+                   curve_attribute(fibre / "tensile.h5", "thickness");
+  const double Fs0 = 2e-4;
+  const auto joint = [&](const std::string& name, double scale, int lap_um, double max_strain) {
+    const fs::path dir = run_dir(name);
+    run(strip(true, Fs0, scale, lap_um, max_strain, "1e-7") + quasistatic, dir);
+    return peak_force(dir / "tensile.h5");
+  };
+  const double one = joint("joint_qs", 1, 0, 2e-4);
+  const double lap = joint("lap_qs1", 1, 100, 2e-3), lap2 = joint("lap_qs2", 2, 100, 2e-3);
+  const double dynamic = peak_force(run_joint("lap_dynamic", Fs0, 1, 100, 2e-3));
+  std::printf(
+      "[ figure   ] quasistatic tension: EA %+.2e; one bond %+.2e of F_s; six bonds %.4f "
+      "F_s (dynamic %.4f), factor 2 gives %.4f\n",
+      E / EA - 1, one / Fs0 - 1, lap / Fs0, dynamic / Fs0, lap2 / lap);
+  EXPECT_NEAR(E / EA, 1.0, 5e-3);
+  EXPECT_NEAR(one / Fs0, 1.0, 1e-2);
+  EXPECT_NEAR(lap / dynamic, 1.0, 2e-2);
+  EXPECT_NEAR(lap2 / lap, 2.0, 2 * 1e-2);
 }
 
 // The emboss platen's pattern: the protrusion's gradient matches finite differences, it repeats

@@ -185,9 +185,10 @@ void results(std::vector<Item>& v) {
   figure("transverse_modulus", "Pa", "transverse modulus of the fibre material", kZd);
   figure("strain_rate", "1/s", "engineering strain rate", kTests);
   figure("mass_scaling", "—", "factor on all masses during the test", kTests);
-  figure("increment", "—", "strain of one quasistatic increment", kZd, "method = \"quasistatic\"");
+  figure("increment", "—", "strain of one quasistatic increment", kTests,
+         "method = \"quasistatic\"");
   figure("tolerance", "—", "FIRE tolerance of an increment (relative to the load after the move)",
-         kZd, "method = \"quasistatic\"");
+         kTests, "method = \"quasistatic\"");
   figure("thickness", "m", "sheet thickness from the height profile after the rest", kTensile);
   figure("density", "kg/m³", "basis weight / thickness", kTensile);
   figure("width", "m", "sheet width (y)", kTensile);

@@ -79,6 +79,13 @@ struct LoadingMethod {
   int per_record(double record_strain) const {
     return std::max(1, static_cast<int>(std::ceil(record_strain / increment * (1 - 1e-12))));
   }
+  // The curve's attributes of a quasistatic test (none for a dynamic one): the increment taken
+  // and the tolerance.
+  std::vector<std::pair<std::string, double>> attributes(double record_strain) const {
+    if (!quasistatic) return {};
+    return {{"increment", record_strain / per_record(record_strain)},
+            {"tolerance", fire.tolerance}};
+  }
   // One increment's relaxation, within `budget` force evaluations (the stage's duration or
   // steps, counted down); `what` names the increment in the error if it does not balance.
   void relax_within(System& s, int64_t& budget, const std::string& what) const {

@@ -3,9 +3,11 @@
 // grip_length of each end become grips: the left one held, the right one pulled at the strain
 // rate. Walls and gravity are removed (a free sheet); with `relax` the sheet first rests for that
 // time between the still grips (it springs back from a platen and rings down from the cut), and
-// its thickness is measured after that, from the height profile as in the network report. The beads between the grips then start with the affine
-// velocity of the stretch, so that the test begins in steady loading instead of with a shock
-// from the grip. Records stress = grip force / (width × thickness) against strain, broken bonds
+// its thickness is measured after that, from the height profile as in the network report. The
+// beads between the grips then start with the affine velocity of the stretch, so that the test
+// begins in steady loading instead of with a shock from the grip. With method = "quasistatic"
+// the sheet is instead brought to a force balance by FIRE, then stretched in strain increments of
+// the right grip, each followed by a FIRE relaxation (a sequence of equilibria; docs/model.md §7). Records stress = grip force / (width × thickness) against strain, broken bonds
 // and energies by mode, and the curve's modulus, strength and strain at failure (tensile_fit.hpp).
 // Figures it did not measure it does not report: for a specimen that breaks bonds during the rest
 // (not at rest: left springing back), that no chain of bonds joins between the grips, or whose
@@ -37,6 +39,7 @@ class Tensile final : public Stage {
  public:
   explicit Tensile(Section& k)
       : load_(k),
+        method_(k),
         grip_(k.quantity("grip_length")),
         drop_(k.quantity("stop_drop")),
         relax_(k.quantity("relax")) {}
@@ -116,12 +119,12 @@ class Tensile final : public Stage {
                          {"strain_rate", load_.strain_rate},
                          {"mass_scaling", load_.mass_scaling},
                          {"bond_strength_scale", scale}};
-    const int64_t chunk =
-        std::max<int64_t>(1, std::llround(load_.record_strain * gauge / speed / s.dt()));
-    double peak = 0;
+    for (auto& a : method_.attributes(load_.record_strain)) curve_.attributes.push_back(a);
+    double peak = 0, pulled = 0;  // pulled: the right grip's displacement (quasistatic) [m]
     const double t0 = s.scene().time;
     auto point = [&] {
-      const double strain = speed * (s.scene().time - t0) / gauge;
+      const double strain =
+          method_.quasistatic ? pulled / gauge : speed * (s.scene().time - t0) / gauge;
       double force = 0;  // the sample pulls the right grip back: −Σ f_x on its beads
       for (int i : right) force -= s.scene().beads.f[i].x();
       const double stress = force / area;
@@ -153,11 +156,10 @@ class Tensile final : public Stage {
       load_keeping_the_curve(
           run, curve_,
           [&] {
-        while (!point()) {
-          const int64_t n = std::min(chunk, budget);  // not beyond the duration
-          run.advance(n);
-          budget -= n;
-        }
+        if (method_.quasistatic)
+          pull_quasistatically(run, s, right, gauge, pulled, budget, point);
+        else
+          pull_dynamically(run, s, gauge, speed, budget, point);
           },
           [this] { summarise(); });
       unmeasured = summarise();
@@ -166,6 +168,10 @@ class Tensile final : public Stage {
     if (!specimen.put_back()) {
       s.edit().scale_mass(1 / load_.mass_scaling);
       s.set_up();
+      if (method_.quasistatic) {  // the step did not advance: the tested state is recorded here
+        run.output().write_snapshot(s);
+        run.output().append_timeseries(s);
+      }
     }
     if (!unmeasured.empty())
       throw Error(
@@ -183,6 +189,45 @@ class Tensile final : public Stage {
   }
 
  private:
+  // The grips' motion through the dynamics, a point every record_strain, until `point` says
+  // stop; the duration bounds the steps. The right grip moves at `speed` [m/s].
+  template <class Point>
+  void pull_dynamically(StageRun& run, System& s, double gauge, double speed, int64_t& budget,
+                        Point&& point) {
+    const int64_t chunk =
+        std::max<int64_t>(1, std::llround(load_.record_strain * gauge / speed / s.dt()));
+    while (!point()) {
+      const int64_t n = std::min(chunk, budget);  // not beyond the duration
+      run.advance(n);
+      budget -= n;
+    }
+  }
+
+  // A sequence of equilibria: the sheet balanced, then every increment the right grip moved by
+  // Δε gauge and the sheet relaxed by FIRE, whose pseudo-time displacements carry the tangential
+  // springs (as the ZD platen's increments); a point every record_strain (a whole number of
+  // increments). Simulated time stands still; the duration bounds the force evaluations.
+  template <class Point>
+  void pull_quasistatically(StageRun& run, System& s, const std::vector<int>& right, double gauge,
+                            double& pulled, int64_t& budget, Point&& point) {
+    const int per_record = method_.per_record(load_.record_strain);
+    const double dx = load_.record_strain / per_record * gauge;
+    const int64_t planned = budget;
+    method_.relax_within(s, budget, "tensile: the balance before the pull");
+    while (!point()) {
+      for (int n = 0; n < per_record && budget > 0; ++n) {
+        for (int i : right) s.drive().beads.x[i].x() += dx;
+        pulled += dx;
+        method_.relax_within(s, budget,
+                             fmt::format("tensile: the increment to strain {:.4g}",
+                                         pulled / gauge));
+        run.check_stop();
+      }
+    }
+    run.log(fmt::format("{} force evaluations in {} increments of strain {:.4g}", planned - budget,
+                        std::llround(pulled / dx), dx / gauge));
+  }
+
   void record(System& s, double strain, double stress) {
     const Energies E = s.energies();
     double fibre = 0, joint = 0;
@@ -218,6 +263,7 @@ class Tensile final : public Stage {
   }
 
   LoadingKeys load_;
+  LoadingMethod method_;
   double grip_, drop_, relax_;
   size_t broken_before_ = 0;  // bonds broken before the test (earlier stages)
   Curve curve_;
@@ -228,20 +274,22 @@ std::unique_ptr<Stage> make(Section& keys) { return std::make_unique<Tensile>(ke
 }  // namespace
 
 StageType tensile_stage() {
+  std::vector<Parameter> keys = LoadingMethod::declare("1e-4", "1e-4");
+  keys.insert(keys.end(), {{"grip_length", T::Quantity, dim::length, "0",
+                            "length of each grip; 0: a tenth of the sample", B::NonNegative},
+                           {"stop_drop", T::Quantity, dim::none, "0.3",
+                            "stop once the stress falls below this share of its peak", B::Fraction},
+                           {"relax", T::Quantity, dim::time, "0",
+                            "time the free sheet rests between the still grips before the pull",
+                            B::NonNegative}});
   return {"tensile",
           "In-plane tension in x to failure between grips at both ends of the sheet (cut open "
-          "across the x boundary); the duration is an upper bound.",
+          "across the x boundary): at a constant strain rate, or as a sequence of FIRE "
+          "equilibria (method); the duration is an upper bound (quasistatic: on the force "
+          "evaluations).",
           {"fibres"},
           {},
-          LoadingKeys::declare(
-              "5", "0.3", "0.002",
-              {{"grip_length", T::Quantity, dim::length, "0",
-                "length of each grip; 0: a tenth of the sample", B::NonNegative},
-               {"stop_drop", T::Quantity, dim::none, "0.3",
-                "stop once the stress falls below this share of its peak", B::Fraction},
-               {"relax", T::Quantity, dim::time, "0",
-                "time the free sheet rests between the still grips before the pull",
-                B::NonNegative}}),
+          LoadingKeys::declare("5", "0.3", "0.002", keys),
           make};
 }
 

@@ -67,11 +67,7 @@ class ZdCompression final : public Stage {
                           s.scene().materials[s.scene().beads.material[0]].transverse_modulus},
                          {"strain_rate", load_.strain_rate},
                          {"mass_scaling", load_.mass_scaling}};
-    if (method_.quasistatic)
-      curve_.attributes.insert(curve_.attributes.end(),
-                               {{"increment",
-                                 load_.record_strain / method_.per_record(load_.record_strain)},
-                                {"tolerance", method_.fire.tolerance}});
+    for (auto& a : method_.attributes(load_.record_strain)) curve_.attributes.push_back(a);
     const Platen p{g, z0, h0, top, floor};
     load_keeping_the_curve(run, curve_, [&] {
       record(s, p);
