@@ -166,14 +166,16 @@ Vec3 VoidFractionGrid::interpolate(const std::vector<Vec3>& field, const Vec3& p
   return v;
 }
 
-std::vector<Vec3> VoidFractionGrid::averaged(const std::vector<Vec3>& field,
-                                             double half_width) const {
+template <class Pass>
+std::vector<Vec3> VoidFractionGrid::separable(const std::vector<Vec3>& field, double half_width,
+                                              const char* what, Pass&& pass) const {
   if (field.size() != solid_.size())
-    throw std::invalid_argument("VoidFractionGrid::averaged: field has the wrong size");
+    throw std::invalid_argument(std::string("VoidFractionGrid::") + what +
+                                ": field has the wrong size");
   for (int a = 0; a < 3; ++a)
     if (!(half_width > 0.5 * dx_[a]) || !std::isfinite(half_width))
       throw std::invalid_argument(
-          "VoidFractionGrid::averaged: half-width " + std::to_string(half_width) +
+          std::string("VoidFractionGrid::") + what + ": half-width " + std::to_string(half_width) +
           " m must exceed half the cell edge (" + std::to_string(0.5 * dx_[a]) + " m) on axis " +
           std::to_string(a));
   std::vector<Vec3> in = field, out(field.size());
@@ -183,16 +185,29 @@ std::vector<Vec3> VoidFractionGrid::averaged(const std::vector<Vec3>& field,
                                         : static_cast<std::size_t>(n_[0]) * n_[1];
     std::vector<Axis1D> w(n_[a]);
     for (int i = 0; i < n_[a]; ++i) w[i] = axis_weights(a, lo_[a] + (i + 0.5) * dx_[a], half_width);
+    std::fill(out.begin(), out.end(), Vec3::Zero());
     for (std::size_t c = 0; c < in.size(); ++c) {
       const std::size_t i = (c / stride) % n_[a], base = c - i * stride;
-      Vec3 v = Vec3::Zero();
       for (std::size_t m = 0; m < w[i].idx.size(); ++m)
-        v += w[i].w[m] * in[base + w[i].idx[m] * stride];
-      out[c] = v;
+        pass(out, in, c, base + w[i].idx[m] * stride, w[i].w[m]);
     }
     in.swap(out);
   }
   return in;
+}
+
+std::vector<Vec3> VoidFractionGrid::averaged(const std::vector<Vec3>& field,
+                                             double half_width) const {
+  return separable(field, half_width, "averaged",
+                   [](std::vector<Vec3>& out, const std::vector<Vec3>& in, std::size_t centre,
+                      std::size_t cell, double w) { out[centre] += w * in[cell]; });
+}
+
+std::vector<Vec3> VoidFractionGrid::averaged_transpose(const std::vector<Vec3>& field,
+                                                       double half_width) const {
+  return separable(field, half_width, "averaged_transpose",
+                   [](std::vector<Vec3>& out, const std::vector<Vec3>& in, std::size_t centre,
+                      std::size_t cell, double w) { out[cell] += w * in[centre]; });
 }
 
 double VoidFractionGrid::total_solid_volume() const {

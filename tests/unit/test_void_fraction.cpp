@@ -90,7 +90,9 @@ TEST(VoidFraction, InterpolationOfConstantIsConstant) {
 // averaged(): a constant stays constant at closed and periodic boundaries (the weights of each
 // centre are normalised), a periodic grid keeps the field's sum (its weights are the same at every
 // centre), and one cell's value spreads as the product of the per-axis kernels at that centre:
-// the kernel of a point at the cell's centre, read back at the others (1e-14).
+// the kernel of a point at the cell's centre, read back at the others (1e-14). averaged_transpose()
+// is its transpose, sum g·A(f) = sum A^T(g)·f, and keeps a source's sum on closed axes too
+// (1e-13 relative).
 TEST(VoidFraction, AveragedKeepsConstantsAndSumsAndIsTheKernel) {
   for (const auto periodic :
        {std::array<bool, 3>{true, true, true}, std::array<bool, 3>{false, true, false}}) {
@@ -111,6 +113,25 @@ TEST(VoidFraction, AveragedKeepsConstantsAndSumsAndIsTheKernel) {
       if (periodic[0] && periodic[2]) EXPECT_NEAR(a[k].x(), kernel[k], 1e-14);
     }
     if (periodic[0] && periodic[2]) EXPECT_NEAR(sum, 1.0, 1e-14);
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    std::vector<Vec3> f(g.cell_count()), h(g.cell_count());
+    for (std::size_t k = 0; k < f.size(); ++k) {
+      f[k] = Vec3(u(rng), u(rng), u(rng));
+      h[k] = Vec3(u(rng), u(rng), u(rng));
+    }
+    const std::vector<Vec3> af = g.averaged(f, 1.3e-3), ath = g.averaged_transpose(h, 1.3e-3);
+    double left = 0, right = 0, scale = 0;
+    Vec3 total = Vec3::Zero(), kept = Vec3::Zero();
+    for (std::size_t k = 0; k < f.size(); ++k) {
+      left += h[k].dot(af[k]);
+      right += ath[k].dot(f[k]);
+      scale += h[k].norm() * f[k].norm();
+      total += h[k];
+      kept += ath[k];
+    }
+    EXPECT_NEAR(left, right, 1e-13 * scale);
+    EXPECT_LT((kept - total).norm(), 1e-13 * static_cast<double>(h.size()));
   }
   VoidFractionGrid g(kLo, kHi, {8, 6, 5}, {true, true, true}, 0.4e-3);
   EXPECT_THROW(g.averaged(std::vector<Vec3>(g.cell_count()), 0.2e-3), std::invalid_argument);

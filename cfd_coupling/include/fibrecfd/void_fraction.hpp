@@ -67,6 +67,9 @@ class VoidFractionGrid {
   // The field averaged about each cell centre with the kernel (V1) of half-width `half_width`
   // [m] (> half of every cell edge, else std::invalid_argument), separably, axis by axis.
   std::vector<Vec3> averaged(const std::vector<Vec3>& field, double half_width) const;
+  // Its transpose: sum_c g_c averaged(f, w)_c = sum_c averaged_transpose(g, w)_c f_c, so that a
+  // source spread with it keeps its sum (each centre's weights sum to 1).
+  std::vector<Vec3> averaged_transpose(const std::vector<Vec3>& field, double half_width) const;
 
   double solid_volume(std::size_t cell) const { return solid_[cell]; }  // [m^3]
   double total_solid_volume() const;                                    // [m^3]
@@ -102,6 +105,9 @@ class VoidFractionGrid {
  private:
   Axis1D axis_weights(int axis, double x) const;
   Axis1D axis_weights(int axis, double x, double half_width) const;
+  template <class Pass>
+  std::vector<Vec3> separable(const std::vector<Vec3>& field, double half_width, const char* what,
+                              Pass&& pass) const;
   template <class F>
   void for_each_weight(const Vec3& position, F&& f) const;
 

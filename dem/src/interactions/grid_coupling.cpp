@@ -77,7 +77,7 @@ GridCoupling::Site& GridCoupling::site(const FluidDrag::Site& x) {
   if (id >= slots.size()) slots.resize(id + 1, -1);
   if (slots[id] < 0) {
     slots[id] = static_cast<int>(sites_.size());
-    sites_.push_back({x.point, fluid_at(x), Vec3::Zero(), 0.0});
+    sites_.push_back({x.point, fluid_at(x), Vec3::Zero(), 0.0, in_mat(x)});
   }
   return sites_[slots[id]];
 }
@@ -95,6 +95,11 @@ void GridCoupling::set_mat_velocity(const Scene& s) {
   mat_u_ = grid_.averaged(superficial, mat_width_);
 }
 
+bool GridCoupling::in_mat(const FluidDrag::Site& x) const {
+  const auto g = static_cast<size_t>(x.key);
+  return !mat_u_.empty() && x.key >= 0 && g < mat_phi_.size() && mat_phi_[g] >= kInMat;
+}
+
 FluidDrag::Local GridCoupling::fluid_at(const FluidDrag::Site& x) const {
   FluidDrag::Local at{grid_.interpolate(u_, x.point)};
   if (x.key < 0 && drag_.uses_void_fraction()) at.eps = grid_.interpolate(eps_, x.point);
@@ -102,7 +107,7 @@ FluidDrag::Local GridCoupling::fluid_at(const FluidDrag::Site& x) const {
     const auto g = static_cast<size_t>(x.key);
     const double phi = g < mat_phi_.size() ? mat_phi_[g] : 0.0;
     at.mat = drag_.mat_resistance(phi);
-    if (!mat_u_.empty() && phi >= kInMat) at.u = grid_.interpolate(mat_u_, x.point) / (1 - phi);
+    if (in_mat(x)) at.u = grid_.interpolate(mat_u_, x.point) / (1 - phi);
   }
   return at;
 }
@@ -172,12 +177,19 @@ ExchangeFields GridCoupling::exchange(const Scene& s, double interval, const Exc
     out.void_fraction = grid_.void_fractions();
   }
   std::vector<double> k_sl(n, 0.0);
-  std::vector<Vec3> source(n, Vec3::Zero());
-  if (what.momentum)
+  std::vector<Vec3> source(n, Vec3::Zero()), mat_source;
+  if (what.momentum) {
     for (const Site& x : sites_) {
-      grid_.spread(x.point, x.beta_dt * per_volume / interval, k_sl);           // (C4)
-      grid_.spread(x.point, Vec3(-x.impulse * per_volume / interval), source);  // (C3)
+      grid_.spread(x.point, x.beta_dt * per_volume / interval, k_sl);  // (C4)
+      if (x.averaged && mat_source.empty()) mat_source.assign(n, Vec3::Zero());
+      grid_.spread(x.point, Vec3(-x.impulse * per_volume / interval),
+                   x.averaged ? mat_source : source);  // (C3); (G12): then averaged back
     }
+    if (!mat_source.empty()) {
+      mat_source = grid_.averaged_transpose(mat_source, mat_width_);
+      for (size_t c = 0; c < n; ++c) source[c] += mat_source[c];
+    }
+  }
   out.drag_coefficient = std::move(k_sl);
   out.drag_source.resize(3 * n);
   out.velocity_used.resize(3 * n);

@@ -50,8 +50,10 @@ class GridCoupling {
     FluidDrag::Local fluid;
     Vec3 impulse;
     double beta_dt;
+    bool averaged;  // reads (and spreads its drag at) the mat's average (G12)
   };
   Site& site(const FluidDrag::Site& s);  // adds a site that appeared during the step
+  bool in_mat(const FluidDrag::Site& x) const;
   FluidDrag::Local fluid_at(const FluidDrag::Site& x) const;
   void fill_spin();
   void set_mat_velocity(const Scene& s);
