@@ -22,6 +22,7 @@
 //     --write-data FILE  also write the initial spheres as a LIGGGHTS data file (in.b1 reads it)
 //     --final FILE       write the final positions (id x y z vx vy vz), ids from 1 as LIGGGHTS
 //     --checkpoint FILE  write the final state as a checkpoint (the settled bed of skips.sh)
+#include "b1_material.hpp"
 #include "bench_timing.hpp"
 #include "fibredem/io/output.hpp"
 #include "fibredem/integrate/system.hpp"
@@ -40,26 +41,13 @@ using bench::seconds;
 
 namespace {
 
-constexpr double kRadius = 1e-3, kRho = 2500, kPitch = 2.5e-3, kBox = 50e-3, kTop = 70e-3;
+constexpr double kRadius = bench::kB1Radius, kRho = bench::kB1Density, kPitch = 2.5e-3,
+                 kBox = 50e-3, kTop = 70e-3;
 constexpr int kNx = 20, kNy = 20, kNz = 25;
 
 System make_scene() {
   System s;
-  Material m;
-  m.name = "glass beads (B1)";
-  m.density = kRho;
-  m.transverse_modulus = 5e6;  // the contact modulus
-  m.youngs_modulus = 5e6;
-  m.poisson_ratio = 0.45;
-  m.shear_modulus = 5e6 / (2 * 1.45);
-  m.restitution = 0.3;
-  m.friction = 0.5;
-  const int mat = s.edit().add_material(m);
-  s.edit_contact().normal = NormalLaw::Hertz;
-  s.edit_contact().friction = true;
-  s.edit_contact().skin = 0.3e-3;  // as LIGGGHTS `neighbor 0.0003 bin` in in.b1
-  s.edit_integration().scheme = Scheme::VelocityVerlet;
-  s.edit_integration().dt = 2e-5;
+  const int mat = bench::add_b1_glass(s);
   s.edit().gravity = Vec3(0, 0, -9.81);
   s.edit().domain.lo = Vec3(0, 0, 0);
   s.edit().domain.hi = Vec3(kBox, kBox, kTop);

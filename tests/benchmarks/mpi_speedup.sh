@@ -3,7 +3,8 @@
 # at 10^5 beads (b2_deposition 4000 steps, 5000 fibres) and the deposit stage of
 # cases/forming_realistic (11,502 beads, its first 10^5 steps: `fibrenet run --np`), each run
 # alternately on 1 and 2 ranks REPS times, one thread per rank, with LIGGGHTS' B1 on 1 and 2 ranks
-# beside them (in.b1 with processors * * 1). Prints each pair's bead-steps per second and ratio,
+# beside them (in.b1 with processors * * 1); and rcb_weights on 2 ranks, RCB by bead counts
+# against RCB by measured time. Prints each pair's bead-steps per second and ratio,
 # and the load average.
 #   usage: tests/benchmarks/mpi_speedup.sh BUILD_DIR [REPS]      (REPS default 3)
 set -euo pipefail
@@ -48,6 +49,13 @@ deposit_rate() {  # ranks: the deposit's bead-steps per second from its closing 
 for r in $(seq "$reps"); do
   one=$(deposit_rate 1); two=$(deposit_rate 2)
   awk -v a="$one" -v b="$two" 'BEGIN { printf "%-8s 1 rank %.3e, 2 ranks %.3e: %.2fx\n", "deposit", a, b, b / a }'
+done
+# RCB by bead counts against RCB by measured time on 2 ranks (rcb_weights.cpp: bonded fibres in
+# contact in one part of the box, loose beads in the other).
+for r in $(seq "$reps"); do
+  beads=$(rate 2 "$build/tests/benchmarks/rcb_weights" --weights beads)
+  timed=$(rate 2 "$build/tests/benchmarks/rcb_weights" --weights time)
+  awk -v a="$beads" -v b="$timed" 'BEGIN { printf "%-8s RCB by beads %.3e, by time %.3e: %.2fx\n", "weights", a, b, b / a }'
 done
 if command -v liggghts > /dev/null; then
   "$build/tests/benchmarks/b1_settling" --steps 1 --write-data "$work/b1.data" > /dev/null
