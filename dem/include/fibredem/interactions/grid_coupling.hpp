@@ -1,10 +1,11 @@
 // The DEM side of the exchange with a CFD solver on a uniform grid (docs/coupling.md,
 // "Exchange", (C1)-(C5)). At the start of each fluid step the fluid velocity is interpolated with
 // the void-fraction kernel's weights at every drag site (segment midpoints, loose beads) and held
-// over the DEM sub-steps, with the void fraction of the beads there (a segment in a mat reads
-// instead the superficial velocity averaged over many fibre spacings, (G12)); after them the void fraction, the drag coefficient K_sl and the drag
-// reaction are spread back from the same sites with the same weights, so the momentum the fluid
-// receives is minus the beads' drag impulse to round-off.
+// over the DEM sub-steps, with the void fraction of the beads there; after them the void
+// fraction, the drag coefficient K_sl and the drag reaction are spread back from the same sites
+// with the same weights, so the momentum the fluid receives is minus the beads' drag impulse to
+// round-off. A segment in a mat reads instead the superficial velocity averaged over many fibre
+// spacings, and its drag reaction goes back through the transpose of that average (G12).
 #pragma once
 #include "fibredem/interactions/fluid_drag.hpp"
 #include "fibredem/interactions/fluid_solver.hpp"
