@@ -1050,4 +1050,17 @@ TEST(Stages, CrepedSheetMeetsTheBladeWhenTheSurfaceBringsIt) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("above the critical step"), std::string::npos) << e.what();
   }
+  // A rounded tip (10 µm) touching the surface meets the sheet too; one whose arc would reach past
+  // the face is refused.
+  run(text + "tip_radius = \"10 um\"\n", dir, "crepe");
+  EXPECT_TRUE(std::isfinite(curve_attribute(crepe, "impact_time")));
+  const std::vector<double> rounded = curve_column(crepe, "blade_force_x");
+  ASSERT_FALSE(rounded.empty());
+  EXPECT_GT(*std::max_element(rounded.begin(), rounded.end()), 0);
+  try {
+    run(text + "tip_radius = \"1 mm\"\n", dir, "crepe");
+    ADD_FAILURE() << "a 1 mm tip radius on a blade of a fraction of a millimetre ran";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("leaves no blade face"), std::string::npos) << e.what();
+  }
 }

@@ -10,6 +10,7 @@
 #include "fibredem/analysis/sample_geometry.hpp"
 #include "fibredem/keys/units.hpp"
 #include "fibredem/stages/stage.hpp"
+#include "fibredem/state/doctor_blade.hpp"
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
@@ -33,6 +34,7 @@ class Crepe final : public Stage {
     if (!(pocket_ > 0.2 && pocket_ < kPi - 0.2))
       k.fail("pocket_angle", "must lie between 11° and 169°");
     gap_ = k.quantity("blade_gap");
+    tip_radius_ = k.quantity("tip_radius");
     height_ =
         k.has("blade_height") ? std::optional<double>(k.quantity("blade_height")) : std::nullopt;
     step_factor_ = k.quantity("step_factor");
@@ -57,7 +59,14 @@ class Crepe final : public Stage {
     const double length = s.scene().domain.length().x();
     const double H = height_.value_or(std::max(0.3 * length, 5 * (g.top - g.bottom)));
     const double z0 = s.scene().walls[floor].point.z();
-    tip_ = Vec3(x_front + gap_, 0, z0);
+    if (tip_radius_ / std::tan(0.5 * kBladeWedge) >= H / std::sin(pocket_))
+      throw Error(fmt::format(
+          "crepe: tip_radius {} leaves no blade face: its arc meets the face {} up it, beyond "
+          "the face's length {} (blade_height {})",
+          format_quantity(tip_radius_, dim::length),
+          format_quantity(tip_radius_ / std::tan(0.5 * kBladeWedge), dim::length),
+          format_quantity(H / std::sin(pocket_), dim::length), format_quantity(H, dim::length)));
+    tip_ = Vec3(x_front + gap_, 0, z0 - blade_tip_lift(pocket_, tip_radius_));  // touches z0
     face_ = Vec3(-std::cos(pocket_), 0, std::sin(pocket_));     // up the face from the tip
     normal_ = Vec3(-std::sin(pocket_), 0, -std::cos(pocket_));  // the face's side of the pocket
     takeoff_ = 0.8 * H;
@@ -73,7 +82,10 @@ class Crepe final : public Stage {
     s.set_damping(0, s.integration().local_damping);
     for (size_t i = 0; i < sc.beads.size(); ++i)
       if (sc.beads.inv_mass[i] > 0) sc.beads.v[i] += Vec3(speed_, 0, 0);
-    sc.meshes.push_back(blade(d, sc.walls[floor].material, H));
+    // The blade across the box in y and a period beyond (periodic: the mesh spans it).
+    sc.meshes.push_back(doctor_blade_mesh({tip_, pocket_, H, tip_radius_},
+                                          d.lo.y() - d.length().y(), d.hi.y() + d.length().y(),
+                                          sc.walls[floor].material));
     s.set_up();
     if (step_factor_ != 1) {
       if (!s.integration().auto_dt)
@@ -156,30 +168,6 @@ class Crepe final : public Stage {
   std::string figure(System&) const override { return summary_; }
 
  private:
-  // The blade: its face (the side the sheet meets) from the tip up at the pocket angle, and its
-  // back 30° further round (the wedge, downstream of the face), across the box in y (periodic:
-  // the mesh spans it).
-  MeshWall blade(const Domain& d, int material, double H) const {
-    MeshWall m;
-    m.name = "blade";
-    m.material = material;
-    const double y0 = d.lo.y() - d.length().y(), y1 = d.hi.y() + d.length().y();
-    const double along = H / std::sin(pocket_);
-    const double back_angle = pocket_ + kPi / 6;  // the wedge: 30°
-    const Vec3 back(-std::cos(back_angle), 0, std::sin(back_angle));
-    const Vec3 top_face = tip_ + along * face_, top_back = tip_ + along * back;
-    const Vec3 c = tip_;
-    m.centre = c;
-    m.vertices = {Vec3(tip_.x(), y0, tip_.z()) - c,
-                  Vec3(tip_.x(), y1, tip_.z()) - c,
-                  Vec3(top_face.x(), y0, top_face.z()) - c,
-                  Vec3(top_face.x(), y1, top_face.z()) - c,
-                  Vec3(top_back.x(), y0, top_back.z()) - c,
-                  Vec3(top_back.x(), y1, top_back.z()) - c};
-    m.faces = {{0, 1, 3}, {0, 3, 2}, {0, 4, 5}, {0, 5, 1}, {2, 3, 5}, {2, 5, 4}};
-    return m;
-  }
-
   // Beads past the take-off height are drawn along the face at the reel speed (kinematic).
   void take_off(System& s, double reel) {
     Beads& b = s.drive().beads;
@@ -214,7 +202,8 @@ class Crepe final : public Stage {
     return v;
   }
 
-  double speed_ = 0, ratio_ = 0, pocket_ = 0, gap_ = 0, takeoff_ = 0, step_factor_ = 1;
+  double speed_ = 0, ratio_ = 0, pocket_ = 0, gap_ = 0, tip_radius_ = 0, takeoff_ = 0,
+         step_factor_ = 1;
   int frames_ = 0;
   std::optional<double> height_;
   Vec3 tip_ = Vec3::Zero(), face_ = Vec3::UnitZ(), normal_ = -Vec3::UnitX();
@@ -242,6 +231,10 @@ StageType crepe_stage() {
         B::Positive},
        {"blade_gap", T::Quantity, dim::length, "\"50 um\"",
         "distance from the sheet's leading edge to the blade tip at the start", B::NonNegative},
+       {"tip_radius", T::Quantity, dim::length, "0",
+        "radius of the blade's rounded tip (an arc tangent to the face and the back, touching "
+        "the surface); 0: sharp",
+        B::NonNegative},
        {"blade_height", T::Quantity, dim::length,
         "= max(0.3 × the box's MD length, 5 × the sheet's thickness)",
         "height of the blade face; the take-off starts at 0.8 of it", B::Positive},
