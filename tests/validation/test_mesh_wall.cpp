@@ -7,6 +7,7 @@
 // prints its figure on a "[ figure ]" line; docs/validation.md quotes them.
 #include "fibredem/integrate/system.hpp"
 #include "fibredem/io/stl.hpp"
+#include "stl_fixture.hpp"
 #include <gtest/gtest.h>
 #include <cmath>
 #include <cstdio>
@@ -61,19 +62,7 @@ TriangleMesh square(double L, int n, const Mat3& turn = Mat3::Identity()) {
 // An ASCII STL of the mesh, read back as a case file's [[meshes]] would be.
 TriangleMesh through_stl(const TriangleMesh& t, const std::string& name) {
   const std::string path = (std::filesystem::temp_directory_path() / name).string();
-  {
-    std::ofstream out(path);
-    out.precision(17);
-    out << "solid test\n";
-    for (const auto& f : t.faces) {
-      out << " facet normal 0 0 1\n  outer loop\n";
-      for (int32_t v : f)
-        out << "   vertex " << t.vertices[v].x() << " " << t.vertices[v].y() << " "
-            << t.vertices[v].z() << "\n";
-      out << "  endloop\n endfacet\n";
-    }
-    out << "endsolid test\n";
-  }
+  fibredem::testing::write_ascii_stl(path, t.vertices, t.faces);
   return read_stl(path, 1.0);
 }
 

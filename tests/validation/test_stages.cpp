@@ -4,6 +4,8 @@
 #include "fibredem/case/case_file.hpp"
 #include "fibredem/interactions/embedded_flow.hpp"
 #include "fibredem/io/output.hpp"
+#include "fibredem/state/doctor_blade.hpp"
+#include "stl_fixture.hpp"
 #include "fibrecfd/segment_drag.hpp"
 #include <cmath>
 #include <cstring>
@@ -1062,5 +1064,37 @@ TEST(Stages, CrepedSheetMeetsTheBladeWhenTheSurfaceBringsIt) {
     ADD_FAILURE() << "a 1 mm tip radius on a blade of a fraction of a millimetre ran";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("leaves no blade face"), std::string::npos) << e.what();
+  }
+  // The generated blade's triangles written to an STL file in the blade's frame, wider in y: the
+  // blade of blade_file gives the generated blade's run (impact time equal, the blade force
+  // within 1e-9 of its largest); a file narrower than the box and a period each side is refused.
+  const std::string height = "blade_height = \"0.2 mm\"\n";
+  const auto stl = [&](const char* name, double y0, double y1) {
+    const MeshWall m = doctor_blade_mesh({Vec3::Zero(), 85 * kPi / 180, 0.2e-3, 0}, y0, y1, 0);
+    const fs::path path = dir / name;
+    fibredem::testing::write_ascii_stl(path.string(), m.vertices, m.faces);
+    return path.string();
+  };
+  run(text + height, dir, "crepe");
+  const std::vector<double> generated = curve_column(crepe, "blade_force_x");
+  const double generated_impact = curve_attribute(crepe, "impact_time");
+  run(text + height + "blade_file = \"" + stl("blade.stl", -1e-3, 1.3e-3) + "\"\n", dir, "crepe");
+  const std::vector<double> from_file = curve_column(crepe, "blade_force_x");
+  ASSERT_EQ(from_file.size(), generated.size());
+  const double largest = *std::max_element(generated.begin(), generated.end());
+  double difference = 0;
+  for (size_t k = 0; k < generated.size(); ++k)
+    difference = std::max(difference, std::abs(from_file[k] - generated[k]));
+  std::printf(
+      "[ figure   ] crepe: blade from STL against the generated one: impact %.4g / %.4g s, "
+      "blade force %.2e of its largest\n",
+      curve_attribute(crepe, "impact_time"), generated_impact, difference / largest);
+  EXPECT_EQ(curve_attribute(crepe, "impact_time"), generated_impact);
+  EXPECT_LT(difference, 1e-9 * largest);
+  try {
+    run(text + height + "blade_file = \"" + stl("narrow.stl", 0, 0.3e-3) + "\"\n", dir, "crepe");
+    ADD_FAILURE() << "a blade file narrower than the box and a period each side ran";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("it must span"), std::string::npos) << e.what();
   }
 }

@@ -3,6 +3,7 @@
 #include "fibredem/keys/parameters.hpp"
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fmt/format.h>
 #include <limits>
 #include <sstream>
@@ -211,6 +212,19 @@ bool Section::boolean(std::string_view key) {
   if (!n.is_boolean()) fail(key, fmt::format("expected true or false, got {}", toml_text(n)));
   resolved.insert_or_assign(key, n.as_boolean()->get());
   return n.as_boolean()->get();
+}
+
+std::string Section::file(std::string_view key) {
+  const std::string given = text(key);
+  if (given.empty()) return given;
+  const toml::node* n = table_.get(key);
+  const toml::source_region& src = n ? n->source() : table_.source();
+  const toml::source_region& holder = src.path ? src : table_.source();
+  std::filesystem::path p(given);
+  if (p.is_relative() && holder.path) p = std::filesystem::path(*holder.path).parent_path() / p;
+  const std::string full = std::filesystem::absolute(p).lexically_normal().string();
+  resolved.insert_or_assign(key, full);
+  return full;
 }
 
 std::string Section::text(std::string_view key) {

@@ -8,6 +8,7 @@
 // blade face, and the fragments that left the sheet (dust ≤ 0.4 mm, lint).
 #include "fibredem/analysis/crepe_analysis.hpp"
 #include "fibredem/analysis/sample_geometry.hpp"
+#include "fibredem/io/stl.hpp"
 #include "fibredem/keys/units.hpp"
 #include "fibredem/stages/stage.hpp"
 #include "fibredem/state/doctor_blade.hpp"
@@ -35,6 +36,17 @@ class Crepe final : public Stage {
       k.fail("pocket_angle", "must lie between 11° and 169°");
     gap_ = k.quantity("blade_gap");
     tip_radius_ = k.quantity("tip_radius");
+    const std::string file = k.file("blade_file");
+    const double unit = k.quantity("blade_unit");
+    if (!file.empty()) {
+      if (tip_radius_ > 0) k.fail("tip_radius", "a blade from blade_file has the file's tip");
+      try {
+        blade_file_ = read_stl(file, unit);
+      } catch (const Error& e) {
+        k.fail("blade_file", e.what());
+      }
+      blade_name_ = file;
+    }
     height_ =
         k.has("blade_height") ? std::optional<double>(k.quantity("blade_height")) : std::nullopt;
     step_factor_ = k.quantity("step_factor");
@@ -83,9 +95,10 @@ class Crepe final : public Stage {
     for (size_t i = 0; i < sc.beads.size(); ++i)
       if (sc.beads.inv_mass[i] > 0) sc.beads.v[i] += Vec3(speed_, 0, 0);
     // The blade across the box in y and a period beyond (periodic: the mesh spans it).
-    sc.meshes.push_back(doctor_blade_mesh({tip_, pocket_, H, tip_radius_},
-                                          d.lo.y() - d.length().y(), d.hi.y() + d.length().y(),
-                                          sc.walls[floor].material));
+    const double y0 = d.lo.y() - d.length().y(), y1 = d.hi.y() + d.length().y();
+    sc.meshes.push_back(blade_file_ ? file_blade(y0, y1, sc.walls[floor].material)
+                                    : doctor_blade_mesh({tip_, pocket_, H, tip_radius_}, y0, y1,
+                                                        sc.walls[floor].material));
     s.set_up();
     if (step_factor_ != 1) {
       if (!s.integration().auto_dt)
@@ -168,6 +181,28 @@ class Crepe final : public Stage {
   std::string figure(System&) const override { return summary_; }
 
  private:
+  // The blade of blade_file, its origin at the tip: it must span y0 ≤ y ≤ y1.
+  MeshWall file_blade(double y0, double y1, int material) const {
+    MeshWall m;
+    m.name = "blade";
+    m.material = material;
+    m.centre = tip_;
+    m.vertices = blade_file_->vertices;
+    m.faces = blade_file_->faces;
+    double lo = kInfinity, hi = -kInfinity;
+    for (const Vec3& v : m.vertices) {
+      lo = std::min(lo, v.y() + tip_.y());
+      hi = std::max(hi, v.y() + tip_.y());
+    }
+    if (lo > y0 || hi < y1)
+      throw Error(fmt::format(
+          "crepe: the blade of {} spans y from {} to {}; it must span {} to {} (the periodic box "
+          "in CD and a period beyond it on each side)",
+          blade_name_, format_quantity(lo, dim::length), format_quantity(hi, dim::length),
+          format_quantity(y0, dim::length), format_quantity(y1, dim::length)));
+    return m;
+  }
+
   // Beads past the take-off height are drawn along the face at the reel speed (kinematic).
   void take_off(System& s, double reel) {
     Beads& b = s.drive().beads;
@@ -207,6 +242,8 @@ class Crepe final : public Stage {
   int frames_ = 0;
   std::optional<double> height_;
   Vec3 tip_ = Vec3::Zero(), face_ = Vec3::UnitZ(), normal_ = -Vec3::UnitX();
+  std::optional<TriangleMesh> blade_file_;  // blade_file's mesh, in the blade's frame
+  std::string blade_name_;
   int64_t taken_ = 0;
   std::string summary_;
 };
@@ -231,6 +268,12 @@ StageType crepe_stage() {
         B::Positive},
        {"blade_gap", T::Quantity, dim::length, "\"50 um\"",
         "distance from the sheet's leading edge to the blade tip at the start", B::NonNegative},
+       {"blade_file", T::Text, dim::none, "\"\"",
+        "an STL file of the blade in its own frame (the tip at the origin, x along MD toward "
+        "the blade's back, z up from the Yankee surface, y along CD), spanning the box in y and "
+        "a period beyond each side; relative to the case file; \"\": the generated blade"},
+       {"blade_unit", T::Quantity, dim::length, "\"1 m\"",
+        "the length of one coordinate unit of blade_file", B::Positive},
        {"tip_radius", T::Quantity, dim::length, "0",
         "radius of the blade's rounded tip (an arc tangent to the face and the back, touching "
         "the surface); 0: sharp",

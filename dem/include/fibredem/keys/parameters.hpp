@@ -91,6 +91,10 @@ class Section {
   bool boolean(std::string_view key);
   std::string text(std::string_view key);
   std::string text(std::string_view key, const std::string& derived);
+  // A text key naming a file: relative to the directory of the case file that holds the key,
+  // recorded in `resolved` as an absolute path (so the resolved case reads the same file); "" when
+  // the value is "".
+  std::string file(std::string_view key);
   Vec3 vector(std::string_view key);
   std::vector<Vec3> points(std::string_view key);
   std::vector<int64_t> indices(std::string_view key);
