@@ -1,6 +1,7 @@
 // The generated doctor blade (docs/creping.md): the sharp wedge's six vertices, and a rounded tip
 // whose vertices lie on the arc tangent to the face and the back, whose ends touch them, and
-// whose lowest point lies blade_tip_lift above the sharp tip (within a facet's sag).
+// whose lowest point lies blade_tip_lift above the sharp tip (within a facet's sag); a radius too
+// large for the face is refused.
 #include "fibredem/state/doctor_blade.hpp"
 #include <gtest/gtest.h>
 #include <algorithm>
@@ -47,5 +48,7 @@ TEST(DoctorBlade, SharpWedgeAndRoundedTip) {
     EXPECT_GE(lowest, lift - 1e-12 * r);
     EXPECT_LE(lowest, lift + sag);
     EXPECT_EQ(round.faces.size(), 2 * (arc - 1) + 6);
+    // A radius whose arc would meet the face beyond its top (r / tan 15° ≥ H / sin α): refused.
+    EXPECT_THROW(doctor_blade_mesh({tip, pocket, H, 0.3 * H}, -1e-3, 2e-3, 0), Error);
   }
 }

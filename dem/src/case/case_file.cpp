@@ -281,17 +281,17 @@ void read_walls(Section& top, System& s, const std::vector<std::string>& materia
   out.insert("walls", std::move(resolved));
 }
 
-// The STL file's path is relative to the case file; its vertices are scaled by `unit`, moved by
-// `offset` and stored relative to the centre (by default their mean).
+// The STL file's path is relative to the case file that holds the key (Section::file); its
+// vertices are scaled by `unit`, moved by `offset` and stored relative to the centre (by default
+// their mean).
 void read_meshes(Section& top, System& s, const std::vector<std::string>& materials,
-                 const std::string& file_name, toml::table& out) {
+                 toml::table& out) {
   toml::array resolved;
   for (const toml::node& entry : top.tables("meshes")) {
     Section w(*entry.as_table(), case_table("meshes"), "meshes");
     MeshWall mesh;
     mesh.name = w.text("name", fmt::format("mesh{}", s.scene().meshes.size()));
-    const std::string file =
-        (std::filesystem::path(file_name).parent_path() / w.text("file")).lexically_normal();
+    const std::string file = w.file("file");
     TriangleMesh stl;
     try {
       stl = read_stl(file, w.quantity("unit"));
@@ -390,7 +390,7 @@ Case parse_case(std::string_view text, const std::string& file_name) {
   read_spheres(top, s, materials, items, out);
   for (const CaseItem& item : items) warn_outside(item, s, c.warnings);
   read_walls(top, s, materials, out);
-  read_meshes(top, s, materials, file_name, out);
+  read_meshes(top, s, materials, out);
   read_contact(top, s, out);
   check_overlaps(s, items);
   read_integration(top, s, out);

@@ -88,7 +88,7 @@ void GridCoupling::set_mat_velocity(const Scene& s) {
   mat_width_ = 0;
   const Mat m = mat(s);
   if (m.spacing == 0) return;
-  fill_solid_volume(s, grid_);
+  if (!drag_.uses_void_fraction()) fill_solid_volume(s, grid_);  // else filled for eps_ already
   std::vector<Vec3> superficial(u_.size());
   for (size_t c = 0; c < u_.size(); ++c) superficial[c] = grid_.void_fraction(c) * u_[c];
   mat_width_ = std::max(kMatAverageSpacings * m.spacing, 0.51 * grid_.cell_size().maxCoeff());

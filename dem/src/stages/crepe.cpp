@@ -71,13 +71,6 @@ class Crepe final : public Stage {
     const double length = s.scene().domain.length().x();
     const double H = height_.value_or(std::max(0.3 * length, 5 * (g.top - g.bottom)));
     const double z0 = s.scene().walls[floor].point.z();
-    if (tip_radius_ / std::tan(0.5 * kBladeWedge) >= H / std::sin(pocket_))
-      throw Error(fmt::format(
-          "crepe: tip_radius {} leaves no blade face: its arc meets the face {} up it, beyond "
-          "the face's length {} (blade_height {})",
-          format_quantity(tip_radius_, dim::length),
-          format_quantity(tip_radius_ / std::tan(0.5 * kBladeWedge), dim::length),
-          format_quantity(H / std::sin(pocket_), dim::length), format_quantity(H, dim::length)));
     tip_ = Vec3(x_front + gap_, 0, z0 - blade_tip_lift(pocket_, tip_radius_));  // touches z0
     face_ = Vec3(-std::cos(pocket_), 0, std::sin(pocket_));     // up the face from the tip
     normal_ = Vec3(-std::sin(pocket_), 0, -std::cos(pocket_));  // the face's side of the pocket

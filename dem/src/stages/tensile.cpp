@@ -7,7 +7,8 @@
 // beads between the grips then start with the affine velocity of the stretch, so that the test
 // begins in steady loading instead of with a shock from the grip. With method = "quasistatic"
 // the sheet is instead brought to a force balance by FIRE, then stretched in strain increments of
-// the right grip, each followed by a FIRE relaxation (a sequence of equilibria; docs/model.md §7). Records stress = grip force / (width × thickness) against strain, broken bonds
+// the right grip, each followed by a FIRE relaxation (a sequence of equilibria; docs/model.md
+// §7). Records stress = grip force / (width × thickness) against strain, broken bonds
 // and energies by mode, and the curve's modulus, strength and strain at failure (tensile_fit.hpp).
 // Figures it did not measure it does not report: for a specimen that breaks bonds during the rest
 // (not at rest: left springing back), that no chain of bonds joins between the grips, or whose
@@ -214,16 +215,14 @@ class Tensile final : public Stage {
     const double dx = load_.record_strain / per_record * gauge;
     const int64_t planned = budget;
     method_.relax_within(s, budget, "tensile: the balance before the pull");
-    while (!point()) {
-      for (int n = 0; n < per_record && budget > 0; ++n) {
+    while (!point())
+      method_.increments(
+          run, s, load_.record_strain, budget,
+          [&] {
         for (int i : right) s.drive().beads.x[i].x() += dx;
         pulled += dx;
-        method_.relax_within(s, budget,
-                             fmt::format("tensile: the increment to strain {:.4g}",
-                                         pulled / gauge));
-        run.check_stop();
-      }
-    }
+          },
+          [&] { return fmt::format("tensile: the increment to strain {:.4g}", pulled / gauge); });
     run.log(fmt::format("{} force evaluations in {} increments of strain {:.4g}", planned - budget,
                         std::llround(pulled / dx), dx / gauge));
   }

@@ -126,13 +126,12 @@ class ZdCompression final : public Stage {
     int64_t budget = planned;
     auto last_log = std::chrono::steady_clock::now();
     auto point = [&](double direction) {
-      for (int n = 0; n < per_record && budget > 0; ++n) {
-        s.drive().walls[p.top].point.z() -= direction * dz;
-        method_.relax_within(s, budget,
-                             fmt::format("zd_compression: the increment to strain {:.4g}",
-                                         p.strain(s)));
-        run.check_stop();
-      }
+      method_.increments(
+          run, s, load_.record_strain, budget,
+          [&] { s.drive().walls[p.top].point.z() -= direction * dz; },
+          [&] {
+        return fmt::format("zd_compression: the increment to strain {:.4g}", p.strain(s));
+          });
       record(s, p);
       if (std::chrono::steady_clock::now() - last_log >= std::chrono::seconds(2)) {
         last_log = std::chrono::steady_clock::now();

@@ -1,5 +1,6 @@
 #include "fibredem/state/doctor_blade.hpp"
 #include <cmath>
+#include <fmt/format.h>
 
 namespace fibredem {
 
@@ -24,24 +25,30 @@ MeshWall doctor_blade_mesh(const DoctorBlade& b, double y0, double y1, int mater
   m.centre = b.tip;
   const Vec3 face = ray(b.pocket), back = ray(b.pocket + kBladeWedge);
   const double along = b.height / std::sin(b.pocket);
+  const double half = 0.5 * kBladeWedge, r = b.tip_radius, touch = r / std::tan(half);
+  if (touch >= along)
+    throw Error(fmt::format(
+        "the doctor blade's tip_radius {:.4g} m leaves no blade face: its arc meets the face "
+        "{:.4g} m up it, beyond the face's length {:.4g} m (blade height {:.4g} m)",
+        r, touch, along, b.height));
   // The tip's profile in the x–z plane, from the face to the back: the tip itself, or the arc
   // from where it touches the face round the outside of the wedge to where it touches the back.
-  std::vector<Vec3> tip = {b.tip};
-  if (b.tip_radius > 0) {
-    const double half = 0.5 * kBladeWedge, r = b.tip_radius;
+  std::vector<Vec3> tip;
+  if (r > 0) {
     const Vec3 bisector = (face + back).normalized();
     const Vec3 c = b.tip + r / std::sin(half) * bisector;
-    const Vec3 from = (b.tip + r / std::tan(half) * face - c) / r;  // the face's outer normal
+    const Vec3 from = (b.tip + touch * face - c) / r;  // the face's outer normal
     const double sweep = kPi - kBladeWedge;
     const int n = static_cast<int>(std::ceil(sweep / (kPi / 18) - 1e-9));  // facets of ≤ 10°
     // R_y(a) turns `from` toward −bisector for a of the sign of (from × −bisector)_y.
     const double sign = from.cross(-bisector).y() > 0 ? 1 : -1;
-    tip.clear();
     for (int k = 0; k <= n; ++k) {
       const double a = sign * sweep * k / n;
       tip.push_back(c + r * Vec3(from.x() * std::cos(a) + from.z() * std::sin(a), 0,
                                  -from.x() * std::sin(a) + from.z() * std::cos(a)));
     }
+  } else {
+    tip = {b.tip};
   }
   // Vertices: the tip's points, the face's top, the back's top, each at y0 and y1.
   const auto add = [&](const Vec3& p) {
