@@ -94,3 +94,57 @@ TEST(FibreBonding, RandomFractionIsReproducibleAndIndependentOfBeadOrder) {
     EXPECT_FALSE(bonded(s1).count(std::minmax(s1.scene().beads.gid[s1.neighbors().i[n]],
                                               s1.scene().beads.gid[s1.neighbors().j[n]])));
 }
+
+// A bond formed at a loaded contact takes over the contact's elastic force, its normal part and
+// its friction spring (FibreBondSpec::handover): the force and torque on every bead are the same
+// just before and after bonding, to round-off. Without the handover the bonded pairs' force
+// vanishes.
+TEST(FibreBonding, HandoverKeepsEveryBeadsForceAndTorque) {
+  const auto loaded = []() {
+    System s = hand_made();
+    s.edit().materials[0].friction = 0.5;
+    s.edit().materials[0].restitution = 1;  // no dashpot: the contact force is its elastic part
+    s.edit_contact().friction = true;
+    s.set_up();
+    // Slide the second bead of each pair across the first (and turn it) for two steps, a sixth
+    // of the contact's half period, to load the friction springs; then stop every bead.
+    for (size_t k = 1; k < s.scene().beads.size(); k += 2) {
+      s.drive().beads.v[k] = Vec3(0, 3, -2);
+      s.drive().beads.w[k] = Vec3(0, 0, 5e4);
+    }
+    s.run(2);
+    for (size_t k = 0; k < s.scene().beads.size(); ++k)
+      s.drive().beads.v[k] = s.drive().beads.w[k] = Vec3::Zero();
+    s.compute_forces();
+    return s;
+  };
+  const System before = loaded();
+  double largest = 0, tangential = 0;
+  for (size_t k = 0; k < before.scene().beads.size(); ++k) {
+    largest = std::max(largest, before.scene().beads.f[k].norm());
+    tangential = std::max(tangential, std::fabs(before.scene().beads.f[k].y()));
+  }
+  ASSERT_GT(largest, 0.0);
+  ASSERT_GT(tangential, 1e-3 * largest);  // the friction springs carry load
+  for (const bool handover : {true, false}) {
+    System s = loaded();
+    FibreBondSpec b = spec();
+    b.handover = handover;
+    const BondingResult r = create_fibre_bonds(s, {}, b);
+    ASSERT_EQ(r.created, 3u);
+    s.compute_forces();
+    double df = 0, dt = 0;
+    for (size_t k = 0; k < s.scene().beads.size(); ++k) {
+      df = std::max(df, (s.scene().beads.f[k] - before.scene().beads.f[k]).norm());
+      dt = std::max(dt, (s.scene().beads.t[k] - before.scene().beads.t[k]).norm());
+    }
+    if (handover) {
+      EXPECT_LT(df, 1e-9 * largest);
+      EXPECT_LT(dt, 1e-9 * largest * a);
+      EXPECT_GT(r.carried, largest);
+    } else {
+      EXPECT_GT(df, 0.5 * largest);
+      EXPECT_EQ(r.carried, 0.0);
+    }
+  }
+}

@@ -146,7 +146,10 @@ points = [[0, "1 mm", 0], ["1 mm", "1 mm", 0]]
   while (std::fgets(line, sizeof line, progress)) all += line;
   std::fclose(progress);
   // The two touching spheres are the one candidate (each sphere is a fibre of one bead).
-  EXPECT_TRUE(contains(all, "fibrenet: glue: 1 fibre–fibre bonds from 1 candidate contacts\n"));
+  EXPECT_TRUE(contains(all,
+                       "fibrenet: glue: 1 fibre–fibre bonds from 1 candidate contacts, "
+                       "taking over "))
+      << all;
   fs::remove_all(dir);
 }
 

@@ -1,10 +1,21 @@
 // A small undamped fibre network with contacts, for the periodic-boundary, energy and
-// multiple-time-step tests.
+// multiple-time-step tests; the fibres' material.
 #pragma once
 #include "fibredem/integrate/system.hpp"
 #include <random>
 
 namespace fibredem::testing {
+
+// Softwood fibres (E 30 GPa, G 11.5 GPa, E_t 1.1 GPa) of the given restitution and friction.
+inline Material softwood(double restitution, double friction) {
+  Material m;
+  m.youngs_modulus = 30e9;
+  m.shear_modulus = 11.5e9;
+  m.transverse_modulus = 1.1e9;
+  m.restitution = restitution;
+  m.friction = friction;
+  return m;
+}
 
 // A small network: `n` straight fibres of `beads` beads at random heights and orientations in a
 // periodic box, with random initial velocities; Hertz contacts, no friction, restitution 1.
@@ -12,13 +23,7 @@ inline System network(int n, int beads, const Vec3& shift, unsigned seed, Scheme
                       int bond_substeps = 1) {
   const double a = 10e-6;
   System s;
-  Material m;
-  m.youngs_modulus = 30e9;
-  m.shear_modulus = 11.5e9;
-  m.transverse_modulus = 1.1e9;
-  m.restitution = 1.0;
-  m.friction = 0.0;
-  s.edit().add_material(m);
+  s.edit().add_material(softwood(1.0, 0.0));
   s.edit().domain.lo = Vec3(0, 0, 0);
   s.edit().domain.hi = Vec3(400e-6, 400e-6, 200e-6);
   s.edit().domain.periodic[0] = s.edit().domain.periodic[1] = true;

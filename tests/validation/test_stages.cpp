@@ -478,6 +478,7 @@ points = [[")" +
 type = "bond"
 steps = 1
 youngs_modulus = "30 GPa"
+handover = false                 # the placed overlap is no load: the joint starts unloaded
 shear_strength = ")" +
             std::to_string(shear_strength) + R"( N"
 strength_scale = )" +

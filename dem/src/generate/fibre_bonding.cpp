@@ -17,10 +17,21 @@ ContactElastic contact_elastic(const System& s, int i, int j, double delta) {
     if constexpr (Law::contacts) {
       double kn, kt, d;
       Law::stiffness(p, reff, delta, 0, kn, kt, d);
-      out = {kn * delta, Law::energy_factor * kn * delta * delta};
+      out = {kn * delta, Law::energy_factor * kn * delta * delta, kt};
     }
   });
   return out;
+}
+
+Vec3 contact_elastic_force(const System& s, size_t n) {
+  const int i = s.neighbors().i[n], j = s.neighbors().j[n];
+  const double delta = s.scene().overlap(i, j);
+  const ContactElastic e = contact_elastic(s, i, j, delta);
+  if (e.force == 0) return Vec3::Zero();
+  const Vec3 en =
+      -s.scene().domain.minimum_image(s.scene().beads.x[j] - s.scene().beads.x[i]).normalized();
+  const Vec3 spring = n < s.neighbors().shear.size() ? s.neighbors().shear[n] : Vec3::Zero();
+  return e.force * en - e.tangential_stiffness * spring;
 }
 
 BondingResult create_fibre_bonds(System& s, const BondingCriterion& c, const FibreBondSpec& spec) {
@@ -29,7 +40,7 @@ BondingResult create_fibre_bonds(System& s, const BondingCriterion& c, const Fib
   struct Candidate {
     int64_t gi, gj;
     int i, j;
-    double delta;
+    size_t pair;  // in the neighbour list
   };
   std::vector<Candidate> cand;
   for (size_t n = 0; n < s.neighbors().size(); ++n) {
@@ -41,7 +52,7 @@ BondingResult create_fibre_bonds(System& s, const BondingCriterion& c, const Fib
     if (c.kind == BondingCriterion::Kind::MinimumForce &&
         contact_elastic(s, i, j, delta).force < c.min_force)
       continue;
-    cand.push_back({std::min(b.gid[i], b.gid[j]), std::max(b.gid[i], b.gid[j]), i, j, delta});
+    cand.push_back({std::min(b.gid[i], b.gid[j]), std::max(b.gid[i], b.gid[j]), i, j, n});
   }
   std::sort(cand.begin(), cand.end(), [](const Candidate& p, const Candidate& q) {
     return std::tie(p.gi, p.gj) < std::tie(q.gi, q.gj);
@@ -49,18 +60,22 @@ BondingResult create_fibre_bonds(System& s, const BondingCriterion& c, const Fib
   BondingResult result;
   result.candidates = cand.size();
   std::mt19937_64 rng(c.seed);
-  std::vector<std::pair<int, int>> chosen;
+  struct Chosen {
+    int i, j;
+    Vec3 carried;  // the force the bond takes over on bead i
+  };
+  std::vector<Chosen> chosen;
   for (const Candidate& k : cand) {
     // A uniform draw in [0, 1) from the top 53 bits: the same on every platform.
     const double draw = static_cast<double>(rng() >> 11) * 0x1.0p-53;
     if (c.kind == BondingCriterion::Kind::RandomFraction && draw >= c.fraction) continue;
-    chosen.emplace_back(k.i, k.j);
+    chosen.push_back({k.i, k.j, spec.handover ? contact_elastic_force(s, k.pair) : Vec3::Zero()});
   }
   // One bond type per distinct rounded length would be overkill: the stiffness uses the mean
   // centre distance of the chosen pairs; each bond keeps its own reference length.
   double mean = 0;
-  for (auto [i, j] : chosen)
-    mean += s.scene().domain.minimum_image(b.x[j] - b.x[i]).norm() / chosen.size();
+  for (const Chosen& k : chosen)
+    mean += s.scene().domain.minimum_image(b.x[k.j] - b.x[k.i]).norm() / chosen.size();
   if (chosen.empty()) return result;
   BondType t;
   if (spec.kn > 0) {
@@ -72,7 +87,7 @@ BondingResult create_fibre_bonds(System& s, const BondingCriterion& c, const Fib
     double rb = spec.radius;
     if (rb <= 0) {
       rb = kInfinity;
-      for (auto [i, j] : chosen) rb = std::min({rb, b.radius[i], b.radius[j]});
+      for (const Chosen& k : chosen) rb = std::min({rb, b.radius[k.i], b.radius[k.j]});
     }
     t = BondType::beam("fibre-fibre", spec.youngs_modulus, spec.shear_modulus,
                        spec.shear_coefficient, rb, mean);
@@ -86,7 +101,10 @@ BondingResult create_fibre_bonds(System& s, const BondingCriterion& c, const Fib
   t.Gb0 = spec.strength_scale * spec.Gb0;
   t.Gt0 = spec.strength_scale * spec.Gt0;
   const int type = s.edit().add_bond_type(t);
-  for (auto [i, j] : chosen) s.edit().add_bond(i, j, type);
+  for (const Chosen& k : chosen) {
+    s.edit().add_bond(k.i, k.j, type, k.carried);
+    result.carried += k.carried.norm();
+  }
   result.created = chosen.size();
   s.set_up();
   return result;

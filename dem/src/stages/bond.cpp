@@ -44,6 +44,7 @@ class Bond final : public Stage {
     spec_.Gt0 = k.quantity("twist_strength");
     spec_.strength_scale = k.quantity("strength_scale");
     spec_.damping = k.quantity("damping");
+    spec_.handover = k.boolean("handover");
   }
 
   void run(StageRun& run) override {
@@ -51,6 +52,8 @@ class Bond final : public Stage {
     const BondingResult r = create_fibre_bonds(s, c_, spec_);
     summary_ =
         fmt::format("{} fibre–fibre bonds from {} candidate contacts", r.created, r.candidates);
+    if (spec_.handover)
+      summary_ += fmt::format(", taking over {:.4g} N of contact force", r.carried);
     run.log(summary_);
     run.advance(run.planned_steps());  // let the bonded network settle
     run.output().write_structure(s);
@@ -95,7 +98,10 @@ StageType bond_stage() {
        {"bending_strength", T::Quantity, dim::moment, "inf", "Γ_b0", B::Positive},
        {"twist_strength", T::Quantity, dim::moment, "inf", "Γ_t0", B::Positive},
        {"strength_scale", T::Quantity, dim::none, "1", "factor on all four strengths", B::Positive},
-       {"damping", T::Quantity, dim::none, "0", "damping ratio ζ of the bonds", B::NonNegative}},
+       {"damping", T::Quantity, dim::none, "0", "damping ratio ζ of the bonds", B::NonNegative},
+       {"handover", T::Boolean, dim::none, "true",
+        "a new bond takes over its contact's elastic force (normal and friction spring), so "
+        "bonding under load is no shock; false: it starts unloaded"}},
       make};
 }
 

@@ -32,6 +32,17 @@ void Bonds::set_reference(size_t k, const Vec3& r, const Quat& qa, const Quat& q
   q0[k] = qa.conjugate() * qb;
 }
 
+void Bonds::preload(size_t k, const Quat& qa, const Vec3& force, double kn, double ks) {
+  const Vec3 f = qa.conjugate() * force, unloaded = d_i[k];
+  Vec3 d = unloaded;
+  for (int pass = 0; pass < 4; ++pass) {
+    const Vec3 n = d.normalized();
+    d = unloaded - (f / ks + (1 / kn - 1 / ks) * n.dot(f) * n);
+  }
+  d_i[k] = d;
+  length0[k] = d.norm();
+}
+
 template <class T>
 static void erase_at(std::vector<T>& a, size_t k) {
   a.erase(a.begin() + static_cast<std::ptrdiff_t>(k));

@@ -101,10 +101,12 @@ int Scene::add_fibre(const std::vector<Vec3>& centres, double radius, int materi
   return fibre;
 }
 
-void Scene::add_bond(int i, int j, int type) {
+void Scene::add_bond(int i, int j, int type, const Vec3& carried) {
   beads.enable_orientation();
   const Vec3 r0 = domain.minimum_image(beads.x[j] - beads.x[i]);
   bonds.add(i, j, book.next_bond_gid++, type, r0, beads.q[i], beads.q[j]);
+  if (carried != Vec3::Zero())
+    bonds.preload(bonds.size() - 1, beads.q[i], carried, bond_types[type].kn, bond_types[type].ks);
   if (!bond_types[type].fibre_bond) {
     auto key = ordered_pair(beads.gid[i], beads.gid[j]);
     book.bonded_pairs.insert(std::lower_bound(book.bonded_pairs.begin(), book.bonded_pairs.end(),

@@ -25,11 +25,16 @@ struct FibreBondSpec {
   double Fr0 = kInfinity, Fs0 = kInfinity, Gb0 = kInfinity, Gt0 = kInfinity;
   double strength_scale = 1.0;
   double damping = 0;
+  // A new bond takes over its pair's elastic contact force (Scene::add_bond's `carried`), so the
+  // forces on the beads are the same just before and after bonding and a network bonded under
+  // load feels no shock; false: the bond starts unloaded and the contact's force vanishes.
+  bool handover = true;
 };
 
 struct BondingResult {
   size_t candidates = 0;  // fibre–fibre pairs that met the geometric condition
   size_t created = 0;
+  double carried = 0;  // the sum of the contact forces the new bonds took over, |F| [N]
 };
 
 // Bonds pairs of beads of different fibres in the current state. Candidates are visited in order
@@ -37,10 +42,14 @@ struct BondingResult {
 BondingResult create_fibre_bonds(System& s, const BondingCriterion& criterion,
                                  const FibreBondSpec& spec);
 
-// Elastic normal force and energy of a contact of overlap δ under the scene's law.
+// Elastic normal force and energy of a contact of overlap δ under the scene's law, and its
+// tangential stiffness k_t.
 struct ContactElastic {
-  double force = 0, energy = 0;
+  double force = 0, energy = 0, tangential_stiffness = 0;
 };
 ContactElastic contact_elastic(const System& s, int i, int j, double delta);
+// The elastic force of listed pair n on its bead i: k_n δ e_n along e_n from j to i, and −k_t ξ
+// of its tangential spring ξ (the pair's history; none without friction). Zero apart.
+Vec3 contact_elastic_force(const System& s, size_t n);
 
 }  // namespace fibredem

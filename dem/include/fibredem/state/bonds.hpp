@@ -33,6 +33,11 @@ struct Bonds {
   void add(int a, int b, int64_t id, int bond_type, const Vec3& r0, const Quat& qa, const Quat& qb);
   // Bond k's reference state from the bond vector r = x_j − x_i and the beads' orientations.
   void set_reference(size_t k, const Vec3& r, const Quat& qa, const Quat& qb);
+  // Moves bond k's reference (d_i, ℓ0) so that at its reference orientation it pulls bead i with
+  // `force` (world frame; bead i's orientation qa): Γ = K⁻¹ R_iᵀ F, d_i ← R_iᵀ r − Γ, where
+  // K = k_s 1 + (k_n − k_s) n nᵀ about the new axis n = d_i/ℓ0 (a fixed point, reached to
+  // round-off in a few passes: |Γ| ≪ ℓ0).
+  void preload(size_t k, const Quat& qa, const Vec3& force, double kn, double ks);
   void remove(size_t k);  // keeps the gid order
   void remap(const std::vector<int>& new_index_of_old);
 };

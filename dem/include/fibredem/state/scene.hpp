@@ -45,8 +45,10 @@ struct Scene {
   // Bead mass and inertia carry the cylinder's mass per length ρπa² (mass_correction), else spheres.
   int add_fibre(const std::vector<Vec3>& centres, double radius, int material,
                 bool mass_correction = true);
-  // Adds a bond of the given type between two existing beads in their current configuration.
-  void add_bond(int i, int j, int type);
+  // Adds a bond of the given type between two existing beads in their current configuration; with
+  // `carried` it starts out pulling bead i with that force (Bonds::preload), e.g. the force of the
+  // contact it replaces.
+  void add_bond(int i, int j, int type, const Vec3& carried = Vec3::Zero());
   // Removes bond n (keeps the gid order); a cut fibre becomes two chains, an unbonded pair may
   // touch again (from the next neighbour-list build).
   void remove_bond(size_t n);
