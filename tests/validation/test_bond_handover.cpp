@@ -14,7 +14,8 @@ namespace {
 
 struct Bonded {
   size_t created = 0;
-  size_t overloaded = 0;  // broken at the first force evaluation: their load exceeds their strength
+  size_t overloaded = 0;  // contacts not bonded: the bond could not carry their force
+  size_t first = 0;       // bonds broken at the first force evaluation
   size_t broken = 0;      // by the end of the hold
   double jump = 0;  // the largest change of the platen force over the hold, / its value before
 };
@@ -38,9 +39,13 @@ Bonded bond_under_platen(bool handover, double strength) {
   spec.Fr0 = spec.Fs0 = strength;
   spec.handover = handover;
   Bonded out;
-  if (strength > 0) out.created = create_fibre_bonds(s, {}, spec).created;
+  if (strength > 0) {
+    const BondingResult r = create_fibre_bonds(s, {}, spec);
+    out.created = r.created;
+    out.overloaded = r.overloaded;
+  }
   s.compute_forces();
-  out.overloaded = s.scene().broken_bonds.size();
+  out.first = s.scene().broken_bonds.size();
   const double t2 = s.scene().time;
   while (s.scene().time < t2 + hold) {
     s.step_once();
@@ -54,9 +59,8 @@ Bonded bond_under_platen(bool handover, double strength) {
 
 // Unbreakable bonds: with the handover the platen force moves by 0.59 % over the hold (0.48 %
 // without bonding: the pile still rings), without it by 38.8 % as the bonded contacts let go.
-// Bonds of 3 mN: with the handover 4 of 46 are overloaded by the friction they take over and
-// break at once, 3 more follow as their load moves on; without it none is loaded at first and
-// 12 break in the shock.
+// Bonds of 3 mN: with the handover 4 of the 46 contacts carry more friction than a bond could and
+// stay contacts, and none of the 42 bonds breaks; without it 12 of 46 break in the shock.
 TEST(BondHandover, BondingUnderThePlatenIsNoShock) {
   const Bonded alone = bond_under_platen(true, 0);
   const Bonded kept = bond_under_platen(true, 1), dropped = bond_under_platen(false, 1);
@@ -73,7 +77,8 @@ TEST(BondHandover, BondingUnderThePlatenIsNoShock) {
   RecordProperty("broken_with_handover", std::to_string(weak.broken));
   RecordProperty("broken_without_handover", std::to_string(shocked.broken));
   EXPECT_GT(weak.overloaded, 0u);
+  EXPECT_EQ(weak.created + weak.overloaded, kept.created);
+  EXPECT_EQ(weak.first, 0u);
   EXPECT_EQ(shocked.overloaded, 0u);
   EXPECT_LT(weak.broken, shocked.broken);
-  EXPECT_LE(weak.broken, 2 * weak.overloaded);
 }

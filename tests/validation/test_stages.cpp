@@ -1099,3 +1099,40 @@ TEST(Stages, CrepedSheetMeetsTheBladeWhenTheSurfaceBringsIt) {
     EXPECT_NE(std::string(e.what()).find("it must span"), std::string::npos) << e.what();
   }
 }
+
+// The press as a sequence of equilibria (method = "quasistatic"): the bowed fibre pressed to a
+// 25 µm gap and released gives the slow dynamic press's platen pressure at the gap and thickness
+// after release, elastic and set, within 1 % (measured 0.02 %). Pressed to a pressure, its last
+// balance is within 1 % of the target (kPressureTolerance; measured 0.02 % at 3 kPa, 0.7 % at
+// 10 kPa), where the dynamic press's servo passes it (by 7 % at 10 kPa at 0.2 m/s).
+TEST(Stages, QuasistaticPressGivesTheSlowPressAndReachesItsTargetPressure) {
+  const auto press = [](const std::string& name, const std::string& keys) {
+    const fs::path dir = run_dir(name);
+    run(std::string(kBowedFibre) + R"(
+[[stages]]
+type = "press"
+duration = "3 ms"
+speed = "0.2 m/s"
+hold = "50 us"
+release_speed = "0.05 m/s"
+relax = "0.2 ms"
+)" + keys,
+        dir);
+    return dir / "press.h5";
+  };
+  const std::string quasistatic = "method = \"quasistatic\"\n";
+  for (const std::string set : {"false", "true"}) {
+    const std::string keys = "target_thickness = \"25 um\"\nset_shape = " + set + "\n";
+    const fs::path dynamic = press("press_dynamic_" + set, keys),
+                   qs = press("press_qs_" + set, keys + quasistatic);
+    for (const char* figure : {"pressure_at_hold", "thickness_after"})
+      EXPECT_NEAR(curve_attribute(qs, figure) / curve_attribute(dynamic, figure), 1.0, 1e-2)
+          << figure << ", set_shape = " << set;
+    EXPECT_EQ(curve_attribute(qs, "increment"), 2e-3);
+  }
+  for (const double target : {3e3, 1e4}) {
+    const fs::path qs = press(fmt::format("press_qs_{}", target),
+                              fmt::format("target_pressure = \"{} Pa\"\n", target) + quasistatic);
+    EXPECT_NEAR(curve_attribute(qs, "pressure_at_hold") / target, 1.0, 1e-2) << target << " Pa";
+  }
+}

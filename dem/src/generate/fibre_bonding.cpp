@@ -1,5 +1,6 @@
 #include "fibredem/generate/fibre_bonding.hpp"
 #include "../interactions/contact_force.hpp"
+#include "../interactions/force_kernels.hpp"
 #include <algorithm>
 #include <random>
 
@@ -102,10 +103,18 @@ BondingResult create_fibre_bonds(System& s, const BondingCriterion& c, const Fib
   t.Gt0 = spec.strength_scale * spec.Gt0;
   const int type = s.edit().add_bond_type(t);
   for (const Chosen& k : chosen) {
-    s.edit().add_bond(k.i, k.j, type, k.carried);
+    Scene& scene = s.edit();
+    scene.add_bond(k.i, k.j, type, k.carried);
+    // A bond that could not carry the load it takes over would fail at once, and its pair touch
+    // again without the friction history the contact had: the contact stays instead.
+    if (bond_failure_ratio(scene, scene.bonds.size() - 1) >= 1) {
+      scene.remove_bond(scene.bonds.size() - 1);
+      ++result.overloaded;
+      continue;
+    }
     result.carried += k.carried.norm();
+    ++result.created;
   }
-  result.created = chosen.size();
   s.set_up();
   return result;
 }

@@ -446,4 +446,37 @@ std::unique_ptr<ForceKernels> ForceKernels::choose(const Scene& sc, const Contac
   return k;
 }
 
+double bond_failure_ratio(const Scene& s, size_t n) {
+  const Bonds& bd = s.bonds;
+  const int i = bd.i[n], j = bd.j[n];
+  const BondType& T = s.bond_types[bd.type[n]];
+  detail::BondInput x;
+  const Vec3 r = s.domain.minimum_image(s.beads.x[j] - s.beads.x[i]);
+  const Quat unit = Quat::Identity();
+  const Quat &qi = s.beads.has_orientation() ? s.beads.q[i] : unit,
+             &qj = s.beads.has_orientation() ? s.beads.q[j] : unit;
+  for (int c = 0; c < 3; ++c) {
+    x.r[c] = r[c];
+    x.d[c] = bd.d_i[n][c];
+  }
+  const Quat* q[3] = {&qi, &qj, &bd.q0[n]};
+  double* out[3] = {x.qi, x.qj, x.q0};
+  for (int k = 0; k < 3; ++k) {
+    out[k][0] = q[k]->w();
+    out[k][1] = q[k]->x();
+    out[k][2] = q[k]->y();
+    out[k][3] = q[k]->z();
+  }
+  x.length0 = bd.length0[n];
+  x.kn = T.kn;
+  x.ks = T.ks;
+  x.kb = T.kb;
+  x.kt = T.kt;
+  const double strength[4] = {T.Fr0, T.Fs0, T.Gb0, T.Gt0};
+  for (int c = 0; c < 4; ++c) x.strength[c] = strength[c];
+  detail::BondResult load;
+  detail::bond_force<true, false, false>(x, load, nullptr);
+  return load.ratio[0] + load.ratio[1] + load.ratio[2] + load.ratio[3];
+}
+
 }  // namespace fibredem

@@ -81,4 +81,8 @@ class ForceKernels {
   void combine_parts(Energies* E);  // energies into *E (if not null), breaking bonds appended
 };
 
+// Bond n's failure criterion in the scene's present state (the sum of the four ratios of
+// bond_force.hpp; ≥ 1: it breaks at its next force evaluation).
+double bond_failure_ratio(const Scene& s, size_t n);
+
 }  // namespace fibredem

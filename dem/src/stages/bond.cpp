@@ -53,7 +53,10 @@ class Bond final : public Stage {
     summary_ =
         fmt::format("{} fibre–fibre bonds from {} candidate contacts", r.created, r.candidates);
     if (spec_.handover)
-      summary_ += fmt::format(", taking over {:.4g} N of contact force", r.carried);
+      summary_ += fmt::format(
+          ", taking over {:.4g} N of contact force ({} not bonded: their force "
+          "would break the bond)",
+          r.carried, r.overloaded);
     run.log(summary_);
     run.advance(run.planned_steps());  // let the bonded network settle
     run.output().write_structure(s);

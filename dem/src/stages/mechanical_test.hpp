@@ -1,6 +1,6 @@
-// What the mechanical test stages (zd_compression, tensile) share: their loading keys, and a
-// specimen tested at rest, on a copy unless `restore` is false (the next stage then gets the
-// network as it was before the test, as from a fresh sample).
+// What the mechanical test stages (zd_compression, tensile) share: their loading keys, the
+// loading method (the press's too), and a specimen tested at rest, on a copy unless `restore` is
+// false (the next stage then gets the network as it was before the test, as from a fresh sample).
 #pragma once
 #include "fibredem/integrate/relaxation.hpp"
 #include "fibredem/io/curve.hpp"
@@ -88,21 +88,24 @@ struct LoadingMethod {
   }
   // The increments of one recorded point: each `move()` (the platen or grip by one increment),
   // then relaxed within `budget`; `what()` names the increment in the error if it does not
-  // balance. Stops early when the budget runs out.
+  // balance. Stops early when the budget runs out. `force_scale` [N]: what the tolerance is a
+  // share of (0: the largest force after the move).
   template <class Move, class What>
   void increments(StageRun& run, System& s, double record_strain, int64_t& budget, Move&& move,
-                  What&& what) const {
+                  What&& what, double force_scale = 0) const {
     for (int n = 0; n < per_record(record_strain) && budget > 0; ++n) {
       move();
-      relax_within(s, budget, what());
+      relax_within(s, budget, what(), force_scale);
       run.check_stop();
     }
   }
   // One increment's relaxation, within `budget` force evaluations (the stage's duration or
   // steps, counted down); `what` names the increment in the error if it does not balance.
-  void relax_within(System& s, int64_t& budget, const std::string& what) const {
+  void relax_within(System& s, int64_t& budget, const std::string& what,
+                    double force_scale = 0) const {
     RelaxSettings c = fire;
     c.max_iterations = budget;
+    c.force_scale = force_scale;
     try {
       budget -= relax(s, c).force_evaluations;
     } catch (const Error& e) {

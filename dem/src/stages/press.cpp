@@ -4,7 +4,10 @@
 // `target_pressure`, held for `hold`, then lifted off at `release_speed` (`release`) and the
 // network left to spring back for `relax`. The emboss platen carries bumps or ridges
 // (WallPattern); its gap is measured at the pattern's tips. The spring-back (thickness after
-// release against the pressed gap) is reported.
+// release against the pressed gap) is reported. With method = "quasistatic" the platen moves in
+// increments instead, each relaxed by FIRE to a force balance (a sequence of equilibria, as the
+// quasistatic ZD test), down to the target and back up until it carries no load; the released
+// sheet is relaxed by FIRE too.
 //
 // To keep a density (thesis §6: networks "compressed to a range of densities"):
 // - `set_shape`: the fibres' shape at the end of the hold becomes their stress-free shape
@@ -17,6 +20,7 @@
 #include "fibredem/generate/network_report.hpp"
 #include "fibredem/analysis/sample_geometry.hpp"
 #include "fibredem/stages/stage.hpp"
+#include "mechanical_test.hpp"
 #include <cmath>
 #include <fmt/format.h>
 
@@ -46,7 +50,8 @@ class Press final : public Stage {
         release_(k.boolean("release")),
         release_speed_(k.quantity("release_speed")),
         relax_(k.quantity("relax")),
-        set_shape_(k.boolean("set_shape")) {
+        set_shape_(k.boolean("set_shape")),
+        method_(k) {
     if (thickness_ > 0 && pressure_ > 0)
       k.fail("target_thickness", "give either target_thickness or target_pressure, not both");
     if (emboss) {
@@ -94,38 +99,88 @@ class Press final : public Stage {
     }
     const double tip = s.scene().walls[top].pattern.height;
     s.set_up();
-    // Steps per recorded point: the platen moves 0.2 % of the sheet's thickness.
-    auto chunk = [&](double v) {
-      return std::max<int64_t>(1, std::llround(2e-3 * (g.top - z0) / v / s.dt()));
-    };
+    // A recorded point each time the platen moves 0.2 % of the sheet's thickness, or (quasistatic)
+    // by an increment.
+    const double move = method_.quasistatic ? method_.increment : kRecordedMove;
+    const double record = move * (g.top - z0);
+    auto chunk = [&](double v) { return std::max<int64_t>(1, std::llround(record / v / s.dt())); };
     int64_t budget = run.planned_steps();
     auto gap = [&] { return s.scene().walls[top].point.z() - tip - z0; };  // at the tips
     auto pressure = [&] { return s.scene().walls[top].force.z() / g.area; };
-    auto advance = [&](int64_t n) {
-      n = std::min(n, budget);
-      run.advance(n);
-      budget -= n;
+    auto add_row = [&] {
       curve_.add_row({{"time", s.scene().time}, {"gap", gap()}, {"stress", pressure()}});
       return budget > 0;
     };
+    auto steps = [&](int64_t n) {  // within the duration
+      n = std::min(n, budget);
+      run.advance(n);
+      budget -= n;
+    };
+    // Quasistatic: each balance is to tolerance × the press's load, target_pressure × area or
+    // the largest platen force so far (0 before it touches: the largest force after the move).
+    load_ = pressure_ * g.area;
+    // One recorded point: the platen driven for it (dynamic), or moved by `dz` and relaxed
+    // (quasistatic).
+    auto advance = [&](double dz, double speed) {
+      if (!method_.quasistatic) {
+        steps(chunk(speed));
+        return add_row();
+      }
+      s.drive().walls[top].point.z() += dz;
+      method_.relax_within(s, budget,
+                           fmt::format("press: the increment to a gap of {:.4g} m", gap()), load_);
+      run.check_stop();
+      load_ = std::max(load_, s.scene().walls[top].force.z());
+      return add_row();
+    };
+    if (method_.quasistatic) s.drive().walls[top].velocity.setZero();
     auto pressing = [&] { return thickness_ > 0 ? gap() > thickness_ : pressure() < pressure_; };
-    while (pressing() && advance(chunk(speed_))) {}
+    double below_gap = gap(), below = pressure();  // the last balance short of the target
+    auto next_move = [&] {  // quasistatic: an increment, not past a target thickness
+      below_gap = gap();
+      below = pressure();
+      return -(thickness_ > 0 ? std::min(record, gap() - thickness_) : record);
+    };
+    while (pressing() && advance(method_.quasistatic ? next_move() : 0, speed_)) {}
+    // Quasistatic, past the target pressure: the gap of the target found by the secant between
+    // the balances either side of it, to within kPressureTolerance (a few balances).
+    double above_gap = gap(), above = pressure();
+    for (int n = 0; method_.quasistatic && thickness_ == 0 && budget > 0 && n < 8 &&
+                    std::fabs(pressure() / pressure_ - 1) > kPressureTolerance;
+         ++n) {
+      const double to = above_gap + (above - pressure_) / (above - below) * (below_gap - above_gap);
+      advance(to - gap(), 0);
+      (pressure() < pressure_ ? below_gap : above_gap) = gap();
+      (pressure() < pressure_ ? below : above) = pressure();
+    }
     s.drive().walls[top].velocity.setZero();
     const double pressed = gap();
-    advance(std::llround(hold_ / s.dt()));
+    if (!method_.quasistatic) {  // a sequence of equilibria has nothing to ring down
+      steps(std::llround(hold_ / s.dt()));
+      add_row();
+    }
     const double peak = pressure();
     const double released = set_shape_ ? s.set_bond_shapes() : 0;
     double dropped = 0, dropped_gap = 0;  // the platen's pressure and gap when the budget ran out
     if (release_) {
-      s.drive().walls[top].velocity = Vec3(0, 0, release_speed_);
-      while (s.scene().walls[top].force.z() > 0 && advance(chunk(release_speed_))) {}
+      if (!method_.quasistatic) s.drive().walls[top].velocity = Vec3(0, 0, release_speed_);
+      while (s.scene().walls[top].force.z() > 0 && advance(record, release_speed_)) {}
       if (s.scene().walls[top].force.z() > 0) {
         dropped = pressure();
         dropped_gap = gap();
       }
       s.edit().remove_wall(top);
       s.set_up();
-      advance(std::llround(relax_ / s.dt()));
+      if (method_.quasistatic) {
+        if (budget > 0 && dropped == 0)
+          method_.relax_within(s, budget, "press: the released sheet", load_);
+      } else {
+        steps(std::llround(relax_ / s.dt()));  // the platen is gone: no more points
+      }
+    }
+    if (method_.quasistatic) {  // the step did not advance: the pressed state is recorded here
+      run.output().write_snapshot(s);
+      run.output().append_timeseries(s);
     }
     const NetworkReport r = report_network(s);
     curve_.attributes = {{"pressed_thickness", pressed},
@@ -133,6 +188,7 @@ class Press final : public Stage {
                          {"thickness_after", r.thickness},
                          {"set_energy", released},
                          {"spring_back", release_ ? (r.thickness - pressed) / pressed : 0}};
+    for (auto& a : method_.attributes(method_.increment)) curve_.attributes.push_back(a);
     run.log(fmt::format("pressed to {:.4g} m at {:.4g} Pa; thickness after {:.4g} m", pressed, peak,
                         r.thickness));
     run.output().write_curve(curve_);
@@ -155,12 +211,18 @@ class Press final : public Stage {
   double release_speed_;
   double relax_;
   bool set_shape_;
+  LoadingMethod method_;
+  double load_ = 0;  // quasistatic: the force scale of the balances [N]
   WallPattern pattern_;
   Curve curve_;
+  // The platen's move between recorded points, a share of the sheet's thickness.
+  static constexpr double kRecordedMove = 2e-3;
+  // Quasistatic: how close to target_pressure the pressed balance is brought.
+  static constexpr double kPressureTolerance = 1e-2;
 };
 
 std::vector<Parameter> press_keys() {
-  return {
+  std::vector<Parameter> keys = {
       {"target_thickness", T::Quantity, dim::length, "0",
        "gap to press to (or target_pressure; neither: release a held platen)", B::NonNegative},
       {"target_pressure", T::Quantity, dim::pressure, "0",
@@ -175,6 +237,11 @@ std::vector<Parameter> press_keys() {
        B::NonNegative},
       {"set_shape", T::Boolean, dim::none, "false",
        "the pressed shape becomes the fibres' stress-free shape before the release (plastic set)"}};
+  // Quasistatic: the platen's move per increment as a share of the sheet's thickness, a recorded
+  // point each; speed, release_speed, hold and relax do not apply.
+  const std::vector<Parameter> method = LoadingMethod::declare("2e-3", "1e-4");
+  keys.insert(keys.end(), method.begin(), method.end());
+  return keys;
 }
 
 std::unique_ptr<Stage> make_press(Section& keys) { return std::make_unique<Press>(keys, false); }

@@ -27,14 +27,19 @@ struct FibreBondSpec {
   double damping = 0;
   // A new bond takes over its pair's elastic contact force (Scene::add_bond's `carried`), so the
   // forces on the beads are the same just before and after bonding and a network bonded under
-  // load feels no shock; false: the bond starts unloaded and the contact's force vanishes.
+  // load feels no shock; a contact whose force the bond could not carry is not bonded. false: the
+  // bond starts unloaded and the contact's force vanishes.
   bool handover = true;
 };
 
 struct BondingResult {
   size_t candidates = 0;  // fibre–fibre pairs that met the geometric condition
   size_t created = 0;
-  double carried = 0;  // the sum of the contact forces the new bonds took over, |F| [N]
+  // With the handover: contacts left unbonded because the bond would fail under the force it
+  // took over (the friction beyond its shear strength, say), and the sum of the forces the new
+  // bonds took over, |F| [N].
+  size_t overloaded = 0;
+  double carried = 0;
 };
 
 // Bonds pairs of beads of different fibres in the current state. Candidates are visited in order
