@@ -1135,4 +1135,37 @@ relax = "0.2 ms"
                               fmt::format("target_pressure = \"{} Pa\"\n", target) + quasistatic);
     EXPECT_NEAR(curve_attribute(qs, "pressure_at_hold") / target, 1.0, 1e-2) << target << " Pa";
   }
+  // The three-fibre stack pressed to 54 µm and held, bonded under the platen and released by a
+  // press with neither target, both quasistatic: it keeps the held thickness within 1 %, as the
+  // dynamic chain of BondedUnderTheHeldPlatenKeepsThePressedThickness.
+  const fs::path dir = run_dir("press_qs_bonded");
+  run(stack_scene("1 GPa") + R"(
+[[stages]]
+type = "press"
+duration = "1 ms"
+target_thickness = "54 um"
+release = false
+method = "quasistatic"
+
+[[stages]]
+type = "bond"
+steps = 100
+criterion = "gap"
+gap = "0.1 um"
+youngs_modulus = "10 GPa"
+normal_strength = "1 N"
+shear_strength = "1 N"
+
+[[stages]]
+type = "press"
+name = "release"
+duration = "1 ms"
+method = "quasistatic"
+)",
+      dir);
+  const double held = curve_attribute(dir / "press.h5", "thickness_after");
+  EXPECT_NEAR(curve_attribute(dir / "press.h5", "pressed_thickness") / 54e-6, 1.0, 1e-9);
+  EXPECT_LT(held, 0.95 * 60e-6);
+  EXPECT_NEAR(curve_attribute(dir / "release.h5", "pressed_thickness") / 54e-6, 1.0, 1e-9);
+  EXPECT_NEAR(curve_attribute(dir / "release.h5", "thickness_after") / held, 1.0, 1e-2);
 }

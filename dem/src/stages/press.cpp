@@ -145,7 +145,7 @@ class Press final : public Stage {
     // Quasistatic, past the target pressure: the gap of the target found by the secant between
     // the balances either side of it, to within kPressureTolerance (a few balances).
     double above_gap = gap(), above = pressure();
-    for (int n = 0; method_.quasistatic && thickness_ == 0 && budget > 0 && n < 8 &&
+    for (int n = 0; method_.quasistatic && pressure_ > 0 && budget > 0 && n < 8 &&
                     std::fabs(pressure() / pressure_ - 1) > kPressureTolerance;
          ++n) {
       const double to = above_gap + (above - pressure_) / (above - below) * (below_gap - above_gap);
@@ -161,6 +161,13 @@ class Press final : public Stage {
     }
     const double peak = pressure();
     const double released = set_shape_ ? s.set_bond_shapes() : 0;
+    // The set takes the fibres' elastic forces away from the contacts and walls they balanced:
+    // quasistatic, the sheet is balanced again under the held platen (the dynamic press moves on
+    // from the unbalanced state).
+    if (set_shape_ && method_.quasistatic && budget > 0) {
+      method_.relax_within(s, budget, "press: the set sheet under the platen", load_);
+      add_row();
+    }
     double dropped = 0, dropped_gap = 0;  // the platen's pressure and gap when the budget ran out
     if (release_) {
       if (!method_.quasistatic) s.drive().walls[top].velocity = Vec3(0, 0, release_speed_);
