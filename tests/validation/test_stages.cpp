@@ -330,23 +330,22 @@ release_speed = "0.05 m/s"
   EXPECT_GT(curve_column(dir / "press.h5", "stress").back(), 0.0);
 }
 
-// Bonding in the pressed state: a stack of three fibres (touching, 60 µm) pressed to 54 µm and
-// held (release = false), then released by a second press stage. Without bonds the contacts
-// spring back to 60 µm; bonded under the held platen, the stack keeps the thickness it had under
-// the platen (within 1 %; only the overlaps with the platen and floor recover).
-TEST(Stages, BondedUnderTheHeldPlatenKeepsThePressedThickness) {
-  double after[2], held = 0;
-  for (int bonded = 0; bonded < 2; ++bonded) {
-    const fs::path dir = run_dir(bonded ? "press_bonded" : "press_unbonded");
-    run(stack_scene("1 GPa") + R"(
+namespace {
+
+// The stack of three fibres (touching, 60 µm) pressed to 54 µm and held (release = false),
+// bonded under the platen or not, then released by a press with neither target; `method`: keys
+// of both presses. Returns the run's directory.
+fs::path held_stack(const std::string& name, bool bonded, const std::string& method = "") {
+  const fs::path dir = run_dir(name);
+  run(stack_scene("1 GPa") + R"(
 [[stages]]
 type = "press"
 duration = "1 ms"
 target_thickness = "54 um"
 speed = "0.02 m/s"
 release = false
-)" +
-            std::string(bonded ? R"(
+)" + method +
+          std::string(bonded ? R"(
 [[stages]]
 type = "bond"
 steps = 100
@@ -356,16 +355,28 @@ youngs_modulus = "10 GPa"
 normal_strength = "1 N"
 shear_strength = "1 N"
 )"
-                               : "") +
-            R"(
+                             : "") +
+          R"(
 [[stages]]
 type = "press"
 name = "release"
 duration = "1 ms"
 release_speed = "0.02 m/s"
 relax = "0.1 ms"
-)",
-        dir);
+)" + method,
+      dir);
+  return dir;
+}
+
+}  // namespace
+
+// Bonding in the pressed state: the held stack released by a second press stage. Without bonds
+// the contacts spring back to 60 µm; bonded under the held platen, the stack keeps the thickness
+// it had under the platen (within 1 %; only the overlaps with the platen and floor recover).
+TEST(Stages, BondedUnderTheHeldPlatenKeepsThePressedThickness) {
+  double after[2], held = 0;
+  for (int bonded = 0; bonded < 2; ++bonded) {
+    const fs::path dir = held_stack(bonded ? "press_bonded" : "press_unbonded", bonded);
     after[bonded] = curve_attribute(dir / "release.h5", "thickness_after");
     held = curve_attribute(dir / "press.h5", "thickness_after");
   }
@@ -1135,34 +1146,9 @@ relax = "0.2 ms"
                               fmt::format("target_pressure = \"{} Pa\"\n", target) + quasistatic);
     EXPECT_NEAR(curve_attribute(qs, "pressure_at_hold") / target, 1.0, 1e-2) << target << " Pa";
   }
-  // The three-fibre stack pressed to 54 µm and held, bonded under the platen and released by a
-  // press with neither target, both quasistatic: it keeps the held thickness within 1 %, as the
-  // dynamic chain of BondedUnderTheHeldPlatenKeepsThePressedThickness.
-  const fs::path dir = run_dir("press_qs_bonded");
-  run(stack_scene("1 GPa") + R"(
-[[stages]]
-type = "press"
-duration = "1 ms"
-target_thickness = "54 um"
-release = false
-method = "quasistatic"
-
-[[stages]]
-type = "bond"
-steps = 100
-criterion = "gap"
-gap = "0.1 um"
-youngs_modulus = "10 GPa"
-normal_strength = "1 N"
-shear_strength = "1 N"
-
-[[stages]]
-type = "press"
-name = "release"
-duration = "1 ms"
-method = "quasistatic"
-)",
-      dir);
+  // The held stack bonded under the platen and released, both presses quasistatic: it keeps the
+  // held thickness within 1 %, as the dynamic chain of BondedUnderTheHeldPlatenKeepsThePressedThickness.
+  const fs::path dir = held_stack("press_qs_bonded", true, quasistatic);
   const double held = curve_attribute(dir / "press.h5", "thickness_after");
   EXPECT_NEAR(curve_attribute(dir / "press.h5", "pressed_thickness") / 54e-6, 1.0, 1e-9);
   EXPECT_LT(held, 0.95 * 60e-6);

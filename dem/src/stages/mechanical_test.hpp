@@ -88,19 +88,19 @@ struct LoadingMethod {
   }
   // The increments of one recorded point: each `move()` (the platen or grip by one increment),
   // then relaxed within `budget`; `what()` names the increment in the error if it does not
-  // balance. Stops early when the budget runs out. `force_scale` [N]: what the tolerance is a
-  // share of (0: the largest force after the move).
+  // balance. Stops early when the budget runs out.
   template <class Move, class What>
   void increments(StageRun& run, System& s, double record_strain, int64_t& budget, Move&& move,
-                  What&& what, double force_scale = 0) const {
+                  What&& what) const {
     for (int n = 0; n < per_record(record_strain) && budget > 0; ++n) {
       move();
-      relax_within(s, budget, what(), force_scale);
+      relax_within(s, budget, what());
       run.check_stop();
     }
   }
   // One increment's relaxation, within `budget` force evaluations (the stage's duration or
   // steps, counted down); `what` names the increment in the error if it does not balance.
+  // `force_scale` [N]: what the tolerance is a share of (0: the largest force after the move).
   void relax_within(System& s, int64_t& budget, const std::string& what,
                     double force_scale = 0) const {
     RelaxSettings c = fire;

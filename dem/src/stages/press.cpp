@@ -118,7 +118,7 @@ class Press final : public Stage {
     };
     // Quasistatic: each balance is to tolerance × the press's load, target_pressure × area or
     // the largest platen force so far (0 before it touches: the largest force after the move).
-    load_ = pressure_ * g.area;
+    double load = pressure_ * g.area;
     // One recorded point: the platen driven for it (dynamic), or moved by `dz` and relaxed
     // (quasistatic).
     auto advance = [&](double dz, double speed) {
@@ -128,9 +128,9 @@ class Press final : public Stage {
       }
       s.drive().walls[top].point.z() += dz;
       method_.relax_within(s, budget,
-                           fmt::format("press: the increment to a gap of {:.4g} m", gap()), load_);
+                           fmt::format("press: the increment to a gap of {:.4g} m", gap()), load);
       run.check_stop();
-      load_ = std::max(load_, s.scene().walls[top].force.z());
+      load = std::max(load, s.scene().walls[top].force.z());
       return add_row();
     };
     if (method_.quasistatic) s.drive().walls[top].velocity.setZero();
@@ -165,7 +165,7 @@ class Press final : public Stage {
     // quasistatic, the sheet is balanced again under the held platen (the dynamic press moves on
     // from the unbalanced state).
     if (set_shape_ && method_.quasistatic && budget > 0) {
-      method_.relax_within(s, budget, "press: the set sheet under the platen", load_);
+      method_.relax_within(s, budget, "press: the set sheet under the platen", load);
       add_row();
     }
     double dropped = 0, dropped_gap = 0;  // the platen's pressure and gap when the budget ran out
@@ -180,7 +180,7 @@ class Press final : public Stage {
       s.set_up();
       if (method_.quasistatic) {
         if (budget > 0 && dropped == 0)
-          method_.relax_within(s, budget, "press: the released sheet", load_);
+          method_.relax_within(s, budget, "press: the released sheet", load);
       } else {
         steps(std::llround(relax_ / s.dt()));  // the platen is gone: no more points
       }
@@ -219,7 +219,6 @@ class Press final : public Stage {
   double relax_;
   bool set_shape_;
   LoadingMethod method_;
-  double load_ = 0;  // quasistatic: the force scale of the balances [N]
   WallPattern pattern_;
   Curve curve_;
   // The platen's move between recorded points, a share of the sheet's thickness.
